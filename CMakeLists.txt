@@ -1,0 +1,65 @@
+cmake_minimum_required(VERSION 3.25)
+project(glyphtrace VERSION 0.1.0 LANGUAGES CXX)
+
+# Release is the default: figures are rendered with optimised code unless the user asks otherwise.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(GLYPHTRACE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(GLYPHTRACE_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(GLYPHTRACE_BUILD_BENCH "Build the benchmark programs" ON)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(GLYPHTRACE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(embree 3.13 REQUIRED)
+find_package(OpenImageIO REQUIRED)
+# Debian 12's OpenImageIO config lists /usr/include/opencv4 among its include directories even
+# when OpenCV is not installed (OIIO is built with OpenCV support but glyphtrace uses none of
+# it); drop paths that do not exist so CMake does not reject the imported target.
+foreach(oiio_target OpenImageIO::OpenImageIO OpenImageIO::OpenImageIO_Util)
+  get_target_property(oiio_includes ${oiio_target} INTERFACE_INCLUDE_DIRECTORIES)
+  if(oiio_includes)
+    set(oiio_existing_includes "")
+    foreach(dir IN LISTS oiio_includes)
+      if(EXISTS "${dir}")
+        list(APPEND oiio_existing_includes "${dir}")
+      endif()
+    endforeach()
+    set_target_properties(${oiio_target} PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${oiio_existing_includes}")
+  endif()
+endforeach()
+find_package(TBB REQUIRED)
+find_package(glm REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(OpenSSL REQUIRED)
+
+configure_file(cmake/version.h.in ${CMAKE_BINARY_DIR}/generated/glyphtrace/version.h @ONLY)
+
+# Dependencies point downward only: materials and geometry know nothing of scenes;
+# scene uses materials (colormaps); tracer uses scene, geometry and materials; tools use all.
+add_subdirectory(materials)
+add_subdirectory(geometry)
+add_subdirectory(scene)
+add_subdirectory(tracer)
+add_subdirectory(tools)
+
+if(GLYPHTRACE_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(GLYPHTRACE_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,2 @@
+add_executable(bench_glyphs bench_glyphs.cpp)
+target_link_libraries(bench_glyphs PRIVATE gt_tracer)

@@ -1,0 +1,51 @@
+// Colormaps as data: 256-entry tables sampled from matplotlib's definitions (see
+// materials/colormaps/README.md for how they were generated), interpolated linearly.
+//
+// | name      | kind       |
+// |-----------|------------|
+// | viridis   | sequential |
+// | magma     | sequential |
+// | inferno   | sequential |
+// | plasma    | sequential |
+// | cividis   | sequential |
+// | coolwarm  | diverging (Moreland), centre at 0.5 |
+//
+//   [glyphs]
+//   colormap = "magma"
+//   color_range = [0.0, 2.5e-3]
+#pragma once
+
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+namespace gt::materials {
+
+class Colormap {
+ public:
+  // Throws std::invalid_argument naming the allowed maps when `name` is unknown.
+  static const Colormap& byName(std::string_view name);
+  static std::vector<std::string> names();
+
+  // x in [0, 1] (clamped; NaN maps to 0); returns linear RGB.
+  glm::vec3 operator()(float x) const;
+  std::string_view name() const { return name_; }
+  std::span<const glm::vec3> table() const { return table_; }  // sRGB-encoded entries
+
+  Colormap(std::string name, std::vector<glm::vec3> srgbTable);
+
+ private:
+  std::string name_;
+  std::vector<glm::vec3> table_;        // as published (sRGB)
+  std::vector<glm::vec3> linearTable_;  // decoded once, interpolated in linear light
+};
+
+// sRGB transfer functions (IEC 61966-2-1).
+float srgbToLinear(float c);
+float linearToSrgb(float c);
+glm::vec3 srgbToLinear(const glm::vec3& c);
+
+}  // namespace gt::materials

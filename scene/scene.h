@@ -1,0 +1,138 @@
+// The validated scene description: what a scene file says, every default filled in.
+//
+// Nothing in here is unchecked: scene::loadScene() (scene_parser.h) builds a Scene only after
+// every key has been type- and range-checked, so downstream code never re-validates.
+// Keys, types and defaults are documented in docs/scene-format.md; keep the two in step.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include <glm/vec3.hpp>
+
+namespace gt::scene {
+
+inline constexpr int kSceneFormatVersion = 1;
+
+enum class PixelFilter { Box, Tent, Gaussian, Mitchell, BlackmanHarris };
+enum class PixelType { Auto, UInt8, UInt16, Half, Float };
+
+struct OutputSettings {
+  std::filesystem::path file = "out.png";  // relative paths resolve against the scene file
+  int width = 1920;
+  int height = 1080;
+  int samples = 16;  // camera samples per pixel
+  PixelFilter filter = PixelFilter::Gaussian;
+  double filterRadius = 1.5;  // half-width in pixels
+  glm::dvec3 background{1.0, 1.0, 1.0};  // sRGB-encoded components in [0, 1]
+  bool transparent = false;              // write alpha; background then has alpha 0
+  PixelType pixelType = PixelType::Auto;
+  int tileSize = 32;  // scheduling only: never changes the image
+};
+
+enum class Projection { Perspective, Orthographic };
+
+struct CameraSettings {
+  Projection projection = Projection::Perspective;
+  // Unset position / lookAt are resolved from the data bounds (scene::resolveCamera).
+  std::optional<glm::dvec3> position;
+  std::optional<glm::dvec3> lookAt;
+  glm::dvec3 up{0.0, 0.0, 1.0};
+  double fov = 40.0;  // vertical field of view in degrees (perspective)
+  std::optional<double> viewHeight;  // world units spanned vertically (orthographic)
+};
+
+enum class SourceTimeFunction { Gaussian, Brune };
+
+// Parameters of the built-in double-couple point source (scene/quake_source.h).
+struct QuakeSettings {
+  glm::ivec3 dims{56, 34, 24};  // thesis §6.1 synthetic case
+  glm::dvec3 spacing{100.0, 100.0, 100.0};  // metres
+  glm::dvec3 origin{0.0, 0.0, 0.0};          // position of grid point (0,0,0), metres
+  double vp = 6000.0;       // P speed, m/s
+  double vs = 3464.0;       // S speed, m/s
+  double density = 2700.0;  // kg/m^3
+  double moment = 1.0e15;   // scalar seismic moment M0, N·m
+  SourceTimeFunction stf = SourceTimeFunction::Gaussian;
+  double duration = 0.05;  // Gaussian: half-width h; Brune: corner time tau (seconds)
+  double strike = 30.0;    // degrees
+  double dip = 60.0;       // degrees
+  double rake = 90.0;      // degrees
+  std::optional<glm::dvec3> sourcePosition;  // default: grid centre
+};
+
+enum class DataSourceKind { Quake };
+
+struct DataSettings {
+  DataSourceKind source = DataSourceKind::Quake;
+  double time = 0.35;  // seconds
+  QuakeSettings quake;
+};
+
+enum class GlyphShape { Sphere, Ellipsoid };
+enum class Texture { Flat, Diffuse, Dipole };
+enum class ScaleMapping { Linear, Log, Power, Exponential, Uniform };
+enum class ZeroVectorLook { Hide, Dot };
+
+// Dipole constants of thesis §5.4.1; the defaults depend on the shape (see defaultDipole()).
+struct DipoleSettings {
+  double exponent = 100.0;  // s
+  double ka = 0.7;
+  double kd = 0.4;
+  double ks = 0.6;
+};
+
+struct GlyphSettings {
+  GlyphShape shape = GlyphShape::Ellipsoid;
+  Texture texture = Texture::Dipole;
+  std::optional<double> size;    // major radius at full visibility, world units; default 0.5·spacing
+  double ellipsoidRatio = 0.35;  // minor / major radius (§2.1.3)
+  ScaleMapping scale = ScaleMapping::Linear;  // §2.5.1
+  double scaleFactor = 1.0;                   // the exaggeration s of §2.5.1
+  std::optional<double> magnitudeMax;         // magnitude of visibility 1; default: data maximum
+  double minScale = 0.0;  // glyphs below this fraction of size are culled
+  std::string colormap = "viridis";
+  std::optional<glm::dvec2> colorRange;  // default: data [min, max] of magnitude
+  std::optional<glm::dvec3> color;       // constant sRGB colour instead of the colormap
+  double jitter = 0.0;  // §2.3: maximum offset as a fraction of the cell, in [0, 0.5]
+  ZeroVectorLook zeroVectors = ZeroVectorLook::Hide;
+  DipoleSettings dipole;  // resolved per shape when not given
+};
+
+struct AmbientOcclusionSettings {
+  int samples = 16;                // AO rays per camera sample
+  std::optional<double> distance;  // max occluder distance; default 4 × glyph size
+  double strength = 1.0;           // 0 = no AO, 1 = full
+};
+
+struct DirectionalLightSettings {
+  glm::dvec3 direction{-0.4, -0.6, 1.0};  // towards the light, need not be unit
+  double intensity = 0.7;
+  bool shadows = false;
+};
+
+struct LightingSettings {
+  double ambient = 0.6;
+  AmbientOcclusionSettings ao;
+  DirectionalLightSettings light;
+};
+
+struct Scene {
+  int format = kSceneFormatVersion;
+  std::uint64_t seed = 0;
+  OutputSettings output;
+  CameraSettings camera;
+  DataSettings data;
+  GlyphSettings glyphs;
+  LightingSettings lighting;
+
+  std::filesystem::path sourcePath;  // the scene file; empty for scenes built in code
+  std::string sourceText;            // its bytes, for the SHA-256 in image metadata
+};
+
+// Thesis §5.4.1 constants for each shape.
+DipoleSettings defaultDipole(GlyphShape shape);
+
+}  // namespace gt::scene

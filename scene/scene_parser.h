@@ -1,0 +1,45 @@
+// Scene files: TOML in, a validated Scene out, and the resolved Scene back out as TOML.
+//
+// Every problem is a SceneError whose message names the file, line and column (where the
+// TOML has one), the dotted key, and what is allowed, e.g.
+//   quake.toml:12:1: output.sampels: unknown key (did you mean 'samples'?); [output] takes ...
+#pragma once
+
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "scene/scene.h"
+
+namespace gt::scene {
+
+class SceneError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// One --set KEY=VALUE override; VALUE is a TOML value ("30", "[1, 2, 3]", "\"sphere\"").
+// A bare word that is not valid TOML is taken as a string, so --set glyphs.shape=sphere works.
+struct Override {
+  std::string key;
+  std::string value;
+};
+
+// Parses "KEY=VALUE" as given on the command line; throws SceneError when there is no '='.
+Override parseOverride(const std::string& assignment);
+
+// Reads and validates a scene file, applying overrides after the file (same validation).
+// Relative paths in the scene are made relative to the scene file's folder.
+Scene loadScene(const std::filesystem::path& file, const std::vector<Override>& overrides = {});
+
+// Same, from text in memory; `name` stands in for the file name in messages.
+Scene parseScene(const std::string& text, const std::string& name,
+                 const std::vector<Override>& overrides = {},
+                 const std::filesystem::path& baseDir = {});
+
+// The fully resolved scene as TOML: every key, every default filled in. Parsing the result
+// gives back an equal Scene.
+std::string toToml(const Scene& scene);
+
+}  // namespace gt::scene

@@ -1,0 +1,47 @@
+// A vector field sampled at one instant: what a data source hands to the filters.
+#pragma once
+
+#include <cstddef>
+#include <optional>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+namespace gt::scene {
+
+// A regular grid: point (i, j, k) sits at origin + (i, j, k) * spacing, with i fastest in memory.
+struct GridGeometry {
+  glm::ivec3 dims{0};
+  glm::dvec3 origin{0.0};
+  glm::dvec3 spacing{1.0};
+
+  std::size_t pointCount() const {
+    return static_cast<std::size_t>(dims.x) * static_cast<std::size_t>(dims.y) *
+           static_cast<std::size_t>(dims.z);
+  }
+  glm::dvec3 position(int i, int j, int k) const {
+    return origin + glm::dvec3(i, j, k) * spacing;
+  }
+  glm::ivec3 index(std::size_t linear) const {
+    const auto nx = static_cast<std::size_t>(dims.x);
+    const auto ny = static_cast<std::size_t>(dims.y);
+    return {static_cast<int>(linear % nx), static_cast<int>((linear / nx) % ny),
+            static_cast<int>(linear / (nx * ny))};
+  }
+};
+
+struct VectorField {
+  std::vector<glm::vec3> positions;  // one per sample point
+  std::vector<glm::vec3> vectors;    // same length; may hold NaN, Inf or zero
+  std::optional<GridGeometry> grid;  // set for regular grids (jitter needs the cell size)
+  double time = 0.0;
+};
+
+// The source of a time-dependent vector field.
+class DataSource {
+ public:
+  virtual ~DataSource() = default;
+  virtual VectorField sample(double time) const = 0;
+};
+
+}  // namespace gt::scene

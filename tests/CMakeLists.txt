@@ -1,0 +1,23 @@
+include(GoogleTest)
+
+# One executable per suite so suites compile in parallel and fail independently.
+function(gt_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    GT_FIXTURES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fixtures"
+    GT_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples"
+    GT_BINARY="$<TARGET_FILE:glyphtrace>")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+gt_add_test(test_materials SOURCES test_materials.cpp LIBS gt_materials)
+gt_add_test(test_geometry SOURCES test_geometry.cpp LIBS gt_geometry)
+gt_add_test(test_quake SOURCES test_quake.cpp LIBS gt_scene)
+gt_add_test(test_scene_parser SOURCES test_scene_parser.cpp LIBS gt_scene)
+gt_add_test(test_filters SOURCES test_filters.cpp LIBS gt_scene)
+gt_add_test(test_tracer SOURCES test_tracer.cpp LIBS gt_tracer)
+gt_add_test(test_ao SOURCES test_ao.cpp LIBS gt_tracer)
+gt_add_test(test_cli SOURCES test_cli.cpp LIBS gt_tracer OpenImageIO::OpenImageIO)
+add_dependencies(test_cli glyphtrace)
