@@ -1,0 +1,52 @@
+// sphere: the round glyph of thesis §2.1.2. Rotationally symmetric, so it shows direction only
+// through its texture (dipole, §2.2.4).
+//
+// | parameter | default | meaning                                   |
+// |-----------|---------|-------------------------------------------|
+// | size      | 0.5·grid spacing | radius at visibility 1 (glyphs.size) |
+//
+//   [glyphs]
+//   shape = "sphere"
+//   texture = "dipole"
+#pragma once
+
+#include <cmath>
+
+#include "geometry/ray.h"
+
+namespace gt::geometry {
+
+class Sphere {
+ public:
+  Sphere(const glm::vec3& center, float radius) : center_(center), radius_(radius) {}
+
+  Bounds3 Bounds() const {
+    const glm::vec3 r(radius_);
+    return {center_ - r, center_ + r};
+  }
+
+  // Crossings in (tMin, tMax). Works in the sphere's own scale (origin relative to the centre,
+  // divided by the radius) so sizes from 1e-3 to 1e5 keep the same relative precision.
+  Crossings Intersect(const Ray& ray, float tMin, float tMax) const {
+    if (!(radius_ > 0.0f)) return {};
+    const float inv = 1.0f / radius_;
+    // A unit direction scaled by 1/r keeps t in world units.
+    return unitSphereCrossings((ray.origin - center_) * inv, ray.direction * inv, tMin, tMax);
+  }
+
+  bool IntersectP(const Ray& ray, float tMin, float tMax) const {
+    return Intersect(ray, tMin, tMax).count > 0;
+  }
+
+  // Outward unit normal at a point on (or near) the surface.
+  glm::vec3 Normal(const glm::vec3& p) const { return glm::normalize(p - center_); }
+
+  const glm::vec3& center() const { return center_; }
+  float radius() const { return radius_; }
+
+ private:
+  glm::vec3 center_;
+  float radius_;
+};
+
+}  // namespace gt::geometry
