@@ -1,1 +1,361 @@
-// placeholder
+// The tracer's machinery: sampler, pixel filter, camera, the Embree adapter against brute force,
+// and bit-identical images for any thread count and tile size.
+#include <cstring>
+#include <limits>
+#include <random>
+#include <set>
+
+#include <glm/geometric.hpp>
+#include <gtest/gtest.h>
+
+#include "geometry/ellipsoid.h"
+#include "geometry/sphere.h"
+#include "tracer/camera.h"
+#include "tracer/embree_scene.h"
+#include "tracer/film.h"
+#include "tracer/integrator.h"
+#include "tracer/pixel_filter.h"
+#include "tracer/renderer.h"
+#include "tracer/sampler.h"
+
+namespace gt::tracer {
+namespace {
+
+// --- sampler -----------------------------------------------------------------------------------
+
+TEST(Sampler, IsAPureFunctionOfItsInputs) {
+  const Sampler a(42);
+  const Sampler b(42);
+  for (std::uint32_t i = 0; i < 100; ++i) {
+    EXPECT_EQ(a.get2D(17, i, SampleDimension::PixelFilter), b.get2D(17, i, SampleDimension::PixelFilter));
+  }
+  EXPECT_NE(a.get2D(17, 0, SampleDimension::PixelFilter), Sampler(43).get2D(17, 0, SampleDimension::PixelFilter));
+  EXPECT_NE(a.get2D(17, 0, SampleDimension::PixelFilter), a.get2D(18, 0, SampleDimension::PixelFilter));
+  EXPECT_NE(a.get2D(17, 0, SampleDimension::PixelFilter), a.get2D(17, 0, SampleDimension::AmbientOcclusion));
+}
+
+// Owen-scrambled Sobol' keeps the (0, 2)-sequence property: the first 2^k points of a pixel
+// put exactly one point in each elementary interval of volume 2^-k, in particular in each of
+// the 2^k columns, rows, and every 2^a × 2^(k−a) grid.
+TEST(Sampler, FirstPowerOfTwoPointsAreStratified) {
+  const Sampler s(9);
+  for (int k : {4, 6, 8}) {
+    const int n = 1 << k;
+    for (std::uint64_t pixel : {0ull, 12345ull}) {
+      for (int a = 0; a <= k; ++a) {
+        const int cols = 1 << a;
+        const int rows = 1 << (k - a);
+        std::set<int> cells;
+        for (int i = 0; i < n; ++i) {
+          const glm::vec2 u = s.get2D(pixel, static_cast<std::uint32_t>(i), SampleDimension::AmbientOcclusion);
+          ASSERT_GE(u.x, 0.0f);
+          ASSERT_LT(u.x, 1.0f);
+          cells.insert(static_cast<int>(u.x * cols) * rows + static_cast<int>(u.y * rows));
+        }
+        EXPECT_EQ(static_cast<int>(cells.size()), n) << "k=" << k << " a=" << a;
+      }
+    }
+  }
+}
+
+TEST(Sampler, NeighbouringPixelsAreDecorrelated) {
+  const Sampler s(1);
+  // Correlation of the first sample's x between pixel p and p+1 over many pixels.
+  double sx = 0, sy = 0, sxy = 0, sxx = 0, syy = 0;
+  constexpr int kN = 20000;
+  for (int p = 0; p < kN; ++p) {
+    const double x = s.get2D(p, 0, SampleDimension::PixelFilter).x;
+    const double y = s.get2D(p + 1, 0, SampleDimension::PixelFilter).x;
+    sx += x; sy += y; sxy += x * y; sxx += x * x; syy += y * y;
+  }
+  const double cov = sxy / kN - (sx / kN) * (sy / kN);
+  const double corr = cov / std::sqrt((sxx / kN - sx * sx / kN / kN) * (syy / kN - sy * sy / kN / kN));
+  EXPECT_LT(std::abs(corr), 0.03);
+}
+
+// --- pixel filter ------------------------------------------------------------------------------
+
+TEST(PixelFilter, BoxSamplesAreUniformWithUnitWeight) {
+  const PixelFilter box(scene::PixelFilter::Box, 0.5f);
+  const Sampler s(3);
+  double mean = 0;
+  for (std::uint32_t i = 0; i < 4096; ++i) {
+    const auto fs = box.sample(s.get2D(0, i, SampleDimension::PixelFilter));
+    EXPECT_LE(std::abs(fs.offset.x), 0.5f);
+    EXPECT_LE(std::abs(fs.offset.y), 0.5f);
+    EXPECT_NEAR(fs.weight, 1.0f, 1e-4f);
+    mean += fs.offset.x;
+  }
+  EXPECT_NEAR(mean / 4096, 0.0, 1e-3);
+}
+
+// Importance-sampled filters: Σ w·g / Σ w must converge to ∫ f g / ∫ f for any g.
+TEST(PixelFilter, WeightedSamplesReproduceTheFilter) {
+  for (auto kind : {scene::PixelFilter::Tent, scene::PixelFilter::Gaussian,
+                    scene::PixelFilter::Mitchell, scene::PixelFilter::BlackmanHarris}) {
+    const float radius = 2.0f;
+    const PixelFilter filter(kind, radius);
+    auto g = [](float x) { return x * x; };
+    // Reference by fine quadrature.
+    double num = 0, den = 0;
+    constexpr int kSteps = 20000;
+    for (int i = 0; i < kSteps; ++i) {
+      const float x = -radius + (i + 0.5f) * 2 * radius / kSteps;
+      num += filter.evaluate1D(x) * g(x);
+      den += filter.evaluate1D(x);
+    }
+    const Sampler s(5);
+    double wsum = 0, wg = 0;
+    bool sawNegative = false;
+    for (std::uint32_t i = 0; i < 65536; ++i) {
+      const auto fs = filter.sample(s.get2D(1, i, SampleDimension::PixelFilter));
+      EXPECT_LE(std::abs(fs.offset.x), radius);
+      wsum += fs.weight;
+      wg += fs.weight * g(fs.offset.x);
+      sawNegative |= fs.weight < 0;
+    }
+    EXPECT_NEAR(wg / wsum, num / den, 0.01 * num / den) << static_cast<int>(kind);
+    EXPECT_EQ(sawNegative, kind == scene::PixelFilter::Mitchell);
+  }
+}
+
+// --- camera ------------------------------------------------------------------------------------
+
+scene::CameraSettings testCamera(scene::Projection projection) {
+  scene::CameraSettings c;
+  c.projection = projection;
+  c.position = glm::dvec3(10, -20, 8);
+  c.lookAt = glm::dvec3(1, 2, 0.5);
+  c.fov = 35;
+  c.viewHeight = 12;
+  return c;
+}
+
+TEST(Camera, ProjectInvertsGenerateRay) {
+  for (auto proj : {scene::Projection::Perspective, scene::Projection::Orthographic}) {
+    const Camera cam(testCamera(proj), 640, 360);
+    std::mt19937 rng(4);
+    std::uniform_real_distribution<float> ux(0, 640), uy(0, 360), ut(1, 50);
+    for (int i = 0; i < 500; ++i) {
+      const glm::vec2 p(ux(rng), uy(rng));
+      const geometry::Ray r = cam.generateRay(p);
+      EXPECT_NEAR(glm::length(r.direction), 1.0f, 1e-6f);
+      const auto back = cam.project(r.origin + ut(rng) * r.direction);
+      ASSERT_TRUE(back.has_value());
+      EXPECT_NEAR(back->x, p.x, 2e-3f);
+      EXPECT_NEAR(back->y, p.y, 2e-3f);
+    }
+    const auto centre = cam.project(glm::vec3(1, 2, 0.5));
+    EXPECT_NEAR(centre->x, 320.0f, 1e-3f);
+    EXPECT_NEAR(centre->y, 180.0f, 1e-3f);
+  }
+}
+
+TEST(Camera, UpIsUpAndFovSpansTheImage) {
+  scene::CameraSettings c;
+  c.position = glm::dvec3(0, -10, 0);
+  c.lookAt = glm::dvec3(0, 0, 0);
+  c.fov = 90;
+  const Camera cam(c, 200, 100);
+  // Top edge centre: 45° up from the axis.
+  const geometry::Ray top = cam.generateRay({100, 0});
+  EXPECT_NEAR(top.direction.z, std::sqrt(0.5f), 1e-5f);
+  const auto above = cam.project(glm::vec3(0, 0, 1));
+  EXPECT_LT(above->y, 50.0f);  // higher in the world is higher in the image (smaller y)
+}
+
+// --- Embree adapter against brute force ---------------------------------------------------------
+
+scene::GlyphSet randomGlyphs(int n, std::uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> pos(-10, 10), u(-1, 1), sz(0.3f, 2.0f);
+  scene::GlyphSet g;
+  for (int i = 0; i < n; ++i) {
+    glm::vec3 d(u(rng), u(rng), u(rng));
+    d = glm::length(d) > 1e-3f ? glm::normalize(d) : glm::vec3(0, 0, 1);
+    g.push({pos(rng), pos(rng), pos(rng)}, d, 1.0f, sz(rng), glm::vec3(0.5f), i);
+  }
+  return g;
+}
+
+template <class Shape>
+void compareWithBruteForce(scene::GlyphShape kind, const std::function<Shape(const scene::GlyphSet&, int)>& make) {
+  const scene::GlyphSet glyphs = randomGlyphs(300, 21);
+  const EmbreeScene embree(glyphs, {kind, 0.4f});
+  std::mt19937 rng(8);
+  std::uniform_real_distribution<float> u(-1, 1);
+  int hits = 0;
+  for (int i = 0; i < 3000; ++i) {
+    const glm::vec3 o = 30.0f * glm::normalize(glm::vec3(u(rng), u(rng), u(rng)));
+    const glm::vec3 target(10 * u(rng), 10 * u(rng), 10 * u(rng));
+    const geometry::Ray ray{o, glm::normalize(target - o)};
+    float best = std::numeric_limits<float>::infinity();
+    int bestGlyph = -1;
+    for (int g = 0; g < static_cast<int>(glyphs.count()); ++g) {
+      const auto c = make(glyphs, g).Intersect(ray, 0.0f, best);
+      if (c.count > 0 && c.t[0] < best) {
+        best = c.t[0];
+        bestGlyph = g;
+      }
+    }
+    const auto hit = embree.intersect(ray, 0.0f, std::numeric_limits<float>::infinity());
+    ASSERT_EQ(hit.has_value(), bestGlyph >= 0) << "ray " << i;
+    EXPECT_EQ(embree.occluded(ray, 0.0f, std::numeric_limits<float>::infinity()), bestGlyph >= 0);
+    if (!hit) continue;
+    ++hits;
+    EXPECT_EQ(static_cast<int>(hit->glyph), bestGlyph);
+    EXPECT_EQ(hit->t, best);
+    EXPECT_NEAR(glm::length(hit->normal), 1.0f, 1e-5f);
+    // Occlusion respects tMax.
+    EXPECT_FALSE(embree.occluded(ray, 0.0f, best * 0.999f));
+  }
+  EXPECT_GT(hits, 1000);
+}
+
+TEST(EmbreeAdapter, SpheresMatchBruteForce) {
+  compareWithBruteForce<geometry::Sphere>(scene::GlyphShape::Sphere, [](const scene::GlyphSet& g, int i) {
+    return geometry::Sphere(g.center[i], g.size[i]);
+  });
+}
+
+TEST(EmbreeAdapter, EllipsoidsMatchBruteForce) {
+  compareWithBruteForce<geometry::Ellipsoid>(scene::GlyphShape::Ellipsoid, [](const scene::GlyphSet& g, int i) {
+    return geometry::Ellipsoid(g.center[i], g.direction[i], g.size[i], g.size[i] * 0.4f);
+  });
+}
+
+TEST(EmbreeAdapter, CoincidentGlyphsResolveToTheLowerIndex) {
+  scene::GlyphSet g;
+  for (int i = 0; i < 8; ++i) g.push(glm::vec3(0), glm::vec3(0, 0, 1), 1, 1, glm::vec3(1), i);
+  const EmbreeScene embree(g, {scene::GlyphShape::Sphere, 1.0f});
+  const auto hit = embree.intersect({{0, 0, -5}, {0, 0, 1}}, 0, 100);
+  ASSERT_TRUE(hit);
+  EXPECT_EQ(hit->glyph, 0u);
+  EXPECT_FLOAT_EQ(hit->t, 4.0f);
+}
+
+TEST(EmbreeAdapter, IgnoredGlyphIsSkipped) {
+  scene::GlyphSet g;
+  g.push(glm::vec3(0), glm::vec3(0, 0, 1), 1, 1, glm::vec3(1), 0);
+  g.push(glm::vec3(0, 0, 5), glm::vec3(0, 0, 1), 1, 1, glm::vec3(1), 1);
+  const EmbreeScene embree(g, {scene::GlyphShape::Sphere, 1.0f});
+  const auto hit = embree.intersect({{0, 0, 0.999f}, {0, 0, 1}}, 0, 100, 0);
+  ASSERT_TRUE(hit);
+  EXPECT_EQ(hit->glyph, 1u);
+}
+
+TEST(EmbreeAdapter, EmptyGlyphSetHitsNothing) {
+  const scene::GlyphSet g;
+  const EmbreeScene embree(g, {scene::GlyphShape::Ellipsoid, 0.3f});
+  EXPECT_FALSE(embree.intersect({{0, 0, 0}, {0, 0, 1}}, 0, 100));
+  EXPECT_FALSE(embree.occluded({{0, 0, 0}, {0, 0, 1}}, 0, 100));
+}
+
+// --- reproducibility -----------------------------------------------------------------------------
+
+std::vector<PixelResult> renderWith(const scene::GlyphSet& glyphs, int threads, int tileSize,
+                                    scene::GlyphShape shape) {
+  const EmbreeScene embree(glyphs, {shape, 0.35f}, threads);
+  scene::CameraSettings c;
+  c.position = glm::dvec3(25, -30, 18);
+  c.lookAt = glm::dvec3(0, 0, 0);
+  c.fov = 45;
+  const int w = 72, h = 40;
+  const Camera camera(c, w, h);
+  const Sampler sampler(99);
+  ShadingSettings shading;
+  shading.aoSamples = 4;
+  shading.aoDistance = 6.0f;
+  shading.shadows = true;
+  const Integrator integrator(embree, shading, sampler);
+  const PixelFilter filter(scene::PixelFilter::Gaussian, 1.5f);
+  RenderSettings rs;
+  rs.width = w;
+  rs.height = h;
+  rs.samples = 3;
+  rs.tileSize = tileSize;
+  rs.threads = threads;
+  const Renderer renderer(camera, integrator, filter, sampler, rs);
+  ImageFilm film(w, h);
+  renderer.render(film);
+  std::vector<PixelResult> out;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) out.push_back(film.at(x, y));
+  return out;
+}
+
+bool bitIdentical(const std::vector<PixelResult>& a, const std::vector<PixelResult>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (std::memcmp(&a[i].rgba, &b[i].rgba, sizeof a[i].rgba) != 0) return false;
+    if (std::memcmp(&a[i].depth, &b[i].depth, sizeof(float)) != 0) return false;
+    if (std::memcmp(&a[i].normal, &b[i].normal, sizeof a[i].normal) != 0) return false;
+    if (std::memcmp(&a[i].ao, &b[i].ao, sizeof(float)) != 0) return false;
+    if (a[i].id != b[i].id) return false;
+  }
+  return true;
+}
+
+TEST(Reproducibility, BitIdenticalForAnyThreadCountAndTileSize) {
+  const scene::GlyphSet glyphs = randomGlyphs(2000, 5);
+  for (auto shape : {scene::GlyphShape::Sphere, scene::GlyphShape::Ellipsoid}) {
+    const auto reference = renderWith(glyphs, 1, 16, shape);
+    EXPECT_TRUE(bitIdentical(reference, renderWith(glyphs, 2, 16, shape)));
+    EXPECT_TRUE(bitIdentical(reference, renderWith(glyphs, 2, 7, shape)));
+    EXPECT_TRUE(bitIdentical(reference, renderWith(glyphs, 1, 64, shape)));
+    // The image is not trivially constant: glyphs, background and AO all show.
+    std::set<std::uint32_t> ids;
+    float minAo = 1.0f;
+    for (const auto& p : reference) {
+      ids.insert(p.id);
+      minAo = std::min(minAo, p.ao);
+    }
+    EXPECT_GT(ids.size(), 50u);
+    EXPECT_TRUE(ids.count(kBackgroundId));
+    EXPECT_LT(minAo, 0.9f);
+  }
+}
+
+TEST(Reproducibility, SinglePixelDebugRenderMatchesFullRender) {
+  const scene::GlyphSet glyphs = randomGlyphs(500, 6);
+  const EmbreeScene embree(glyphs, {scene::GlyphShape::Ellipsoid, 0.35f});
+  scene::CameraSettings c;
+  c.position = glm::dvec3(25, -30, 18);
+  c.lookAt = glm::dvec3(0);
+  const Camera camera(c, 32, 32);
+  const Sampler sampler(1);
+  const Integrator integrator(embree, ShadingSettings{}, sampler);
+  const PixelFilter filter(scene::PixelFilter::Box, 0.5f);
+  RenderSettings rs;
+  rs.width = rs.height = 32;
+  rs.samples = 4;
+  const Renderer full(camera, integrator, filter, sampler, rs);
+  ImageFilm film(32, 32);
+  full.render(film);
+  rs.onlyPixel = glm::ivec2(13, 17);
+  const Renderer one(camera, integrator, filter, sampler, rs);
+  ImageFilm single(32, 32);
+  one.render(single);
+  EXPECT_EQ(std::memcmp(&film.at(13, 17).rgba, &single.at(13, 17).rgba, sizeof(glm::vec4)), 0);
+  EXPECT_EQ(single.at(0, 0).id, kBackgroundId);
+  // Averaging the four single-sample renders by their weights gives the full pixel back.
+  const PixelResult p = full.renderPixel(13, 17);
+  EXPECT_EQ(std::memcmp(&p.rgba, &film.at(13, 17).rgba, sizeof(glm::vec4)), 0);
+}
+
+TEST(Robustness, ZeroDirectionGlyphsShadeFinite) {
+  scene::GlyphSet g;
+  g.push(glm::vec3(0), glm::vec3(0), 0.0f, 8.0f, glm::vec3(0.3f), 0);
+  for (auto shape : {scene::GlyphShape::Sphere, scene::GlyphShape::Ellipsoid}) {
+    const auto pixels = renderWith(g, 1, 16, shape);
+    int covered = 0;
+    for (const auto& p : pixels) {
+      for (int c = 0; c < 4; ++c) ASSERT_TRUE(std::isfinite(p.rgba[c]));
+      covered += p.id == 0;
+    }
+    EXPECT_GT(covered, 0);
+  }
+}
+
+}  // namespace
+}  // namespace gt::tracer

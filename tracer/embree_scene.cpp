@@ -1,1 +1,232 @@
-// placeholder
+#include "tracer/embree_scene.h"
+
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "geometry/ellipsoid.h"
+#include "geometry/sphere.h"
+
+namespace gt::tracer {
+namespace {
+
+// The context every query passes: Embree's own first, so callbacks can cast back to it.
+struct GlyphQueryContext {
+  RTCIntersectContext embree;
+  std::uint32_t ignoreGlyph;
+};
+
+
+// Per-shape knowledge the adapter needs: how to build the analytic shape of glyph i.
+struct SphereTraits {
+  // A ray that leaves a convex glyph's surface cannot meet that glyph again.
+  static constexpr bool kConvex = true;
+  static geometry::Sphere make(const GeometryData& d, unsigned i) {
+    return {d.glyphs->center[i], d.glyphs->size[i]};
+  }
+};
+
+struct EllipsoidTraits {
+  static constexpr bool kConvex = true;
+  static geometry::Ellipsoid make(const GeometryData& d, unsigned i) {
+    const float major = d.glyphs->size[i];
+    return {d.glyphs->center[i], d.glyphs->direction[i], major, major * d.params.ellipsoidRatio};
+  }
+};
+
+template <class Traits>
+void boundsCallback(const RTCBoundsFunctionArguments* args) {
+  const auto* data = static_cast<const GeometryData*>(args->geometryUserPtr);
+  const geometry::Bounds3 b = Traits::make(*data, args->primID).Bounds();
+  RTCBounds* out = args->bounds_o;
+  out->lower_x = b.lower.x;
+  out->lower_y = b.lower.y;
+  out->lower_z = b.lower.z;
+  out->upper_x = b.upper.x;
+  out->upper_y = b.upper.y;
+  out->upper_z = b.upper.z;
+}
+
+// The one kernel behind both queries. `Occluded` only changes what an accepted crossing does.
+template <class Traits, bool Occluded, class Args>
+void kernel(const Args* args, RTCRay& ray, RTCHit* committed) {
+  if (args->N != 1) throw std::logic_error("glyph kernels are called with single rays");
+  if (args->valid[0] == 0) return;
+  const auto* data = static_cast<const GeometryData*>(args->geometryUserPtr);
+  const auto* ctx = reinterpret_cast<const GlyphQueryContext*>(args->context);
+  const unsigned prim = args->primID;
+  if (Traits::kConvex && prim == ctx->ignoreGlyph) return;
+
+  const auto shape = Traits::make(*data, prim);
+  const geometry::Ray r{{ray.org_x, ray.org_y, ray.org_z}, {ray.dir_x, ray.dir_y, ray.dir_z}};
+  const geometry::Crossings crossings =
+      shape.Intersect(r, ray.tnear, std::numeric_limits<float>::infinity());
+
+  for (int k = 0; k < crossings.count; ++k) {
+    const float t = crossings.t[k];
+    const bool nearer =
+        t < ray.tfar || (!Occluded && t == ray.tfar && committed->geomID != RTC_INVALID_GEOMETRY_ID &&
+                         prim < committed->primID);
+    if (!nearer) return;  // crossings are sorted: the rest are farther still
+
+    const glm::vec3 n = shape.Normal(r.origin + t * r.direction);
+    RTCHit candidate{};
+    candidate.Ng_x = n.x;
+    candidate.Ng_y = n.y;
+    candidate.Ng_z = n.z;
+    candidate.primID = prim;
+    candidate.geomID = args->geomID;
+    candidate.instID[0] = args->context->instID[0];
+
+    const float savedTfar = ray.tfar;
+    ray.tfar = t;
+    int valid = -1;
+    RTCFilterFunctionNArguments filter{&valid, args->geometryUserPtr, args->context,
+                                       reinterpret_cast<RTCRayN*>(&ray),
+                                       reinterpret_cast<RTCHitN*>(&candidate), 1};
+    if constexpr (Occluded) {
+      rtcFilterOcclusion(args, &filter);
+      if (valid != 0) {
+        ray.tfar = -std::numeric_limits<float>::infinity();  // Embree's "occluded" mark
+        return;
+      }
+    } else {
+      rtcFilterIntersection(args, &filter);
+      if (valid != 0) {
+        *committed = candidate;
+        return;
+      }
+    }
+    ray.tfar = savedTfar;
+  }
+}
+
+template <class Traits>
+void intersectCallback(const RTCIntersectFunctionNArguments* args) {
+  auto* rayhit = reinterpret_cast<RTCRayHit*>(args->rayhit);
+  kernel<Traits, false>(args, rayhit->ray, &rayhit->hit);
+}
+
+template <class Traits>
+void occludedCallback(const RTCOccludedFunctionNArguments* args) {
+  kernel<Traits, true>(args, *reinterpret_cast<RTCRay*>(args->ray), nullptr);
+}
+
+template <class Traits>
+void attach(RTCDevice device, RTCScene scene, GeometryData* data, unsigned count) {
+  RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_USER);
+  rtcSetGeometryUserPrimitiveCount(geom, count);
+  rtcSetGeometryUserData(geom, data);
+  rtcSetGeometryBoundsFunction(geom, boundsCallback<Traits>, data);
+  rtcSetGeometryIntersectFunction(geom, intersectCallback<Traits>);
+  rtcSetGeometryOccludedFunction(geom, occludedCallback<Traits>);
+  rtcCommitGeometry(geom);
+  rtcAttachGeometry(scene, geom);
+  rtcReleaseGeometry(geom);
+}
+
+RTCRay toEmbree(const geometry::Ray& ray, float tMin, float tMax) {
+  RTCRay r{};
+  r.org_x = ray.origin.x;
+  r.org_y = ray.origin.y;
+  r.org_z = ray.origin.z;
+  r.dir_x = ray.direction.x;
+  r.dir_y = ray.direction.y;
+  r.dir_z = ray.direction.z;
+  r.tnear = tMin;
+  r.tfar = tMax;
+  r.mask = 0xffffffffu;
+  r.flags = 0;
+  return r;
+}
+
+}  // namespace
+
+void throwOnEmbreeError(RTCDevice device, const char* what) {
+  const RTCError err = rtcGetDeviceError(device);
+  if (err != RTC_ERROR_NONE) {
+    throw std::runtime_error(std::string("Embree error while ") + what + " (code " +
+                             std::to_string(static_cast<int>(err)) + ")");
+  }
+}
+
+bool EmbreeScene::memoryMonitor(void* self, ssize_t bytes, bool /*post*/) {
+  auto* s = static_cast<EmbreeScene*>(self);
+  const std::int64_t now = s->currentBytes_.fetch_add(bytes) + bytes;
+  std::int64_t peak = s->peakBytes_.load();
+  while (now > peak && !s->peakBytes_.compare_exchange_weak(peak, now)) {
+  }
+  return true;
+}
+
+EmbreeScene::EmbreeScene(const scene::GlyphSet& glyphs, const GlyphGeometryParams& params,
+                         int buildThreads)
+    : glyphs_(glyphs), params_(params) {
+  const std::string config = buildThreads > 0 ? "threads=" + std::to_string(buildThreads) : "";
+  device_ = rtcNewDevice(config.empty() ? nullptr : config.c_str());
+  if (device_ == nullptr) throw std::runtime_error("Embree: cannot create a device");
+  rtcSetDeviceMemoryMonitorFunction(device_, &EmbreeScene::memoryMonitor, this);
+
+  const auto start = std::chrono::steady_clock::now();
+  scene_ = rtcNewScene(device_);
+  // Glyph scenes are large and static: favour memory (compact nodes) and build quality.
+  rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_COMPACT);
+  rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_MEDIUM);
+
+  geometryData_ = std::make_unique<GeometryData>(GeometryData{&glyphs_, params_});
+  GeometryData* data = geometryData_.get();
+  const auto count = static_cast<unsigned>(glyphs_.count());
+  if (count > 0) {
+    switch (params_.shape) {
+      case scene::GlyphShape::Sphere:
+        attach<SphereTraits>(device_, scene_, data, count);
+        break;
+      case scene::GlyphShape::Ellipsoid:
+        attach<EllipsoidTraits>(device_, scene_, data, count);
+        break;
+    }
+  }
+  rtcCommitScene(scene_);
+  throwOnEmbreeError(device_, "building the glyph BVH");
+  buildSeconds_ =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+EmbreeScene::~EmbreeScene() {
+  if (scene_ != nullptr) rtcReleaseScene(scene_);
+  if (device_ != nullptr) rtcReleaseDevice(device_);
+}
+
+std::optional<TraceHit> EmbreeScene::intersect(const geometry::Ray& ray, float tMin, float tMax,
+                                               std::uint32_t ignoreGlyph) const {
+  GlyphQueryContext ctx{};
+  rtcInitIntersectContext(&ctx.embree);
+  ctx.ignoreGlyph = ignoreGlyph;
+  RTCRayHit rayhit{};
+  rayhit.ray = toEmbree(ray, tMin, tMax);
+  rayhit.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rayhit.hit.primID = RTC_INVALID_GEOMETRY_ID;
+  rtcIntersect1(scene_, &ctx.embree, &rayhit);
+  if (rayhit.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
+  return TraceHit{rayhit.ray.tfar, {rayhit.hit.Ng_x, rayhit.hit.Ng_y, rayhit.hit.Ng_z},
+                  rayhit.hit.primID};
+}
+
+bool EmbreeScene::occluded(const geometry::Ray& ray, float tMin, float tMax,
+                           std::uint32_t ignoreGlyph) const {
+  GlyphQueryContext ctx{};
+  rtcInitIntersectContext(&ctx.embree);
+  ctx.ignoreGlyph = ignoreGlyph;
+  RTCRay r = toEmbree(ray, tMin, tMax);
+  rtcOccluded1(scene_, &ctx.embree, &r);
+  return r.tfar == -std::numeric_limits<float>::infinity();
+}
+
+geometry::Bounds3 EmbreeScene::bounds() const {
+  RTCBounds b{};
+  rtcGetSceneBounds(scene_, &b);
+  return {{b.lower_x, b.lower_y, b.lower_z}, {b.upper_x, b.upper_y, b.upper_z}};
+}
+
+}  // namespace gt::tracer

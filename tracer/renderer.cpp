@@ -1,1 +1,134 @@
-// placeholder
+#include "tracer/renderer.h"
+
+#include <chrono>
+#include <limits>
+#include <mutex>
+
+#include <glm/common.hpp>
+#include <glm/geometric.hpp>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+namespace gt::tracer {
+
+Renderer::Renderer(const Camera& camera, const Integrator& integrator, const PixelFilter& filter,
+                   const Sampler& sampler, const RenderSettings& settings)
+    : camera_(camera),
+      integrator_(integrator),
+      filter_(filter),
+      sampler_(sampler),
+      settings_(settings) {}
+
+PixelResult Renderer::renderPixel(int x, int y, std::uint64_t* rays,
+                                  std::optional<int> onlySample) const {
+  const auto pixel =
+      static_cast<std::uint64_t>(y) * static_cast<std::uint64_t>(settings_.width) + x;
+  const glm::vec2 centre(static_cast<float>(x) + 0.5f, static_cast<float>(y) + 0.5f);
+  std::uint64_t traced = 0;
+
+  // Accumulate in double, always in sample order: the sum is the same whichever thread runs it.
+  glm::dvec4 colorSum(0.0);
+  double aoSum = 0.0;
+  double weightSum = 0.0;
+  const int first = onlySample.value_or(0);
+  const int last = onlySample ? *onlySample + 1 : settings_.samples;
+  for (int s = first; s < last; ++s) {
+    const auto index = static_cast<std::uint32_t>(s);
+    const PixelFilter::Sample fs =
+        filter_.sample(sampler_.get2D(pixel, index, SampleDimension::PixelFilter));
+    const ShadedSample shaded =
+        integrator_.shade(camera_.generateRay(centre + fs.offset), pixel, index);
+    colorSum += static_cast<double>(fs.weight) * glm::dvec4(shaded.rgba);
+    aoSum += static_cast<double>(fs.weight) * shaded.aoVisibility;
+    weightSum += fs.weight;
+    traced += shaded.rays;
+  }
+
+  PixelResult result{};
+  if (weightSum != 0.0) {
+    // Negative-lobed filters can overshoot; colour and coverage stay in range.
+    result.rgba = glm::clamp(glm::vec4(colorSum / weightSum), glm::vec4(0.0f), glm::vec4(1.0e30f));
+    result.rgba.a = std::min(result.rgba.a, 1.0f);
+    result.ao = std::clamp(static_cast<float>(aoSum / weightSum), 0.0f, 1.0f);
+  } else {
+    result.rgba = glm::vec4(0.0f);
+    result.ao = 1.0f;
+  }
+
+  // AOVs come from the ray through the pixel centre: an id or a depth cannot be averaged.
+  const geometry::Ray centreRay = camera_.generateRay(centre);
+  const auto hit =
+      integrator_.sceneHit(centreRay);
+  ++traced;
+  if (hit) {
+    const glm::vec3 p = centreRay.origin + hit->t * centreRay.direction;
+    result.depth = camera_.depth(p);
+    result.normal = glm::dot(hit->normal, centreRay.direction) > 0.0f ? -hit->normal : hit->normal;
+    result.id = hit->glyph;
+  } else {
+    result.depth = std::numeric_limits<float>::infinity();
+    result.normal = glm::vec3(0.0f);
+    result.id = kBackgroundId;
+  }
+  if (rays != nullptr) *rays += traced;
+  return result;
+}
+
+RenderStats Renderer::render(TileSink& sink,
+                             const std::function<void(const RenderProgress&)>& progress,
+                             const std::atomic<bool>* cancel) const {
+  const auto start = std::chrono::steady_clock::now();
+  const std::vector<TileRect> tiles = makeTiles(settings_.width, settings_.height, settings_.tileSize);
+  std::atomic<std::uint64_t> totalRays{0};
+  std::atomic<std::size_t> tilesDone{0};
+  std::atomic<bool> stopped{false};
+  std::mutex progressMutex;
+
+  const int threads = settings_.threads > 0 ? settings_.threads : tbb::task_arena::automatic;
+  tbb::task_arena arena(threads);
+  arena.execute([&] {
+    tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, tiles.size(), 1),
+        [&](const tbb::blocked_range<std::size_t>& range) {
+          for (std::size_t t = range.begin(); t != range.end(); ++t) {
+            if (cancel != nullptr && cancel->load(std::memory_order_relaxed)) {
+              stopped = true;
+              return;
+            }
+            const TileRect& rect = tiles[t];
+            TileBuffer buffer{rect, {}};
+            buffer.pixels.resize(static_cast<std::size_t>(rect.area()));
+            std::uint64_t rays = 0;
+            for (int y = rect.y0; y < rect.y1; ++y) {
+              for (int x = rect.x0; x < rect.x1; ++x) {
+                PixelResult& out =
+                    buffer.pixels[static_cast<std::size_t>(y - rect.y0) * rect.width() + (x - rect.x0)];
+                if (settings_.onlyPixel && *settings_.onlyPixel != glm::ivec2(x, y)) {
+                  out = PixelResult{glm::vec4(0.0f), std::numeric_limits<float>::infinity(),
+                                    glm::vec3(0.0f), 1.0f, kBackgroundId};
+                  continue;
+                }
+                out = renderPixel(x, y, &rays, settings_.onlySample);
+              }
+            }
+            sink.consume(buffer);
+            totalRays += rays;
+            const std::size_t done = ++tilesDone;
+            if (progress) {
+              std::lock_guard lock(progressMutex);
+              progress({done, tiles.size(), totalRays.load()});
+            }
+          }
+        },
+        tbb::simple_partitioner());
+  });
+
+  RenderStats stats;
+  stats.rays = totalRays.load();
+  stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  stats.cancelled = stopped.load() || (cancel != nullptr && cancel->load());
+  return stats;
+}
+
+}  // namespace gt::tracer

@@ -1,0 +1,87 @@
+// The one Embree adapter: every glyph shape kind becomes one RTC_GEOMETRY_TYPE_USER geometry
+// whose primitive count is the glyph count and whose callbacks index the glyph set by primID.
+// One kernel per shape serves both rtcIntersect1 and rtcOccluded1, and every candidate crossing
+// goes through rtcFilterIntersection / rtcFilterOcclusion, so later filters (transparency,
+// halos) see every candidate without touching the shapes.
+//
+// Ties are broken by glyph index (a crossing at exactly the committed distance wins only if its
+// glyph index is lower), so the closest hit never depends on BVH traversal order, and the image
+// never depends on how Embree's parallel build happened to split the work.
+#pragma once
+
+#include <atomic>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <optional>
+
+#include <embree3/rtcore.h>
+#include <glm/vec3.hpp>
+
+#include "geometry/ray.h"
+#include "scene/glyph_set.h"
+#include "scene/scene.h"
+
+namespace gt::tracer {
+
+inline constexpr std::uint32_t kNoGlyph = std::numeric_limits<std::uint32_t>::max();
+
+struct GlyphGeometryParams {
+  scene::GlyphShape shape = scene::GlyphShape::Ellipsoid;
+  float ellipsoidRatio = 0.35f;
+};
+
+struct TraceHit {
+  float t;
+  glm::vec3 normal;  // outward unit normal of the glyph surface
+  std::uint32_t glyph;
+};
+
+// What the callbacks read: the glyphs and the shape parameters.
+struct GeometryData {
+  const scene::GlyphSet* glyphs;
+  GlyphGeometryParams params;
+};
+
+class EmbreeScene {
+ public:
+  // `glyphs` must outlive the scene: callbacks read it by reference. `buildThreads` 0 = all.
+  EmbreeScene(const scene::GlyphSet& glyphs, const GlyphGeometryParams& params,
+              int buildThreads = 0);
+  ~EmbreeScene();
+  EmbreeScene(const EmbreeScene&) = delete;
+  EmbreeScene& operator=(const EmbreeScene&) = delete;
+
+  // Nearest crossing in (tMin, tMax). `ignoreGlyph`: a convex glyph the ray starts on.
+  std::optional<TraceHit> intersect(const geometry::Ray& ray, float tMin, float tMax,
+                                    std::uint32_t ignoreGlyph = kNoGlyph) const;
+  bool occluded(const geometry::Ray& ray, float tMin, float tMax,
+                std::uint32_t ignoreGlyph = kNoGlyph) const;
+
+  const scene::GlyphSet& glyphs() const { return glyphs_; }
+  const GlyphGeometryParams& params() const { return params_; }
+
+  // Bytes Embree held at its peak while building, and now (the BVH and its scene).
+  std::size_t peakEmbreeBytes() const { return peakBytes_.load(); }
+  std::size_t currentEmbreeBytes() const { return currentBytes_.load(); }
+  double buildSeconds() const { return buildSeconds_; }
+  geometry::Bounds3 bounds() const;
+
+ private:
+  static bool memoryMonitor(void* self, ssize_t bytes, bool post);
+
+  const scene::GlyphSet& glyphs_;
+  GlyphGeometryParams params_;
+  std::unique_ptr<GeometryData> geometryData_;
+  RTCDevice device_ = nullptr;
+  RTCScene scene_ = nullptr;
+  std::atomic<std::int64_t> currentBytes_{0};
+  std::atomic<std::int64_t> peakBytes_{0};
+  double buildSeconds_ = 0.0;
+};
+
+// Turns Embree's errors into exceptions with Embree's own message.
+void throwOnEmbreeError(RTCDevice device, const char* what);
+
+}  // namespace gt::tracer

@@ -1,0 +1,79 @@
+// The shading integrator: texture colour × (ambient × AO + light × n·l × shadow).
+//
+// Ambient occlusion is true, ray-traced AO: cosine-weighted hemisphere rays up to a maximum
+// distance, directions from the Owen-scrambled Sobol' sampler, so the estimate of the
+// cosine-weighted visible fraction converges faster than with random directions. The AO term
+// is 1 − strength · (1 − visibility).
+//
+// | parameter                 | default          | meaning                                   |
+// |---------------------------|------------------|-------------------------------------------|
+// | lighting.ambient          | 0.6              | ambient level                             |
+// | lighting.ao.samples       | 16               | AO rays per camera sample (0 = off)       |
+// | lighting.ao.distance      | 4 × glyph size   | farthest occluder that counts             |
+// | lighting.ao.strength      | 1                | 0 = ignore AO, 1 = full AO                |
+// | lighting.light.direction  | [-0.4, -0.6, 1]  | towards the light                         |
+// | lighting.light.intensity  | 0.7              | n·l is scaled by this                     |
+// | lighting.light.shadows    | false            | hard shadows from the directional light   |
+#pragma once
+
+#include <cstdint>
+#include <optional>
+
+#include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
+
+#include "geometry/ray.h"
+#include "materials/textures.h"
+#include "tracer/embree_scene.h"
+#include "tracer/sampler.h"
+
+namespace gt::tracer {
+
+struct ShadingSettings {
+  materials::TextureKind texture = materials::TextureKind::Dipole;
+  materials::DipoleParams dipole = materials::kEllipsoidDipole;
+  float ambient = 0.6f;
+  int aoSamples = 16;
+  float aoDistance = 1.0f;
+  float aoStrength = 1.0f;
+  glm::vec3 lightDirection{0.0f, 0.0f, 1.0f};  // unit, towards the light
+  float lightIntensity = 0.7f;
+  bool shadows = false;
+  glm::vec3 background{1.0f};  // linear RGB
+  bool transparent = false;
+};
+
+struct ShadedSample {
+  glm::vec4 rgba;          // linear, premultiplied by alpha
+  float aoVisibility;      // 1 = unoccluded; background counts as 1
+  std::uint32_t rays;      // rays traced for this sample, for the rays/s figure
+};
+
+class Integrator {
+ public:
+  Integrator(const EmbreeScene& scene, const ShadingSettings& settings, const Sampler& sampler);
+
+  ShadedSample shade(const geometry::Ray& ray, std::uint64_t pixel,
+                     std::uint32_t sampleIndex) const;
+
+  // Cosine-weighted fraction of the hemisphere around `normal` that is open up to the AO
+  // distance, estimated with `samples` rays keyed by (pixel, sampleIndex).
+  float ambientVisibility(const glm::vec3& point, const glm::vec3& normal,
+                          std::uint32_t ignoreGlyph, std::uint64_t pixel,
+                          std::uint32_t sampleIndex, int samples) const;
+
+  // The nearest glyph along a ray, for the AOVs.
+  std::optional<TraceHit> sceneHit(const geometry::Ray& ray) const;
+
+  const ShadingSettings& settings() const { return settings_; }
+
+ private:
+  const EmbreeScene& scene_;
+  ShadingSettings settings_;
+  const Sampler& sampler_;
+};
+
+// Malley's method: a concentric-disk point lifted to the hemisphere around +z.
+glm::vec3 cosineHemisphere(const glm::vec2& u);
+
+}  // namespace gt::tracer

@@ -1,0 +1,56 @@
+// The whole pipeline in two calls, shared by `glyphtrace render`, the tests and (later) the
+// preview and `compare`: scene → data at time t → filters → glyph set → Embree scene → image.
+#pragma once
+
+#include <atomic>
+#include <functional>
+#include <memory>
+#include <optional>
+
+#include <glm/vec2.hpp>
+
+#include "scene/filters.h"
+#include "scene/glyph_set.h"
+#include "scene/scene.h"
+#include "scene/vector_field.h"
+#include "tracer/film.h"
+#include "tracer/image_output.h"
+#include "tracer/integrator.h"
+#include "tracer/renderer.h"
+
+namespace gt::tracer {
+
+struct PreparedFrame {
+  scene::Scene resolved;  // every data-dependent default filled in
+  scene::VectorField field;
+  scene::FieldStats stats;
+  scene::GlyphSet glyphs;
+  scene::GlyphBuildReport report;
+};
+
+// Samples the data at the scene's time, resolves defaults and builds the glyph set.
+PreparedFrame prepareFrame(const scene::Scene& scene);
+
+ShadingSettings shadingSettingsFor(const scene::Scene& resolved);
+
+struct RenderControl {
+  int threads = 0;
+  std::optional<int> tileSize;  // overrides output.tile_size (scheduling only)
+  std::optional<glm::ivec2> onlyPixel;
+  std::optional<int> onlySample;
+  std::function<void(const RenderProgress&)> progress;
+  const std::atomic<bool>* cancel = nullptr;
+};
+
+struct RenderResult {
+  std::unique_ptr<ImageFilm> film;
+  RenderStats stats;
+  double bvhSeconds = 0.0;
+};
+
+RenderResult renderFrame(const PreparedFrame& frame, const RenderControl& control);
+
+// Provenance for the image file: version, scene hash, resolved scene and seed.
+ImageMetadata metadataFor(const PreparedFrame& frame);
+
+}  // namespace gt::tracer

@@ -1,0 +1,53 @@
+// Pixel reconstruction filters, applied by importance sampling: each camera sample's offset
+// from the pixel centre is drawn from the (tabulated) filter itself and weighted by
+// f(x) / pdf(x), which is ±1 for exact sampling (pbrt-v4's FilterSampler). Every pixel is thus
+// computed from its own samples only: tiles never exchange splats, which keeps images
+// bit-identical for any tile size and lets a later issue stream tiles straight to disk.
+//
+// | filter          | default radius | shape                                            |
+// |-----------------|----------------|--------------------------------------------------|
+// | box             | 0.5            | constant                                         |
+// | tent            | 1              | 1 − |x|/r                                        |
+// | gaussian        | 1.5            | exp(−x²/2σ²) − exp(−r²/2σ²), σ = r/3             |
+// | mitchell        | 2              | Mitchell–Netravali, B = C = 1/3 (negative lobes) |
+// | blackman-harris | 2              | 4-term Blackman–Harris window                    |
+//
+//   [output]
+//   filter = "gaussian"
+//   filter_radius = 1.5
+#pragma once
+
+#include <vector>
+
+#include <glm/vec2.hpp>
+
+#include "scene/scene.h"
+
+namespace gt::tracer {
+
+class PixelFilter {
+ public:
+  PixelFilter(scene::PixelFilter kind, float radius);
+
+  float evaluate1D(float x) const;  // separable: f(x, y) = f(x) f(y)
+
+  struct Sample {
+    glm::vec2 offset;  // pixels from the pixel centre
+    float weight;      // f / pdf: accumulate Σ w·L and Σ w, divide at the end
+  };
+  Sample sample(const glm::vec2& u) const;
+
+  float radius() const { return radius_; }
+
+ private:
+  float sample1D(float u, float* weight) const;
+
+  scene::PixelFilter kind_;
+  float radius_;
+  // Piecewise-constant distribution of |f| over [−r, r].
+  std::vector<float> cdf_;
+  std::vector<float> absValue_;
+  float integralAbs_ = 0.0f;
+};
+
+}  // namespace gt::tracer
