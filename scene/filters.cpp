@@ -1,1 +1,202 @@
-// placeholder
+#include "scene/filters.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <glm/geometric.hpp>
+#include <glm/trigonometric.hpp>
+
+#include "materials/colormap.h"
+
+namespace gt::scene {
+namespace {
+
+// Default view: from the south-west and above, the usual oblique look at a seismic volume.
+const glm::dvec3 kDefaultViewFrom{-1.0, -2.0, 1.2};
+// Room left around the data when framing it.
+constexpr double kFramingMargin = 1.08;
+
+bool finite3(const glm::vec3& v) {
+  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
+
+std::uint64_t splitmix(std::uint64_t z) {
+  z += 0x9e3779b97f4a7c15ULL;
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+
+double unitFromBits(std::uint64_t bits) {
+  return static_cast<double>(bits >> 11) * 0x1p-53;  // 53 random bits in [0, 1)
+}
+
+}  // namespace
+
+FieldStats computeStats(const VectorField& field) {
+  FieldStats s;
+  s.count = field.vectors.size();
+  float lo = std::numeric_limits<float>::infinity();
+  float hi = 0.0f;
+  glm::vec3 lower(std::numeric_limits<float>::infinity());
+  glm::vec3 upper(-std::numeric_limits<float>::infinity());
+  for (std::size_t i = 0; i < field.vectors.size(); ++i) {
+    const glm::vec3& v = field.vectors[i];
+    const glm::vec3& p = field.positions[i];
+    if (!finite3(v) || !finite3(p)) {
+      ++s.nonFinite;
+      continue;
+    }
+    lower = glm::min(lower, p);
+    upper = glm::max(upper, p);
+    const float m = glm::length(v);
+    if (m == 0.0f) {
+      ++s.zero;
+      continue;
+    }
+    lo = std::min(lo, m);
+    hi = std::max(hi, m);
+  }
+  if (hi > 0.0f) {
+    s.minMagnitude = lo;
+    s.maxMagnitude = hi;
+  }
+  if (lower.x <= upper.x) {
+    s.lower = lower;
+    s.upper = upper;
+  }
+  return s;
+}
+
+void resolveDefaults(Scene& scene, const VectorField& field, const FieldStats& stats) {
+  GlyphSettings& g = scene.glyphs;
+  if (!g.size) {
+    double spacing = 1.0;
+    if (field.grid) {
+      spacing = std::min({field.grid->spacing.x, field.grid->spacing.y, field.grid->spacing.z});
+    } else if (stats.count > 0) {
+      // Scattered points: the mean spacing of a uniform cloud filling the bounds.
+      const glm::dvec3 extent = glm::dvec3(stats.upper - stats.lower);
+      const double volume = std::max(extent.x, 1e-30) * std::max(extent.y, 1e-30) *
+                            std::max(extent.z, 1e-30);
+      spacing = std::cbrt(volume / static_cast<double>(stats.count));
+    }
+    g.size = kDefaultSizePerSpacing * spacing;
+  }
+  if (!g.magnitudeMax) {
+    g.magnitudeMax = stats.maxMagnitude > 0.0f ? static_cast<double>(stats.maxMagnitude) : 1.0;
+  }
+  if (!g.colorRange) {
+    double lo = stats.maxMagnitude > 0.0f ? stats.minMagnitude : 0.0;
+    double hi = stats.maxMagnitude > 0.0f ? stats.maxMagnitude : 1.0;
+    if (!(hi > lo)) hi = lo + 1.0;
+    g.colorRange = glm::dvec2(lo, hi);
+  }
+  if (!scene.lighting.ao.distance) {
+    scene.lighting.ao.distance = kDefaultAoDistancePerSize * *g.size;
+  }
+
+  CameraSettings& cam = scene.camera;
+  const glm::dvec3 lower = glm::dvec3(stats.lower) - *g.size;
+  const glm::dvec3 upper = glm::dvec3(stats.upper) + *g.size;
+  const glm::dvec3 centre = 0.5 * (lower + upper);
+  const double radius = std::max(0.5 * glm::length(upper - lower), 1e-6);
+  if (!cam.lookAt) cam.lookAt = centre;
+  const double aspect =
+      static_cast<double>(scene.output.width) / static_cast<double>(scene.output.height);
+  if (cam.projection == Projection::Perspective) {
+    if (!cam.position) {
+      const double halfV = glm::radians(cam.fov) * 0.5;
+      const double halfH = std::atan(std::tan(halfV) * aspect);
+      const double distance = kFramingMargin * radius / std::sin(std::min(halfV, halfH));
+      cam.position = *cam.lookAt + glm::normalize(kDefaultViewFrom) * distance;
+    }
+  } else {
+    if (!cam.viewHeight) cam.viewHeight = 2.0 * kFramingMargin * radius / std::min(1.0, aspect);
+    if (!cam.position) cam.position = *cam.lookAt + glm::normalize(kDefaultViewFrom) * 4.0 * radius;
+  }
+}
+
+float visibility(ScaleMapping mapping, float s, float x) {
+  x = std::max(x, 0.0f);
+  float v = 1.0f;
+  switch (mapping) {
+    case ScaleMapping::Linear:
+      v = s * x;
+      break;
+    case ScaleMapping::Power:
+      v = std::pow(x, s);
+      break;
+    case ScaleMapping::Exponential:
+      v = std::expm1(s * x) / std::expm1(s);
+      break;
+    case ScaleMapping::Log:
+      v = std::log1p(s * x) / std::log1p(s);
+      break;
+    case ScaleMapping::Uniform:
+      v = 1.0f;
+      break;
+  }
+  return std::isfinite(v) ? std::clamp(v, 0.0f, 1.0f) : 1.0f;
+}
+
+glm::vec3 jitterOffset(std::uint64_t pointIndex, std::uint64_t seed, const glm::dvec3& spacing,
+                       double amount) {
+  const std::uint64_t h0 = splitmix(seed ^ splitmix(pointIndex));
+  const std::uint64_t h1 = splitmix(h0);
+  const std::uint64_t h2 = splitmix(h1);
+  const glm::dvec3 u(unitFromBits(h0), unitFromBits(h1), unitFromBits(h2));
+  return glm::vec3((2.0 * u - 1.0) * amount * spacing);
+}
+
+GlyphSet buildGlyphs(const Scene& scene, const VectorField& field, GlyphBuildReport* report) {
+  const GlyphSettings& g = scene.glyphs;
+  const float baseSize = static_cast<float>(g.size.value_or(1.0));
+  const float magMax = static_cast<float>(g.magnitudeMax.value_or(1.0));
+  const glm::dvec2 range = g.colorRange.value_or(glm::dvec2(0.0, 1.0));
+  const materials::Colormap* colormap = g.color ? nullptr : &materials::Colormap::byName(g.colormap);
+  const glm::vec3 constantColor =
+      g.color ? materials::srgbToLinear(glm::vec3(*g.color)) : glm::vec3(0.0f);
+  const bool jitter = g.jitter > 0.0 && field.grid.has_value();
+
+  auto colorOf = [&](float magnitude) {
+    if (!colormap) return constantColor;
+    const double t = (magnitude - range.x) / (range.y - range.x);
+    return (*colormap)(static_cast<float>(t));
+  };
+
+  GlyphBuildReport local;
+  GlyphSet set;
+  set.reserve(field.vectors.size());
+  for (std::size_t i = 0; i < field.vectors.size(); ++i) {
+    const glm::vec3& v = field.vectors[i];
+    glm::vec3 p = field.positions[i];
+    if (!finite3(v) || !finite3(p)) {
+      ++local.skippedNonFinite;
+      continue;
+    }
+    if (jitter) p += jitterOffset(i, scene.seed, field.grid->spacing, g.jitter);
+    const float magnitude = glm::length(v);
+    if (magnitude == 0.0f) {
+      if (g.zeroVectors == ZeroVectorLook::Hide) {
+        ++local.hiddenZero;
+        continue;
+      }
+      set.push(p, glm::vec3(0.0f), 0.0f, baseSize * kZeroDotScale, colorOf(0.0f),
+               static_cast<std::uint32_t>(i));
+      continue;
+    }
+    const float vis = visibility(g.scale, static_cast<float>(g.scaleFactor), magnitude / magMax);
+    if (vis <= 0.0f || vis < static_cast<float>(g.minScale)) {
+      ++local.culledSmall;
+      continue;
+    }
+    set.push(p, v / magnitude, magnitude, baseSize * vis, colorOf(magnitude),
+             static_cast<std::uint32_t>(i));
+  }
+  if (report) *report = local;
+  return set;
+}
+
+}  // namespace gt::scene

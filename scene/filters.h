@@ -1,0 +1,73 @@
+// Filters: the stages between a data source and the glyph set (thesis §5.2's filter chain).
+//
+// For this release: orientation from the vector itself; glyph scale from a visibility function
+// of the magnitude (§2.5.1, §2.6); colour from the magnitude through a colormap; and position
+// jitter (§2.3). Defaults that depend on the data (glyph size, magnitude range, colour range,
+// AO distance, camera framing) are resolved here, so the resolved scene written into each image
+// reproduces it exactly.
+//
+// Visibility of a vector v, with x = |v| / magnitude_max and s = scale_factor:
+// | scale        | value (clamped to [0, 1])            | note                                 |
+// |--------------|--------------------------------------|--------------------------------------|
+// | linear       | s·x                                  | s is a gain                          |
+// | power        | x^s                                  | s = 2: kinetic energy (Fig. 2.11)    |
+// | exponential  | (e^{s·x} − 1) / (e^s − 1)            | §2.5.1's e^{s|v|}, rescaled to [0, 1]|
+// | log          | log(s·x + 1) / log(s + 1)            | §2.5.1 with its footnote's +1        |
+// | uniform      | 1                                    |                                      |
+//
+// Zero vectors (|v| = 0) have no direction: with zero_vectors = "hide" (default) they are not
+// drawn; with "dot" they are drawn as isotropic spheres of kZeroDotScale × size, coloured as
+// magnitude 0, with no poles (their texture shows the plain base colour). NaN or infinite
+// vectors are skipped and counted.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include <glm/vec3.hpp>
+
+#include "scene/glyph_set.h"
+#include "scene/scene.h"
+#include "scene/vector_field.h"
+
+namespace gt::scene {
+
+// A zero vector drawn as a dot is this fraction of the glyph size across.
+inline constexpr float kZeroDotScale = 0.25f;
+// Default glyph size: half the smallest grid spacing, so neighbours at full size just touch.
+inline constexpr double kDefaultSizePerSpacing = 0.5;
+// Default AO distance, in glyph sizes: a few neighbours' worth of occluders.
+inline constexpr double kDefaultAoDistancePerSize = 4.0;
+
+struct FieldStats {
+  std::size_t count = 0;
+  std::size_t nonFinite = 0;  // NaN or Inf in any component (or position)
+  std::size_t zero = 0;
+  float minMagnitude = 0.0f;  // over finite, non-zero vectors
+  float maxMagnitude = 0.0f;
+  glm::vec3 lower{0.0f};  // bounds of finite positions
+  glm::vec3 upper{0.0f};
+};
+
+FieldStats computeStats(const VectorField& field);
+
+// Fills every data-dependent default of `scene` (those left unset in the file).
+void resolveDefaults(Scene& scene, const VectorField& field, const FieldStats& stats);
+
+float visibility(ScaleMapping mapping, float scaleFactor, float normalizedMagnitude);
+
+// Deterministic jitter offset in [−amount, amount]·spacing per axis, from (point index, seed).
+glm::vec3 jitterOffset(std::uint64_t pointIndex, std::uint64_t seed, const glm::dvec3& spacing,
+                       double amount);
+
+struct GlyphBuildReport {
+  std::size_t skippedNonFinite = 0;
+  std::size_t hiddenZero = 0;
+  std::size_t culledSmall = 0;
+};
+
+// `scene` must be resolved (resolveDefaults).
+GlyphSet buildGlyphs(const Scene& scene, const VectorField& field,
+                     GlyphBuildReport* report = nullptr);
+
+}  // namespace gt::scene
