@@ -32,6 +32,12 @@ double unitFromBits(std::uint64_t bits) {
   return static_cast<double>(bits >> 11) * 0x1p-53;  // 53 random bits in [0, 1)
 }
 
+// |v| in double: squaring float components below ~1e-19 or above ~1e19 leaves float range, which
+// made tiny vectors zero vectors and huge ones of infinite magnitude (and zero direction).
+double magnitudeOf(const glm::vec3& v) {
+  return glm::length(glm::dvec3(v));
+}
+
 }  // namespace
 
 FieldStats computeStats(const VectorField& field) {
@@ -50,7 +56,7 @@ FieldStats computeStats(const VectorField& field) {
     }
     lower = glm::min(lower, p);
     upper = glm::max(upper, p);
-    const float m = glm::length(v);
+    const float m = static_cast<float>(magnitudeOf(v));
     if (m == 0.0f) {
       ++s.zero;
       continue;
@@ -101,8 +107,10 @@ void resolveDefaults(Scene& scene, const VectorField& field, const FieldStats& s
   const glm::dvec3 lower = glm::dvec3(stats.lower) - *g.size;
   const glm::dvec3 upper = glm::dvec3(stats.upper) + *g.size;
   const glm::dvec3 centre = 0.5 * (lower + upper);
-  const double radius = std::max(0.5 * glm::length(upper - lower), 1e-6);
   if (!cam.lookAt) cam.lookAt = centre;
+  // A sphere around look_at that holds the data: larger when the user aimed off-centre.
+  const double radius =
+      std::max(0.5 * glm::length(upper - lower) + glm::length(*cam.lookAt - centre), 1e-6);
   const double aspect =
       static_cast<double>(scene.output.width) / static_cast<double>(scene.output.height);
   if (cam.projection == Projection::Perspective) {
@@ -128,9 +136,16 @@ float visibility(ScaleMapping mapping, float s, float x) {
     case ScaleMapping::Power:
       v = std::pow(x, s);
       break;
-    case ScaleMapping::Exponential:
-      v = std::expm1(s * x) / std::expm1(s);
+    case ScaleMapping::Exponential: {
+      // In double, and for s > 0 as e^{s(x−1)}·(1 − e^{−sx})/(1 − e^{−s}): e^s overflows float
+      // for s > 88.7, which made every x below 1 come out as 0 or 1.
+      const double sd = s;
+      const double xd = x;
+      v = sd > 0.0 ? static_cast<float>(std::exp(sd * (xd - 1.0)) *
+                                        (std::expm1(-sd * xd) / std::expm1(-sd)))
+                   : static_cast<float>(std::expm1(sd * xd) / std::expm1(sd));
       break;
+    }
     case ScaleMapping::Log:
       v = std::log1p(s * x) / std::log1p(s);
       break;
@@ -177,8 +192,9 @@ GlyphSet buildGlyphs(const Scene& scene, const VectorField& field, GlyphBuildRep
       continue;
     }
     if (jitter) p += jitterOffset(i, scene.seed, field.grid->spacing, g.jitter);
-    const float magnitude = glm::length(v);
-    if (magnitude == 0.0f) {
+    const double norm = magnitudeOf(v);
+    const float magnitude = static_cast<float>(norm);
+    if (norm == 0.0) {
       if (g.zeroVectors == ZeroVectorLook::Hide) {
         ++local.hiddenZero;
         continue;
@@ -192,7 +208,7 @@ GlyphSet buildGlyphs(const Scene& scene, const VectorField& field, GlyphBuildRep
       ++local.culledSmall;
       continue;
     }
-    set.push(p, v / magnitude, magnitude, baseSize * vis, colorOf(magnitude),
+    set.push(p, glm::vec3(glm::dvec3(v) / norm), magnitude, baseSize * vis, colorOf(magnitude),
              static_cast<std::uint32_t>(i));
   }
   if (report) *report = local;
