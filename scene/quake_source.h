@@ -40,16 +40,34 @@ namespace gt::scene {
 class SourceTimeFunction1D {
  public:
   SourceTimeFunction1D(SourceTimeFunction kind, double duration);
-  double moment(double t) const;        // S(t), rises from 0 to 1
-  double rate(double t) const;          // dS/dt
+  double moment(double t) const;          // S(t), rises from 0 to 1
+  double rate(double t) const;            // dS/dt
   double rateDerivative(double t) const;  // d²S/dt²
-  double integral(double t) const;      // F(t) with F' = S
-  double integral2(double t) const;     // K(t) with K' = F
-  double onset() const;                 // time of the moment-rate peak's centre
+  double integral(double t) const;        // F(t) with F' = S
+  double integral2(double t) const;       // K(t) with K' = F
+  double onset() const;  // Gaussian: centre of the moment-rate pulse; Brune: 0, where it starts
  private:
+  friend class QuakeSource;
+
+  // Everything the field needs at one instant, from one exp and one erfc (per-point cost).
+  // Past the split time (late), S, F and K are also given as the exact ramp of a finished source
+  // (S = 1, F = t - c, K = a quadratic) plus tails that decay to zero; differences of F and K at
+  // late times are then taken between the tails, not between large, nearly equal values.
+  // Real is double, or long double where double overflows (QuakeSource::field).
+  template <class Real>
+  struct Values {
+    Real moment = 0, rate = 0, rateDerivative = 0, integral = 0, integral2 = 0;
+    bool late = false;
+    Real tailMoment = 0, tailIntegral = 0;
+    Real tailIntegral2 = 0;  // up to a constant, which cancels in the field's differences
+  };
+  template <class Real>
+  Values<Real> evaluate(Real t) const;
+
   SourceTimeFunction kind_;
   double duration_;
   double onset_;
+  double split_;  // from here on Values::late holds (see quake_source.cpp)
 };
 
 class QuakeSource final : public DataSource {
@@ -72,8 +90,12 @@ class QuakeSource final : public DataSource {
   double regularisationRadius() const { return rMin_; }
 
  private:
+  // In double; a point whose double evaluation overflows (only for extreme parameters) is
+  // evaluated again in long double, whose range holds every intermediate of double inputs.
   template <int Derivative>
   glm::dvec3 field(const glm::dvec3& x, double time) const;
+  template <int Derivative, class Real>
+  glm::vec<3, Real> fieldIn(const glm::dvec3& x, double time) const;
 
   QuakeSettings settings_;
   SourceTimeFunction1D stf_;
