@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include <glm/geometric.hpp>
 #include <glm/trigonometric.hpp>
@@ -44,6 +45,8 @@ FieldStats computeStats(const VectorField& field) {
   FieldStats s;
   s.count = field.vectors.size();
   float lo = std::numeric_limits<float>::infinity();
+  std::vector<float> magnitudes;
+  magnitudes.reserve(field.vectors.size());
   float hi = 0.0f;
   glm::vec3 lower(std::numeric_limits<float>::infinity());
   glm::vec3 upper(-std::numeric_limits<float>::infinity());
@@ -63,10 +66,16 @@ FieldStats computeStats(const VectorField& field) {
     }
     lo = std::min(lo, m);
     hi = std::max(hi, m);
+    magnitudes.push_back(m);
   }
   if (hi > 0.0f) {
     s.minMagnitude = lo;
     s.maxMagnitude = hi;
+    const auto k = static_cast<std::size_t>(
+        std::floor(kRobustMagnitudeQuantile * static_cast<double>(magnitudes.size() - 1)));
+    std::nth_element(magnitudes.begin(), magnitudes.begin() + static_cast<std::ptrdiff_t>(k),
+                     magnitudes.end());
+    s.robustMaxMagnitude = magnitudes[k];
   }
   if (lower.x <= upper.x) {
     s.lower = lower;
@@ -90,15 +99,11 @@ void resolveDefaults(Scene& scene, const VectorField& field, const FieldStats& s
     }
     g.size = kDefaultSizePerSpacing * spacing;
   }
-  if (!g.magnitudeMax) {
-    g.magnitudeMax = stats.maxMagnitude > 0.0f ? static_cast<double>(stats.maxMagnitude) : 1.0;
-  }
-  if (!g.colorRange) {
-    double lo = stats.maxMagnitude > 0.0f ? stats.minMagnitude : 0.0;
-    double hi = stats.maxMagnitude > 0.0f ? stats.maxMagnitude : 1.0;
-    if (!(hi > lo)) hi = lo + 1.0;
-    g.colorRange = glm::dvec2(lo, hi);
-  }
+  const double robustMax =
+      stats.robustMaxMagnitude > 0.0f ? static_cast<double>(stats.robustMaxMagnitude) : 1.0;
+  if (!g.magnitudeMax) g.magnitudeMax = robustMax;
+  // Magnitudes start at zero: so does the default colour scale.
+  if (!g.colorRange) g.colorRange = glm::dvec2(0.0, robustMax);
   if (!scene.lighting.ao.distance) {
     scene.lighting.ao.distance = kDefaultAoDistancePerSize * *g.size;
   }

@@ -3,7 +3,8 @@
 // For this release: orientation from the vector itself; glyph scale from a visibility function
 // of the magnitude (§2.5.1, §2.6); colour from the magnitude through a colormap; and position
 // jitter (§2.3). Defaults that depend on the data (glyph size, magnitude range, colour range,
-// AO distance, camera framing) are resolved here, so the resolved scene written into each image
+// AO distance, camera framing) are resolved here: magnitude_max defaults to the 99.5th
+// percentile of |v| and color_range to [0, that], so the resolved scene written into each image
 // reproduces it exactly.
 //
 // Visibility of a vector v, with x = |v| / magnitude_max and s = scale_factor:
@@ -39,12 +40,19 @@ inline constexpr double kDefaultSizePerSpacing = 0.5;
 // Default AO distance, in glyph sizes: a few neighbours' worth of occluders.
 inline constexpr double kDefaultAoDistancePerSize = 4.0;
 
+// Quantile of the non-zero magnitudes that sets the default magnitude_max and colour range.
+inline constexpr double kRobustMagnitudeQuantile = 0.995;
+
 struct FieldStats {
   std::size_t count = 0;
   std::size_t nonFinite = 0;  // NaN or Inf in any component (or position)
   std::size_t zero = 0;
   float minMagnitude = 0.0f;  // over finite, non-zero vectors
   float maxMagnitude = 0.0f;
+  // The kRobustMagnitudeQuantile quantile of those magnitudes: the default top of the scale
+  // and colour ranges, so one singular sample (a point source's neighbourhood, a spike) does
+  // not shrink every other glyph to nothing.
+  float robustMaxMagnitude = 0.0f;
   glm::vec3 lower{0.0f};  // bounds of finite positions
   glm::vec3 upper{0.0f};
 };

@@ -1,1 +1,334 @@
-// placeholder
+// The glyphtrace executable end to end: exit codes, error messages, atomic output, metadata,
+// formats, reproducibility across --threads/--tile-size, and image statistics of the example.
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+
+#include <OpenImageIO/imageio.h>
+#include <gtest/gtest.h>
+
+#include "glyphtrace/version.h"
+#include "tracer/sha256.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct RunResult {
+  int code;
+  std::string err;
+};
+
+std::string quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+// Runs glyphtrace with `args`, capturing stderr (stdout goes to the same capture).
+RunResult glyphtrace(const std::string& args) {
+  const std::string cmd = std::string(GT_BINARY) + " " + args + " 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (pipe != nullptr && std::fgets(buf.data(), buf.size(), pipe) != nullptr) out += buf.data();
+  const int status = pipe != nullptr ? pclose(pipe) : -1;
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+class TempDir {
+ public:
+  TempDir() {
+    std::string tmpl = (fs::temp_directory_path() / "glyphtrace-cli-XXXXXX").string();
+    path_ = mkdtemp(tmpl.data());
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  fs::path operator/(const std::string& name) const { return path_ / name; }
+  const fs::path& path() const { return path_; }
+  std::size_t fileCount() const {
+    return static_cast<std::size_t>(std::distance(fs::directory_iterator(path_), fs::directory_iterator{}));
+  }
+
+ private:
+  fs::path path_;
+};
+
+void writeFile(const fs::path& p, const std::string& text) { std::ofstream(p) << text; }
+
+std::string readFile(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+const std::string kExample = std::string(GT_EXAMPLES_DIR) + "/quake.toml";
+// A quick version of the example: small, few samples, same scene otherwise.
+const std::string kSmall = "--width 160 --height 90 --samples 2 --set lighting.ao.samples=4 --quiet";
+
+// A scene file with one bad line, everything else default.
+std::string sceneWith(const std::string& body) { return "format = 1\n" + body; }
+
+// Every failure: non-zero exit 1, the message, and nothing at the output path (or beside it).
+void expectFailure(const TempDir& dir, const std::string& args, const std::string& needle1,
+                   const std::string& needle2 = "") {
+  const std::size_t before = dir.fileCount();
+  const RunResult r = glyphtrace(args);
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find(needle1), std::string::npos) << "missing '" << needle1 << "' in: " << r.err;
+  if (!needle2.empty()) {
+    EXPECT_NE(r.err.find(needle2), std::string::npos) << "missing '" << needle2 << "' in: " << r.err;
+  }
+  EXPECT_FALSE(fs::exists(dir / "out.png"));
+  EXPECT_EQ(dir.fileCount(), before) << "a failed render left files behind";
+}
+
+TEST(Cli, VersionHelpAndUsage) {
+  const RunResult v = glyphtrace("--version");
+  EXPECT_EQ(v.code, 0);
+  EXPECT_NE(v.err.find(std::string("glyphtrace ") + gt::kVersion), std::string::npos);
+  EXPECT_EQ(glyphtrace("--help").code, 0);
+  const RunResult rh = glyphtrace("render --help");
+  EXPECT_EQ(rh.code, 0);
+  for (const char* flag : {"--output", "--width", "--height", "--samples", "--threads", "--set", "--quiet"}) {
+    EXPECT_NE(rh.err.find(flag), std::string::npos) << flag;
+  }
+  EXPECT_EQ(glyphtrace("").code, 2);
+  EXPECT_EQ(glyphtrace("render").code, 2);
+  EXPECT_EQ(glyphtrace("render x.toml --no-such-flag").code, 2);
+  EXPECT_EQ(glyphtrace("render x.toml --width banana").code, 2);
+  EXPECT_EQ(glyphtrace("frobnicate").code, 2);
+}
+
+TEST(Cli, ErrorsNameTheProblemAndLeaveNoFile) {
+  TempDir dir;
+  const std::string out = " -o " + quote((dir / "out.png").string()) + " --quiet";
+  expectFailure(dir, "render " + quote((dir / "missing.toml").string()) + out, "missing.toml");
+
+  writeFile(dir / "syntax.toml", sceneWith("[output\nwidth = 3\n"));
+  expectFailure(dir, "render " + quote((dir / "syntax.toml").string()) + out, "syntax.toml:2:");
+
+  writeFile(dir / "typo.toml", sceneWith("[output]\nsampels = 4\n"));
+  expectFailure(dir, "render " + quote((dir / "typo.toml").string()) + out, "typo.toml:3:1",
+                "output.sampels");
+  expectFailure(dir, "render " + quote((dir / "typo.toml").string()) + out, "samples");
+
+  writeFile(dir / "range.toml", sceneWith("[output]\nwidth = -5\n"));
+  expectFailure(dir, "render " + quote((dir / "range.toml").string()) + out, "range.toml:3:",
+                "output.width");
+
+  writeFile(dir / "enum.toml", sceneWith("[glyphs]\nshape = \"cube\"\n"));
+  expectFailure(dir, "render " + quote((dir / "enum.toml").string()) + out, "glyphs.shape",
+                "ellipsoid");
+
+  writeFile(dir / "ok.toml", sceneWith(""));
+  expectFailure(dir, "render " + quote((dir / "ok.toml").string()) + out + " --set camera.fov=500",
+                "camera.fov");
+  expectFailure(dir, "render " + quote((dir / "ok.toml").string()) + out + " --set output.sampels=2",
+                "output.sampels");
+
+  // Unwritable outputs fail before any rendering.
+  writeFile(dir / "afile", "x");
+  expectFailure(dir, "render " + quote((dir / "ok.toml").string()) + " --quiet -o " +
+                         quote((dir / "afile" / "x.png").string()),
+                "not an existing folder");
+  expectFailure(dir, "render " + quote((dir / "ok.toml").string()) + " --quiet -o " +
+                         quote((dir / "out.jpg").string()),
+                ".exr");
+  expectFailure(dir, "render " + quote((dir / "ok.toml").string()) + " --quiet -o " +
+                         quote(dir.path().string()),
+                "folder");
+  expectFailure(dir, "render " + quote((dir / "ok.toml").string()) + out +
+                         " --set output.pixel_type=half",
+                "pixel_type");
+}
+
+std::unique_ptr<OIIO::ImageInput> openImage(const fs::path& p) {
+  auto in = OIIO::ImageInput::open(p.string());
+  EXPECT_TRUE(in) << p << ": " << OIIO::geterror();
+  return in;
+}
+
+std::vector<float> pixelsOf(OIIO::ImageInput& in) {
+  const OIIO::ImageSpec& spec = in.spec();
+  std::vector<float> px(static_cast<std::size_t>(spec.width) * spec.height * spec.nchannels);
+  EXPECT_TRUE(in.read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, px.data()));
+  return px;
+}
+
+TEST(Cli, RendersTheExampleWithProvenance) {
+  TempDir dir;
+  const fs::path png = dir / "q.png";
+  const RunResult r = glyphtrace("render " + quote(kExample) + " -o " + quote(png.string()) + " " + kSmall);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(r.err.empty()) << "--quiet printed: " << r.err;
+  auto in = openImage(png);
+  ASSERT_TRUE(in);
+  const OIIO::ImageSpec& spec = in->spec();
+  EXPECT_EQ(spec.width, 160);
+  EXPECT_EQ(spec.height, 90);
+  EXPECT_EQ(spec.nchannels, 3);
+  EXPECT_EQ(spec.format, OIIO::TypeDesc::UINT8);
+  EXPECT_EQ(spec.get_string_attribute("glyphtrace:version"), gt::kVersion);
+  EXPECT_EQ(spec.get_string_attribute("glyphtrace:scene_sha256"),
+            gt::tracer::sha256Hex(readFile(kExample)));
+  EXPECT_EQ(spec.get_string_attribute("glyphtrace:seed"), "1");
+  const std::string resolved = spec.get_string_attribute("glyphtrace:scene");
+  // Fully resolved: overrides applied and defaults (not in the file) filled in.
+  EXPECT_NE(resolved.find("width = 160"), std::string::npos) << resolved;
+  EXPECT_NE(resolved.find("filter_radius"), std::string::npos) << resolved;
+  EXPECT_NE(resolved.find("magnitude_max"), std::string::npos) << resolved;
+
+  // Image statistics: glyphs cover part of a white background, and the dipole texture shows
+  // both its bright and its dark pole.
+  const std::vector<float> px = pixelsOf(*in);
+  std::size_t background = 0, dark = 0, bright = 0, coloured = 0;
+  const std::size_t n = px.size() / 3;
+  for (std::size_t i = 0; i < n; ++i) {
+    const float r0 = px[3 * i], g0 = px[3 * i + 1], b0 = px[3 * i + 2];
+    const float lum = 0.2126f * r0 + 0.7152f * g0 + 0.0722f * b0;
+    if (r0 == 1.0f && g0 == 1.0f && b0 == 1.0f) ++background;
+    else if (lum < 0.12f) ++dark;
+    else if (lum > 0.6f) ++bright;
+    if (std::max({r0, g0, b0}) - std::min({r0, g0, b0}) > 0.2f) ++coloured;
+  }
+  const double glyphFraction = 1.0 - static_cast<double>(background) / n;
+  EXPECT_GT(glyphFraction, 0.10);
+  EXPECT_LT(glyphFraction, 0.90);
+  EXPECT_GT(dark, n / 200) << "no dark dipole poles";
+  EXPECT_GT(bright, n / 200) << "no bright dipole poles";
+  EXPECT_GT(coloured, n / 50) << "colormap not visible";
+}
+
+TEST(Cli, ExrCarriesDepthNormalAoAndId) {
+  TempDir dir;
+  const fs::path exr = dir / "q.exr";
+  const RunResult r = glyphtrace("render " + quote(kExample) + " -o " + quote(exr.string()) + " " + kSmall);
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto in = openImage(exr);
+  ASSERT_TRUE(in);
+  const OIIO::ImageSpec& spec = in->spec();
+  std::vector<std::string> names(spec.channelnames.begin(), spec.channelnames.end());
+  for (const char* c : {"R", "G", "B", "Z", "N.x", "N.y", "N.z", "AO", "id"}) {
+    EXPECT_NE(std::find(names.begin(), names.end(), c), names.end()) << c;
+  }
+  auto channel = [&](const char* name) {
+    return static_cast<int>(std::find(names.begin(), names.end(), name) - names.begin());
+  };
+  const int idc = channel("id");
+  EXPECT_EQ(spec.channelformat(idc), OIIO::TypeDesc::UINT32);
+  EXPECT_EQ(spec.channelformat(channel("R")), OIIO::TypeDesc::HALF);
+  EXPECT_FALSE(spec.get_string_attribute("glyphtrace:scene").empty());
+
+  const int nc = spec.nchannels;
+  std::vector<float> f(static_cast<std::size_t>(spec.width) * spec.height * nc);
+  ASSERT_TRUE(in->read_image(0, 0, 0, nc, OIIO::TypeDesc::FLOAT, f.data()));
+  std::vector<std::uint32_t> ids(static_cast<std::size_t>(spec.width) * spec.height);
+  ASSERT_TRUE(in->read_image(0, 0, idc, idc + 1, OIIO::TypeDesc::UINT32, ids.data()));
+  std::size_t hits = 0, occluded = 0, background = 0;
+  for (std::size_t i = 0; i < ids.size(); ++i) {
+    const float* p = &f[i * nc];
+    const float ao = p[channel("AO")];
+    EXPECT_GE(ao, 0.0f);
+    EXPECT_LE(ao, 1.0f);
+    if (ids[i] == 0xffffffffu) {
+      ++background;
+      EXPECT_TRUE(std::isinf(p[channel("Z")]));
+      continue;
+    }
+    ++hits;
+    EXPECT_TRUE(std::isfinite(p[channel("Z")]) && p[channel("Z")] > 0.0f);
+    const float nl = std::sqrt(p[channel("N.x")] * p[channel("N.x")] + p[channel("N.y")] * p[channel("N.y")] +
+                               p[channel("N.z")] * p[channel("N.z")]);
+    EXPECT_NEAR(nl, 1.0f, 2e-3f);  // half precision
+    occluded += ao < 0.95f;
+  }
+  EXPECT_GT(hits, ids.size() / 10);
+  EXPECT_GT(background, ids.size() / 10);
+  EXPECT_GT(occluded, hits / 20) << "AO shows no occlusion at all";
+}
+
+TEST(Cli, TransparentAnd16BitFormats) {
+  TempDir dir;
+  const fs::path png = dir / "t.png";
+  ASSERT_EQ(glyphtrace("render " + quote(kExample) + " -o " + quote(png.string()) + " " + kSmall +
+                       " --set output.transparent=true --set output.pixel_type=uint16")
+                .code,
+            0);
+  auto in = openImage(png);
+  ASSERT_TRUE(in);
+  EXPECT_EQ(in->spec().nchannels, 4);
+  EXPECT_EQ(in->spec().format, OIIO::TypeDesc::UINT16);
+  const std::vector<float> px = pixelsOf(*in);
+  EXPECT_EQ(px[3], 0.0f) << "top-left corner should be transparent background";
+  float maxAlpha = 0;
+  for (std::size_t i = 3; i < px.size(); i += 4) maxAlpha = std::max(maxAlpha, px[i]);
+  EXPECT_EQ(maxAlpha, 1.0f);
+
+  const fs::path tif = dir / "t.tif";
+  ASSERT_EQ(glyphtrace("render " + quote(kExample) + " -o " + quote(tif.string()) + " " + kSmall).code, 0);
+  auto tin = openImage(tif);
+  ASSERT_TRUE(tin);
+  EXPECT_EQ(tin->spec().format, OIIO::TypeDesc::UINT16);
+  const std::string desc = tin->spec().get_string_attribute("ImageDescription");
+  EXPECT_NE(desc.find(gt::tracer::sha256Hex(readFile(kExample))), std::string::npos);
+  EXPECT_NE(desc.find("[glyphs]"), std::string::npos);
+}
+
+TEST(Cli, SameImageForAnyThreadCountAndTileSize) {
+  TempDir dir;
+  const fs::path out = dir / "r.png";
+  const std::string base = "render " + quote(kExample) + " -o " + quote(out.string()) + " " + kSmall;
+  ASSERT_EQ(glyphtrace(base + " --threads 1 --tile-size 16").code, 0);
+  const std::string first = readFile(out);
+  ASSERT_EQ(glyphtrace(base + " --threads 2 --tile-size 7").code, 0);
+  EXPECT_EQ(readFile(out), first) << "file bytes differ between thread counts / tile sizes";
+  ASSERT_EQ(glyphtrace(base + " --threads 2 --tile-size 64").code, 0);
+  EXPECT_EQ(readFile(out), first);
+}
+
+TEST(Cli, PlainProgressLinesWhenNotATerminal) {
+  TempDir dir;
+  const RunResult r = glyphtrace("render " + quote(kExample) + " -o " + quote((dir / "p.png").string()) +
+                           " --width 160 --height 90 --samples 1");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("render: 100.0%"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("rays/s"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find('\r'), std::string::npos) << "terminal bar drawn into a pipe";
+}
+
+TEST(Cli, InterruptLeavesNoImage) {
+  TempDir dir;
+  const fs::path out = dir / "big.png";
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const std::string outArg = out.string();
+    execl(GT_BINARY, GT_BINARY, "render", kExample.c_str(), "-o", outArg.c_str(), "--quiet",
+          "--samples", "64", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  kill(pid, SIGINT);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 130);
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_EQ(dir.fileCount(), 0u);
+}
+
+}  // namespace

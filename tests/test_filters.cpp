@@ -639,13 +639,27 @@ TEST(BuildGlyphs, ColormapEndpointsAndMidpoint) {
   }
 }
 
-TEST(BuildGlyphs, DefaultColorRangeSpansData) {
-  VectorField f = gridField({8, 7, 6}, glm::dvec3(0.0), glm::dvec3(1.0), 55);
-  std::size_t iMin = 0, iMax = 0;
-  for (std::size_t i = 0; i < f.vectors.size(); ++i) {
-    if (length(f.vectors[i]) < length(f.vectors[iMin])) iMin = i;
-    if (length(f.vectors[i]) > length(f.vectors[iMax])) iMax = i;
+// The 99.5th-percentile magnitude, computed here by sorting (the code uses nth_element).
+double robustMax(const VectorField& f) {
+  std::vector<double> m;
+  for (const glm::vec3& v : f.vectors) {
+    if (finite3(v) && length(v) > 0.0) m.push_back(static_cast<float>(length(v)));
   }
+  std::sort(m.begin(), m.end());
+  return m[static_cast<std::size_t>(std::floor(kRobustMagnitudeQuantile * (m.size() - 1)))];
+}
+
+TEST(BuildGlyphs, DefaultColorRangeRunsFromZeroToTheRobustMaximum) {
+  VectorField f = gridField({8, 7, 6}, glm::dvec3(0.0), glm::dvec3(1.0), 55);
+  // One wild outlier must not compress everybody else's colours.
+  f.vectors[17] = glm::vec3(1e6f, 0.0f, 0.0f);
+  const double top = robustMax(f);
+  std::size_t iMax = 0;
+  for (std::size_t i = 0; i < f.vectors.size(); ++i) {
+    if (i != 17 && length(f.vectors[i]) > length(f.vectors[iMax])) iMax = i;
+  }
+  f.vectors[3] = glm::vec3(0.0f, 1e-30f, 0.0f);  // nearly zero: the bottom of the map
+  const std::size_t iMin = 3;
   Scene scene;
   scene.glyphs.colormap = "plasma";
   scene.glyphs.scale = ScaleMapping::Uniform;
@@ -656,6 +670,11 @@ TEST(BuildGlyphs, DefaultColorRangeSpansData) {
   for (std::size_t g = 0; g < set.count(); ++g) {
     if (set.sourceIndex[g] == iMin) expectVecNear(set.color[g], cm(0.0f), 1e-5, "min");
     if (set.sourceIndex[g] == iMax) expectVecNear(set.color[g], cm(1.0f), 1e-5, "max");
+    if (set.sourceIndex[g] == 17) expectVecNear(set.color[g], cm(1.0f), 1e-5, "outlier");
+    // Below the robust top, colours follow magnitude / top.
+    if (set.magnitude[g] < top) {
+      expectVecNear(set.color[g], cm(static_cast<float>(set.magnitude[g] / top)), 1e-5, "mid");
+    }
   }
 }
 
@@ -785,10 +804,10 @@ TEST(ResolveDefaults, FillsDataDependentDefaults) {
   ASSERT_TRUE(scene.glyphs.size.has_value());
   EXPECT_DOUBLE_EQ(*scene.glyphs.size, 0.5 * 0.5);  // half the smallest spacing
   ASSERT_TRUE(scene.glyphs.magnitudeMax.has_value());
-  EXPECT_DOUBLE_EQ(*scene.glyphs.magnitudeMax, stats.maxMagnitude);
+  EXPECT_DOUBLE_EQ(*scene.glyphs.magnitudeMax, robustMax(f));
   ASSERT_TRUE(scene.glyphs.colorRange.has_value());
-  EXPECT_DOUBLE_EQ(scene.glyphs.colorRange->x, stats.minMagnitude);
-  EXPECT_DOUBLE_EQ(scene.glyphs.colorRange->y, stats.maxMagnitude);
+  EXPECT_DOUBLE_EQ(scene.glyphs.colorRange->x, 0.0);
+  EXPECT_DOUBLE_EQ(scene.glyphs.colorRange->y, robustMax(f));
   ASSERT_TRUE(scene.lighting.ao.distance.has_value());
   EXPECT_DOUBLE_EQ(*scene.lighting.ao.distance, 4.0 * 0.25);
   EXPECT_TRUE(scene.camera.position.has_value());
@@ -800,8 +819,9 @@ TEST(ResolveDefaults, FillsDataDependentDefaults) {
     lo = std::min(lo, length(v));
     hi = std::max(hi, length(v));
   }
-  EXPECT_NEAR(scene.glyphs.colorRange->x, lo, 1e-6 * lo);
-  EXPECT_NEAR(scene.glyphs.colorRange->y, hi, 1e-6 * hi);
+  EXPECT_NEAR(stats.minMagnitude, lo, 1e-6 * lo);
+  EXPECT_NEAR(stats.maxMagnitude, hi, 1e-6 * hi);
+  EXPECT_LE(*scene.glyphs.magnitudeMax, hi);
 
   // Resolving again changes nothing.
   Scene again = scene;
@@ -836,7 +856,7 @@ TEST(ResolveDefaults, LeavesUserValuesUntouched) {
   resolveDefaults(sizeOnly, f, stats);
   EXPECT_DOUBLE_EQ(*sizeOnly.glyphs.size, 0.7);
   EXPECT_DOUBLE_EQ(*sizeOnly.lighting.ao.distance, 4.0 * 0.7);
-  EXPECT_DOUBLE_EQ(*sizeOnly.glyphs.magnitudeMax, stats.maxMagnitude);
+  EXPECT_DOUBLE_EQ(*sizeOnly.glyphs.magnitudeMax, robustMax(f));
 }
 
 struct Frame {

@@ -123,15 +123,15 @@ scene::PixelType resolvePixelType(ImageFormat format, scene::PixelType requested
 }
 
 void checkOutputWritable(const fs::path& path) {
-  formatForPath(path);
-  const fs::path dir = path.parent_path().empty() ? fs::path(".") : path.parent_path();
   std::error_code ec;
-  if (!fs::is_directory(dir, ec)) {
-    throw OutputError(path.string() + ": cannot write: folder '" + dir.string() +
-                      "' does not exist");
-  }
   if (fs::is_directory(path, ec)) {
     throw OutputError(path.string() + ": cannot write: it is a folder");
+  }
+  formatForPath(path);
+  const fs::path dir = path.parent_path().empty() ? fs::path(".") : path.parent_path();
+  if (!fs::is_directory(dir, ec)) {
+    throw OutputError(path.string() + ": cannot write: folder '" + dir.string() +
+                      "' is not an existing folder");
   }
   if (::access(dir.c_str(), W_OK) != 0) {
     throw OutputError(path.string() + ": cannot write to folder '" + dir.string() +

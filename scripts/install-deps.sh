@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# Installs glyphtrace's build and test dependencies from Debian 12's own packages, but only
+# those that are missing, so it is cheap (and needs no network) on a machine that has them.
+set -euo pipefail
+
+packages=(
+  g++ cmake make pkg-config
+  libembree-dev libopenimageio-dev libopenexr-dev libtbb-dev libglm-dev
+  libtomlplusplus-dev libcli11-dev libgtest-dev libssl-dev
+  tachyon            # the peer renderer that bench/ compares against
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "install-deps: installing ${missing[*]}"
+  apt-get update
+  DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends "${missing[@]}"
+fi
