@@ -1,1 +1,24 @@
-int main(){}
+// glyphtrace: publication-quality ray-traced pictures of vector fields drawn as glyphs.
+#include <cstdio>
+
+#include <CLI/CLI.hpp>
+
+#include "glyphtrace/version.h"
+#include "tools/render_command.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"glyphtrace: ray-traced glyph renderings of vector fields"};
+  app.set_version_flag("--version", std::string("glyphtrace ") + gt::kVersion);
+  app.require_subcommand(1);
+  gt::tools::RenderOptions render;
+  gt::tools::addRenderCommand(app, render);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    // Help and version are successes; every other parse failure is bad usage.
+    return code == 0 ? 0 : 2;
+  }
+  if (app.got_subcommand("render")) return gt::tools::runRender(render);
+  return 2;
+}
