@@ -1,3 +1,11 @@
 add_library(gt_scene STATIC scene.cpp data_source.cpp scene_parser.cpp quake_source.cpp glyph_set.cpp filters.cpp)
 target_include_directories(gt_scene PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(gt_scene PUBLIC gt_materials glm::glm PRIVATE tomlplusplus::tomlplusplus)
+target_link_libraries(gt_scene PUBLIC gt_materials glm::glm)
+
+# toml++ is used header-only in the one file that includes it, so that floats are written with
+# std::to_chars (shortest round-trip form: 0.35, not 0.34999999999999998). Debian's compiled
+# libtomlplusplus is built without TOML_FLOAT_CHARCONV, which GCC 12 supports.
+target_include_directories(gt_scene PRIVATE
+  $<TARGET_PROPERTY:tomlplusplus::tomlplusplus,INTERFACE_INCLUDE_DIRECTORIES>)
+set_source_files_properties(scene_parser.cpp PROPERTIES
+  COMPILE_DEFINITIONS "TOML_HEADER_ONLY=1;TOML_FLOAT_CHARCONV=1;TOML_INT_CHARCONV=1")

@@ -1,1 +1,16 @@
-// placeholder
+#include "scene/scene.h"
+
+namespace gt::scene {
+
+DipoleSettings defaultDipole(GlyphShape shape) {
+  // Thesis §5.4.1 publishes one tuned set per shape; the values are copied, not derived.
+  switch (shape) {
+    case GlyphShape::Sphere:
+      return {.exponent = 10.0, .ka = 0.8, .kd = 0.3, .ks = 0.8};
+    case GlyphShape::Ellipsoid:
+      break;
+  }
+  return {.exponent = 100.0, .ka = 0.7, .kd = 0.4, .ks = 0.6};
+}
+
+}  // namespace gt::scene

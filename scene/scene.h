@@ -10,6 +10,7 @@
 #include <optional>
 #include <string>
 
+#include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
 namespace gt::scene {
@@ -25,11 +26,13 @@ struct OutputSettings {
   int height = 1080;
   int samples = 16;  // camera samples per pixel
   PixelFilter filter = PixelFilter::Gaussian;
-  double filterRadius = 1.5;  // half-width in pixels
+  double filterRadius = 1.5;             // half-width in pixels
   glm::dvec3 background{1.0, 1.0, 1.0};  // sRGB-encoded components in [0, 1]
   bool transparent = false;              // write alpha; background then has alpha 0
   PixelType pixelType = PixelType::Auto;
   int tileSize = 32;  // scheduling only: never changes the image
+
+  bool operator==(const OutputSettings&) const = default;
 };
 
 enum class Projection { Perspective, Orthographic };
@@ -40,27 +43,31 @@ struct CameraSettings {
   std::optional<glm::dvec3> position;
   std::optional<glm::dvec3> lookAt;
   glm::dvec3 up{0.0, 0.0, 1.0};
-  double fov = 40.0;  // vertical field of view in degrees (perspective)
+  double fov = 40.0;                 // vertical field of view in degrees (perspective)
   std::optional<double> viewHeight;  // world units spanned vertically (orthographic)
+
+  bool operator==(const CameraSettings&) const = default;
 };
 
 enum class SourceTimeFunction { Gaussian, Brune };
 
 // Parameters of the built-in double-couple point source (scene/quake_source.h).
 struct QuakeSettings {
-  glm::ivec3 dims{56, 34, 24};  // thesis §6.1 synthetic case
+  glm::ivec3 dims{56, 34, 24};              // thesis §6.1 synthetic case
   glm::dvec3 spacing{100.0, 100.0, 100.0};  // metres
-  glm::dvec3 origin{0.0, 0.0, 0.0};          // position of grid point (0,0,0), metres
-  double vp = 6000.0;       // P speed, m/s
-  double vs = 3464.0;       // S speed, m/s
-  double density = 2700.0;  // kg/m^3
-  double moment = 1.0e15;   // scalar seismic moment M0, N·m
+  glm::dvec3 origin{0.0, 0.0, 0.0};         // position of grid point (0,0,0), metres
+  double vp = 6000.0;                       // P speed, m/s
+  double vs = 3464.0;                       // S speed, m/s
+  double density = 2700.0;                  // kg/m^3
+  double moment = 1.0e15;                   // scalar seismic moment M0, N·m
   SourceTimeFunction stf = SourceTimeFunction::Gaussian;
   double duration = 0.05;  // Gaussian: half-width h; Brune: corner time tau (seconds)
   double strike = 30.0;    // degrees
   double dip = 60.0;       // degrees
   double rake = 90.0;      // degrees
   std::optional<glm::dvec3> sourcePosition;  // default: grid centre
+
+  bool operator==(const QuakeSettings&) const = default;
 };
 
 enum class DataSourceKind { Quake };
@@ -69,6 +76,8 @@ struct DataSettings {
   DataSourceKind source = DataSourceKind::Quake;
   double time = 0.35;  // seconds
   QuakeSettings quake;
+
+  bool operator==(const DataSettings&) const = default;
 };
 
 enum class GlyphShape { Sphere, Ellipsoid };
@@ -82,41 +91,51 @@ struct DipoleSettings {
   double ka = 0.7;
   double kd = 0.4;
   double ks = 0.6;
+
+  bool operator==(const DipoleSettings&) const = default;
 };
 
 struct GlyphSettings {
   GlyphShape shape = GlyphShape::Ellipsoid;
   Texture texture = Texture::Dipole;
-  std::optional<double> size;    // major radius at full visibility, world units; default 0.5·spacing
-  double ellipsoidRatio = 0.35;  // minor / major radius (§2.1.3)
+  std::optional<double> size;  // major radius at full visibility, world units; default 0.5·spacing
+  double ellipsoidRatio = 0.35;               // minor / major radius (§2.1.3)
   ScaleMapping scale = ScaleMapping::Linear;  // §2.5.1
   double scaleFactor = 1.0;                   // the exaggeration s of §2.5.1
   std::optional<double> magnitudeMax;         // magnitude of visibility 1; default: data maximum
-  double minScale = 0.0;  // glyphs below this fraction of size are culled
+  double minScale = 0.0;                      // glyphs below this fraction of size are culled
   std::string colormap = "viridis";
   std::optional<glm::dvec2> colorRange;  // default: data [min, max] of magnitude
   std::optional<glm::dvec3> color;       // constant sRGB colour instead of the colormap
   double jitter = 0.0;  // §2.3: maximum offset as a fraction of the cell, in [0, 0.5]
   ZeroVectorLook zeroVectors = ZeroVectorLook::Hide;
   DipoleSettings dipole;  // resolved per shape when not given
+
+  bool operator==(const GlyphSettings&) const = default;
 };
 
 struct AmbientOcclusionSettings {
   int samples = 16;                // AO rays per camera sample
   std::optional<double> distance;  // max occluder distance; default 4 × glyph size
   double strength = 1.0;           // 0 = no AO, 1 = full
+
+  bool operator==(const AmbientOcclusionSettings&) const = default;
 };
 
 struct DirectionalLightSettings {
   glm::dvec3 direction{-0.4, -0.6, 1.0};  // towards the light, need not be unit
   double intensity = 0.7;
   bool shadows = false;
+
+  bool operator==(const DirectionalLightSettings&) const = default;
 };
 
 struct LightingSettings {
   double ambient = 0.6;
   AmbientOcclusionSettings ao;
   DirectionalLightSettings light;
+
+  bool operator==(const LightingSettings&) const = default;
 };
 
 struct Scene {
@@ -130,6 +149,8 @@ struct Scene {
 
   std::filesystem::path sourcePath;  // the scene file; empty for scenes built in code
   std::string sourceText;            // its bytes, for the SHA-256 in image metadata
+
+  bool operator==(const Scene&) const = default;
 };
 
 // Thesis §5.4.1 constants for each shape.

@@ -1,1 +1,1136 @@
-// placeholder
+// Scene files: toml++ checks the syntax, TableReader checks every key against its range, and
+// the section readers below turn tables into a Scene.
+//
+// Adding a key means: one getter call in its section reader (the call both reads the key and
+// makes it known, so the unknown-key check and its list of allowed keys follow for free), one
+// line in the matching write*() for toToml(), a row in docs/scene-format.md, and a value in the
+// round-trip test's random scene.
+#include "scene/scene_parser.h"
+
+#include <algorithm>
+#include <array>
+#include <cassert>
+#include <cctype>
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <concepts>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <limits>
+#include <memory>
+#include <span>
+#include <sstream>
+#include <string_view>
+#include <unordered_map>
+#include <utility>
+
+#include <toml++/toml.h>
+#include <glm/geometric.hpp>
+
+#include "materials/colormap.h"
+
+namespace gt::scene {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr std::int64_t kInt64Max = std::numeric_limits<std::int64_t>::max();
+
+// ------------------------------------------------------------------------------ names
+
+template <class E>
+struct EnumName {
+  std::string_view name;
+  E value;
+};
+
+constexpr std::array kPixelFilterNames{
+    EnumName<PixelFilter>{"box", PixelFilter::Box},
+    EnumName<PixelFilter>{"tent", PixelFilter::Tent},
+    EnumName<PixelFilter>{"gaussian", PixelFilter::Gaussian},
+    EnumName<PixelFilter>{"mitchell", PixelFilter::Mitchell},
+    EnumName<PixelFilter>{"blackman-harris", PixelFilter::BlackmanHarris},
+};
+constexpr std::array kPixelTypeNames{
+    EnumName<PixelType>{"auto", PixelType::Auto},
+    EnumName<PixelType>{"uint8", PixelType::UInt8},
+    EnumName<PixelType>{"uint16", PixelType::UInt16},
+    EnumName<PixelType>{"half", PixelType::Half},
+    EnumName<PixelType>{"float", PixelType::Float},
+};
+constexpr std::array kProjectionNames{
+    EnumName<Projection>{"perspective", Projection::Perspective},
+    EnumName<Projection>{"orthographic", Projection::Orthographic},
+};
+constexpr std::array kStfNames{
+    EnumName<SourceTimeFunction>{"gaussian", SourceTimeFunction::Gaussian},
+    EnumName<SourceTimeFunction>{"brune", SourceTimeFunction::Brune},
+};
+constexpr std::array kShapeNames{
+    EnumName<GlyphShape>{"sphere", GlyphShape::Sphere},
+    EnumName<GlyphShape>{"ellipsoid", GlyphShape::Ellipsoid},
+};
+constexpr std::array kTextureNames{
+    EnumName<Texture>{"flat", Texture::Flat},
+    EnumName<Texture>{"diffuse", Texture::Diffuse},
+    EnumName<Texture>{"dipole", Texture::Dipole},
+};
+constexpr std::array kScaleNames{
+    EnumName<ScaleMapping>{"linear", ScaleMapping::Linear},
+    EnumName<ScaleMapping>{"log", ScaleMapping::Log},
+    EnumName<ScaleMapping>{"power", ScaleMapping::Power},
+    EnumName<ScaleMapping>{"exponential", ScaleMapping::Exponential},
+    EnumName<ScaleMapping>{"uniform", ScaleMapping::Uniform},
+};
+constexpr std::array kZeroVectorNames{
+    EnumName<ZeroVectorLook>{"hide", ZeroVectorLook::Hide},
+    EnumName<ZeroVectorLook>{"dot", ZeroVectorLook::Dot},
+};
+
+// Which pixel types each output container can hold; "auto" fits all of them.
+constexpr std::array kPngPixelTypes{PixelType::UInt8, PixelType::UInt16};
+constexpr std::array kTiffPixelTypes{PixelType::UInt8, PixelType::UInt16, PixelType::Float};
+constexpr std::array kExrPixelTypes{PixelType::Half, PixelType::Float};
+
+struct ImageFormat {
+  std::string_view extension;  // lower case, with the dot
+  std::span<const PixelType> pixelTypes;
+};
+constexpr std::array kImageFormats{
+    ImageFormat{".png", kPngPixelTypes},
+    ImageFormat{".tif", kTiffPixelTypes},
+    ImageFormat{".tiff", kTiffPixelTypes},
+    ImageFormat{".exr", kExrPixelTypes},
+};
+
+template <class Names, class E>
+std::string_view nameOf(const Names& names, E value) {
+  for (const auto& entry : names)
+    if (entry.value == value) return entry.name;
+  throw SceneError("toToml: enumeration value " + std::to_string(static_cast<int>(value)) +
+                   " has no name");
+}
+
+// ------------------------------------------------------------------------------ text
+
+std::string formatNumber(double v) {
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  std::array<char, 32> buf{};
+  const auto result = std::to_chars(buf.data(), buf.data() + buf.size(), v);
+  return {buf.data(), result.ptr};
+}
+
+// Long strings are cut so one bad value cannot flood the terminal.
+constexpr std::size_t kMaxQuotedBytes = 60;
+
+std::string quote(std::string_view s) {
+  bool cut = false;
+  if (s.size() > kMaxQuotedBytes) {
+    std::size_t end = kMaxQuotedBytes;
+    while (end > 0 && (static_cast<unsigned char>(s[end]) & 0xC0) == 0x80) --end;  // UTF-8 tail
+    s = s.substr(0, end);
+    cut = true;
+  }
+  std::string out = "\"";
+  for (const char c : s) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      std::array<char, 8> buf{};
+      std::snprintf(buf.data(), buf.size(), "\\u%04x", static_cast<unsigned>(c));
+      out += buf.data();
+    } else {
+      out += c;
+    }
+  }
+  out += cut ? "...\"" : "\"";
+  return out;
+}
+
+template <class Range, class Format>
+std::string join(const Range& items, Format format, std::string_view separator = ", ") {
+  std::string out;
+  for (const auto& item : items) {
+    if (!out.empty()) out += separator;
+    out += format(item);
+  }
+  return out;
+}
+
+std::string quoteNames(const auto& names) {
+  return join(names, [](const auto& entry) {
+    if constexpr (requires { entry.name; })
+      return quote(entry.name);
+    else
+      return quote(entry);
+  });
+}
+
+std::string allowed(std::string_view what) {
+  return "allowed: " + std::string(what);
+}
+
+std::string describeFound(const toml::node& node) {
+  switch (node.type()) {
+    case toml::node_type::string:
+      return "string " + quote(node.as_string()->get());
+    case toml::node_type::integer:
+      return "integer " + std::to_string(node.as_integer()->get());
+    case toml::node_type::floating_point:
+      return "floating-point " + formatNumber(node.as_floating_point()->get());
+    case toml::node_type::boolean:
+      return node.as_boolean()->get() ? "boolean true" : "boolean false";
+    case toml::node_type::array: {
+      const std::size_t n = node.as_array()->size();
+      return "array of " + std::to_string(n) + (n == 1 ? " element" : " elements");
+    }
+    case toml::node_type::table:
+      return "table";
+    case toml::node_type::date:
+      return "date";
+    case toml::node_type::time:
+      return "time";
+    case toml::node_type::date_time:
+      return "date-time";
+    case toml::node_type::none:
+      break;
+  }
+  return "nothing";
+}
+
+// Optimal-string-alignment distance: Levenshtein plus adjacent swaps, so "sampels" is one
+// edit from "samples".
+std::size_t editDistance(std::string_view a, std::string_view b) {
+  const std::size_t n = a.size();
+  const std::size_t m = b.size();
+  std::vector<std::vector<std::size_t>> d(n + 1, std::vector<std::size_t>(m + 1));
+  for (std::size_t i = 0; i <= n; ++i) d[i][0] = i;
+  for (std::size_t j = 0; j <= m; ++j) d[0][j] = j;
+  for (std::size_t i = 1; i <= n; ++i) {
+    for (std::size_t j = 1; j <= m; ++j) {
+      const std::size_t cost = a[i - 1] == b[j - 1] ? 0 : 1;
+      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
+        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+    }
+  }
+  return d[n][m];
+}
+
+// Further than this, a suggestion is more often misleading than helpful.
+constexpr std::size_t kMaxSuggestionDistance = 2;
+
+// "(did you mean 'x'?)" for the closest candidate, or "" when none is close; ties go to the
+// earliest candidate, which is the order the docs list keys in.
+template <class Candidates>
+std::string suggestion(std::string_view given, const Candidates& candidates) {
+  std::string best;
+  std::size_t bestDistance = kMaxSuggestionDistance + 1;
+  for (const auto& candidate : candidates) {
+    const std::string_view name{candidate};
+    const std::size_t distance = editDistance(given, name);
+    if (distance < bestDistance) {
+      best = name;
+      bestDistance = distance;
+    }
+  }
+  return best.empty() ? std::string() : " (did you mean '" + best + "'?)";
+}
+
+// ------------------------------------------------------------------------------ ranges
+
+struct Interval {
+  double lo = -kInf;
+  double hi = kInf;
+  bool loOpen = false;
+  bool hiOpen = false;
+
+  bool contains(double v) const {
+    return (loOpen ? v > lo : v >= lo) && (hiOpen ? v < hi : v <= hi);
+  }
+  bool bounded() const { return std::isfinite(lo) || std::isfinite(hi); }
+  std::string describe() const {
+    if (!bounded()) return "any finite number";
+    if (!std::isfinite(hi)) return (loOpen ? "> " : ">= ") + formatNumber(lo);
+    if (!std::isfinite(lo)) return (hiOpen ? "< " : "<= ") + formatNumber(hi);
+    return (loOpen ? "(" : "[") + formatNumber(lo) + ", " + formatNumber(hi) + (hiOpen ? ")" : "]");
+  }
+  // For arrays: "3 numbers, each in [0, 1]".
+  std::string describeEach(std::size_t count) const {
+    const std::string n = std::to_string(count);
+    if (!bounded()) return n + " finite numbers";
+    const bool twoSided = std::isfinite(lo) && std::isfinite(hi);
+    return n + " numbers, each " + (twoSided ? "in " : "") + describe();
+  }
+};
+
+constexpr Interval kAnyFinite{};
+constexpr Interval kPositive{.lo = 0.0, .loOpen = true};
+constexpr Interval closed(double lo, double hi) {
+  return {.lo = lo, .hi = hi};
+}
+constexpr Interval openClosed(double lo, double hi) {
+  return {.lo = lo, .hi = hi, .loOpen = true};
+}
+constexpr Interval closedOpen(double lo, double hi) {
+  return {.lo = lo, .hi = hi, .hiOpen = true};
+}
+constexpr Interval openOpen(double lo, double hi) {
+  return {.lo = lo, .hi = hi, .loOpen = true, .hiOpen = true};
+}
+constexpr Interval atLeast(double lo) {
+  return {.lo = lo};
+}
+
+struct IntRange {
+  std::int64_t lo;
+  std::int64_t hi;
+
+  bool contains(std::int64_t v) const { return v >= lo && v <= hi; }
+  std::string describe() const {
+    if (lo == hi) return std::to_string(lo);
+    if (hi == kInt64Max) return ">= " + std::to_string(lo);
+    return "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+  }
+};
+
+// ------------------------------------------------------------------------------ locations
+
+[[noreturn]] void fail(std::string_view where, std::string_view key, std::string_view what,
+                       std::string_view allowedClause) {
+  std::string message{where};
+  message += ": ";
+  if (!key.empty()) {
+    message += key;
+    message += ": ";
+  }
+  message += what;
+  if (!allowedClause.empty()) {
+    message += "; ";
+    message += allowedClause;
+  }
+  throw SceneError(message);
+}
+
+// Where each node came from: a file position, or the --set that put it there. Override nodes
+// are parsed from a one-line snippet, so their own line:column would mislead.
+class Origins {
+ public:
+  explicit Origins(std::string file) : file_(std::move(file)) {}
+
+  std::string of(const toml::node* node) const {
+    if (node == nullptr) return file_;
+    if (const auto it = overrides_.find(node); it != overrides_.end()) return it->second;
+    return position(node->source());
+  }
+  std::string ofKey(const toml::key& key, const toml::node& node) const {
+    if (overrides_.contains(&node) || !key.source().begin) return of(&node);
+    return position(key.source());
+  }
+  bool fromOverride(const toml::node& node) const { return overrides_.contains(&node); }
+
+  void markOverride(const toml::node& node, const std::string& label) {
+    overrides_[&node] = label;
+    forEachChild(node, [&](const toml::node& child) { markOverride(child, label); });
+  }
+  // A replaced node's address may be reused by a later allocation.
+  void forget(const toml::node& node) {
+    overrides_.erase(&node);
+    forEachChild(node, [&](const toml::node& child) { forget(child); });
+  }
+
+ private:
+  template <class F>
+  static void forEachChild(const toml::node& node, F&& f) {
+    if (const toml::table* t = node.as_table())
+      for (auto&& [key, child] : *t) f(child);
+    if (const toml::array* a = node.as_array())
+      for (const toml::node& child : *a) f(child);
+  }
+
+  std::string position(const toml::source_region& source) const {
+    if (!source.begin) return file_;
+    return file_ + ":" + std::to_string(source.begin.line) + ":" +
+           std::to_string(source.begin.column);
+  }
+
+  std::string file_;
+  std::unordered_map<const toml::node*, std::string> overrides_;
+};
+
+// ------------------------------------------------------------------------------ TableReader
+
+// Reads one TOML table. Each getter takes the key's allowed range or values, returns the
+// fallback when the key is absent, and records the key as known; finish() then rejects
+// whatever the table holds that no getter asked for.
+class TableReader {
+ public:
+  TableReader(const Origins& origins, const toml::table* table, std::string path)
+      : origins_(&origins), table_(table), path_(std::move(path)) {
+    title_ = path_.empty() ? "the top level" : "[" + path_ + "]";
+  }
+
+  const Origins& origins() const { return *origins_; }
+  const toml::table* raw() const { return table_; }
+  const std::string& path() const { return path_; }
+  void setTitle(std::string title) { title_ = std::move(title); }
+
+  std::string fullKey(std::string_view key) const {
+    return path_.empty() ? std::string(key) : path_ + "." + std::string(key);
+  }
+  bool knows(std::string_view key) const {
+    return std::ranges::any_of(known_, [&](const Known& k) { return k.name == key; });
+  }
+  // The key's node (null when absent) without marking it; for checks across keys.
+  const toml::node* node(std::string_view key) const {
+    return table_ != nullptr ? table_->get(key) : nullptr;
+  }
+
+  [[noreturn]] void fail(const toml::node* at, std::string_view key, std::string_view what,
+                         std::string_view allowedClause) const {
+    scene::fail(origins_->of(at), key, what, allowedClause);
+  }
+
+  template <std::integral T>
+  T integer(std::string_view key, IntRange range, T fallback) {
+    // The range, not T, bounds the value, so it must fit T for the cast below not to wrap.
+    assert(std::in_range<T>(range.lo) && std::in_range<T>(range.hi));
+    const toml::node* n = take(key);
+    if (n == nullptr) return fallback;
+    return static_cast<T>(toInteger(*n, fullKey(key), range));
+  }
+
+  double number(std::string_view key, Interval range, double fallback) {
+    const toml::node* n = take(key);
+    return n != nullptr ? toNumber(*n, fullKey(key), range) : fallback;
+  }
+  std::optional<double> optionalNumber(std::string_view key, Interval range) {
+    const toml::node* n = take(key);
+    if (n == nullptr) return std::nullopt;
+    return toNumber(*n, fullKey(key), range);
+  }
+
+  bool boolean(std::string_view key, bool fallback) {
+    const toml::node* n = take(key);
+    if (n == nullptr) return fallback;
+    if (const auto* b = n->as_boolean()) return b->get();
+    fail(n, fullKey(key), "expected a boolean, found " + describeFound(*n), allowed("true, false"));
+  }
+
+  std::string string(std::string_view key, std::string fallback, std::string_view allowedText) {
+    const toml::node* n = take(key);
+    if (n == nullptr) return fallback;
+    if (const auto* s = n->as_string()) return s->get();
+    fail(n, fullKey(key), "expected a string, found " + describeFound(*n), allowed(allowedText));
+  }
+
+  // One of a fixed set of names; `names` holds entries with .name and .value.
+  template <class Names, class E>
+  E choice(std::string_view key, const Names& names, E fallback) {
+    const toml::node* n = take(key);
+    if (n == nullptr) return fallback;
+    const std::string given = chosenName(*n, key, names);
+    for (const auto& entry : names)
+      if (entry.name == given) return entry.value;
+    failChoice(*n, key, given, names);
+  }
+  // Same, for a set of plain strings.
+  std::string choice(std::string_view key, const std::vector<std::string>& names,
+                     std::string fallback) {
+    const toml::node* n = take(key);
+    if (n == nullptr) return fallback;
+    const std::string given = chosenName(*n, key, names);
+    if (std::ranges::find(names, given) != names.end()) return given;
+    failChoice(*n, key, given, names);
+  }
+
+  glm::dvec3 vec3(std::string_view key, Interval range, glm::dvec3 fallback) {
+    return optionalVec3(key, range).value_or(fallback);
+  }
+  std::optional<glm::dvec3> optionalVec3(std::string_view key, Interval range) {
+    std::array<double, 3> v{};
+    if (!numbers(key, range, v)) return std::nullopt;
+    return glm::dvec3{v[0], v[1], v[2]};
+  }
+  std::optional<glm::dvec2> optionalVec2(std::string_view key, Interval range) {
+    std::array<double, 2> v{};
+    if (!numbers(key, range, v)) return std::nullopt;
+    return glm::dvec2{v[0], v[1]};
+  }
+  glm::ivec3 ivec3(std::string_view key, IntRange range, glm::ivec3 fallback) {
+    const toml::node* n = take(key);
+    if (n == nullptr) return fallback;
+    const std::string full = fullKey(key);
+    const toml::array& a =
+        arrayOf(*n, full, 3, "integers", allowed("3 integers, each in " + range.describe()));
+    glm::ivec3 v;
+    for (int i = 0; i < 3; ++i)
+      v[i] = static_cast<int>(toInteger(*a.get(i), elementKey(full, i), range));
+    return v;
+  }
+
+  TableReader table(std::string_view key) {
+    const toml::node* n = take(key, /*isTable=*/true);
+    const toml::table* t = nullptr;
+    if (n != nullptr) {
+      t = n->as_table();
+      if (t == nullptr)
+        fail(n, fullKey(key), "expected a table, found " + describeFound(*n), allowed("a table"));
+    }
+    return TableReader(*origins_, t, fullKey(key));
+  }
+
+  // Reports the earliest key in the file that no getter asked for.
+  void finish() const {
+    if (table_ == nullptr) return;
+    const toml::key* first = nullptr;
+    const toml::node* firstNode = nullptr;
+    for (auto&& [key, value] : *table_) {
+      if (knows(key.str())) continue;
+      if (first == nullptr || earlier(key, value, *first, *firstNode)) {
+        first = &key;
+        firstNode = &value;
+      }
+    }
+    if (first == nullptr) return;
+    const bool isTable = firstNode->is_table() || firstNode->is_array_of_tables();
+    std::vector<std::string_view> names;
+    for (const Known& k : known_) names.push_back(k.name);
+    scene::fail(
+        origins_->ofKey(*first, *firstNode), fullKey(first->str()),
+        std::string(isTable ? "unknown table" : "unknown key") + suggestion(first->str(), names),
+        title_ + " takes: " + knownList());
+  }
+
+  std::string knownList() const {
+    return join(known_, [&](const Known& k) {
+      if (!k.isTable) return k.name;
+      // Appending rather than "[" + key + "]" sidesteps GCC 12's bogus -Wrestrict (PR 105651).
+      std::string bracketed = "[";
+      bracketed += fullKey(k.name);
+      bracketed += ']';
+      return bracketed;
+    });
+  }
+
+ private:
+  struct Known {
+    std::string name;
+    bool isTable;
+  };
+
+  const toml::node* take(std::string_view key, bool isTable = false) {
+    if (!knows(key)) known_.push_back({std::string(key), isTable});
+    return node(key);
+  }
+
+  static std::string elementKey(const std::string& full, std::size_t i) {
+    return full + "[" + std::to_string(i) + "]";
+  }
+
+  // File keys in file order; keys from --set have no position and come after them.
+  bool earlier(const toml::key& a, const toml::node& aNode, const toml::key& b,
+               const toml::node& bNode) const {
+    const auto rank = [&](const toml::key& k, const toml::node& n) {
+      const toml::source_position p = k.source().begin;
+      const bool positioned = p && !origins_->fromOverride(n);
+      return std::pair{positioned ? p.line : std::numeric_limits<toml::source_index>::max(),
+                       positioned ? p.column : 0};
+    };
+    return rank(a, aNode) < rank(b, bNode);
+  }
+
+  std::int64_t toInteger(const toml::node& n, const std::string& full, IntRange range) const {
+    const auto* i = n.as_integer();
+    if (i == nullptr)
+      fail(&n, full, "expected an integer, found " + describeFound(n), allowed(range.describe()));
+    const std::int64_t v = i->get();
+    if (!range.contains(v))
+      fail(&n, full, std::to_string(v) + " is out of range", allowed(range.describe()));
+    return v;
+  }
+
+  double toNumber(const toml::node& n, const std::string& full, Interval range) const {
+    double v = 0.0;
+    if (const auto* i = n.as_integer())
+      v = static_cast<double>(i->get());
+    else if (const auto* f = n.as_floating_point())
+      v = f->get();
+    else
+      fail(&n, full, "expected a number, found " + describeFound(n), allowed(range.describe()));
+    if (!std::isfinite(v))
+      fail(&n, full, formatNumber(v) + " is not a finite number", allowed(range.describe()));
+    if (!range.contains(v))
+      fail(&n, full, formatNumber(v) + " is out of range", allowed(range.describe()));
+    return v;
+  }
+
+  const toml::array& arrayOf(const toml::node& n, const std::string& full, std::size_t count,
+                             std::string_view elements, const std::string& allowedClause) const {
+    const toml::array* a = n.as_array();
+    const std::string expected =
+        "expected an array of " + std::to_string(count) + " " + std::string(elements);
+    if (a == nullptr || a->size() != count)
+      fail(&n, full, expected + ", found " + describeFound(n), allowedClause);
+    return *a;
+  }
+
+  bool numbers(std::string_view key, Interval range, std::span<double> out) {
+    const toml::node* n = take(key);
+    if (n == nullptr) return false;
+    const std::string full = fullKey(key);
+    const toml::array& a =
+        arrayOf(*n, full, out.size(), "numbers", allowed(range.describeEach(out.size())));
+    for (std::size_t i = 0; i < out.size(); ++i)
+      out[i] = toNumber(*a.get(i), elementKey(full, i), range);
+    return true;
+  }
+
+  template <class Names>
+  std::string chosenName(const toml::node& n, std::string_view key, const Names& names) const {
+    if (const auto* s = n.as_string()) return s->get();
+    fail(&n, fullKey(key), "expected a string, found " + describeFound(n),
+         allowed(quoteNames(names)));
+  }
+  template <class Names>
+  [[noreturn]] void failChoice(const toml::node& n, std::string_view key, const std::string& given,
+                               const Names& names) const {
+    std::vector<std::string_view> candidates;
+    for (const auto& entry : names) {
+      if constexpr (requires { entry.name; })
+        candidates.push_back(entry.name);
+      else
+        candidates.push_back(entry);
+    }
+    fail(&n, fullKey(key),
+         quote(given) + " is not one of the choices" + suggestion(given, candidates),
+         allowed(quoteNames(names)));
+  }
+
+  const Origins* origins_;
+  const toml::table* table_;
+  std::string path_;
+  std::string title_;
+  std::vector<Known> known_;  // in the order the readers ask, which is the order of the docs
+};
+
+// ------------------------------------------------------------------------------ sections
+
+constexpr IntRange kImageSize{1, 65536};
+constexpr IntRange kCameraSamples{1, 65536};
+constexpr IntRange kTileSize{1, 4096};
+constexpr IntRange kAoSamples{0, 4096};
+constexpr IntRange kGridDim{1, 100000};
+constexpr std::int64_t kMaxGridPoints = std::int64_t{1} << 31;  // indices stay in int32
+constexpr double kMaxFilterRadius = 8.0;
+constexpr double kHalfTurn = 180.0;  // degrees
+constexpr double kFullTurn = 360.0;
+constexpr double kRightAngle = 90.0;
+constexpr double kMaxFov = kHalfTurn;
+constexpr Interval kUnitInterval = closed(0.0, 1.0);
+// Ambient, Ka, Kd, Ks: the thesis values are all below 1; 4 leaves room to experiment while
+// still catching a slipped digit.
+constexpr double kMaxCoefficient = 4.0;
+constexpr double kMaxLightIntensity = 16.0;
+constexpr double kMaxJitter = 0.5;  // of a cell: neighbouring glyphs can meet but never swap
+// Below this sine of the angle, up and the view direction give no usable camera frame.
+constexpr double kMinUpViewSine = 1e-9;
+
+std::string lowercase(std::string s) {
+  std::ranges::transform(s, s.begin(), [](unsigned char c) { return std::tolower(c); });
+  return s;
+}
+
+void readOutput(TableReader r, OutputSettings& out, const fs::path& baseDir) {
+  const std::string formats =
+      join(kImageFormats, [](const ImageFormat& f) { return std::string(f.extension); });
+  const std::string file = r.string("file", out.file.string(), "a file name ending in " + formats);
+  const toml::node* fileNode = r.node("file");
+  if (file.empty())
+    r.fail(fileNode, r.fullKey("file"), "the file name is empty",
+           allowed("a file name ending in " + formats));
+  fs::path path = file;
+  if (path.is_relative() && !baseDir.empty()) path = baseDir / path;
+  out.file = path.lexically_normal();
+
+  out.width = r.integer("width", kImageSize, out.width);
+  out.height = r.integer("height", kImageSize, out.height);
+  out.samples = r.integer("samples", kCameraSamples, out.samples);
+  out.filter = r.choice("filter", kPixelFilterNames, out.filter);
+  out.filterRadius = r.number("filter_radius", openClosed(0.0, kMaxFilterRadius), out.filterRadius);
+  out.background = r.vec3("background", kUnitInterval, out.background);
+  out.transparent = r.boolean("transparent", out.transparent);
+  out.pixelType = r.choice("pixel_type", kPixelTypeNames, out.pixelType);
+  out.tileSize = r.integer("tile_size", kTileSize, out.tileSize);
+
+  const std::string extension = lowercase(out.file.extension().string());
+  const auto format = std::ranges::find(kImageFormats, extension, &ImageFormat::extension);
+  if (format == kImageFormats.end()) {
+    const std::string what = extension.empty() ? quote(file) + " has no extension"
+                                               : "unsupported extension " + quote(extension);
+    r.fail(fileNode, r.fullKey("file"), what, allowed(formats));
+  }
+  const std::span<const PixelType> types = format->pixelTypes;
+  if (out.pixelType != PixelType::Auto && std::ranges::find(types, out.pixelType) == types.end()) {
+    const std::string names =
+        join(types, [](PixelType t) { return quote(nameOf(kPixelTypeNames, t)); });
+    const toml::node* at = r.node("pixel_type") != nullptr ? r.node("pixel_type") : fileNode;
+    r.fail(at, r.fullKey("pixel_type"),
+           quote(nameOf(kPixelTypeNames, out.pixelType)) + " cannot be written to " +
+               std::string(format->extension) + " files",
+           "allowed for " + std::string(format->extension) + ": \"auto\", " + names);
+  }
+  r.finish();
+}
+
+std::string formatVec(const glm::dvec3& v) {
+  return "(" + formatNumber(v.x) + ", " + formatNumber(v.y) + ", " + formatNumber(v.z) + ")";
+}
+
+void readCamera(TableReader r, CameraSettings& cam) {
+  cam.projection = r.choice("projection", kProjectionNames, cam.projection);
+  cam.position = r.optionalVec3("position", kAnyFinite);
+  cam.lookAt = r.optionalVec3("look_at", kAnyFinite);
+  cam.up = r.vec3("up", kAnyFinite, cam.up);
+  cam.fov = r.number("fov", openOpen(0.0, kMaxFov), cam.fov);
+  cam.viewHeight = r.optionalNumber("view_height", kPositive);
+
+  if (cam.up == glm::dvec3(0.0))
+    r.fail(r.node("up"), r.fullKey("up"), "the up vector is zero", allowed("a nonzero vector"));
+  if (cam.position && cam.lookAt) {
+    const glm::dvec3 view = *cam.lookAt - *cam.position;
+    if (view == glm::dvec3(0.0))
+      r.fail(r.node("look_at"), r.fullKey("look_at"),
+             "look_at " + formatVec(*cam.lookAt) + " equals camera.position",
+             allowed("a point other than camera.position"));
+    const double sine = glm::length(glm::cross(glm::normalize(cam.up), glm::normalize(view)));
+    if (sine < kMinUpViewSine) {
+      const toml::node* at = r.node("up") != nullptr ? r.node("up") : r.node("look_at");
+      r.fail(at, r.fullKey("up"),
+             "up " + formatVec(cam.up) +
+                 " is parallel to the view direction look_at - position = " + formatVec(view),
+             allowed("any nonzero vector not parallel to the view direction"));
+    }
+  }
+  if (cam.viewHeight && cam.projection != Projection::Orthographic)
+    r.fail(r.node("view_height"), r.fullKey("view_height"),
+           "only used by the orthographic projection, but camera.projection is " +
+               quote(nameOf(kProjectionNames, cam.projection)),
+           allowed("view_height with projection = \"orthographic\"; fov for \"perspective\""));
+  r.finish();
+}
+
+void readQuake(TableReader& r, DataSettings& data) {
+  QuakeSettings& q = data.quake;
+  q.dims = r.ivec3("dims", kGridDim, q.dims);
+  const std::int64_t points = std::int64_t{q.dims.x} * q.dims.y * q.dims.z;
+  if (points > kMaxGridPoints)
+    r.fail(r.node("dims"), r.fullKey("dims"),
+           std::to_string(q.dims.x) + " x " + std::to_string(q.dims.y) + " x " +
+               std::to_string(q.dims.z) + " = " + std::to_string(points) +
+               " grid points is too many",
+           allowed("each in " + kGridDim.describe() + " with a product of at most " +
+                   std::to_string(kMaxGridPoints)));
+  q.spacing = r.vec3("spacing", kPositive, q.spacing);
+  q.origin = r.vec3("origin", kAnyFinite, q.origin);
+  q.vp = r.number("vp", kPositive, q.vp);
+  q.vs = r.number("vs", kPositive, q.vs);
+  if (q.vs >= q.vp) {
+    const toml::node* at = r.node("vs") != nullptr ? r.node("vs") : r.node("vp");
+    r.fail(at, r.fullKey("vs"),
+           "the S speed data.vs = " + formatNumber(q.vs) +
+               " is not less than the P speed data.vp = " + formatNumber(q.vp),
+           allowed("0 < vs < vp"));
+  }
+  q.density = r.number("density", kPositive, q.density);
+  q.moment = r.number("moment", kPositive, q.moment);
+  q.stf = r.choice("stf", kStfNames, q.stf);
+  q.duration = r.number("duration", kPositive, q.duration);
+  q.strike = r.number("strike", closed(0.0, kFullTurn), q.strike);
+  q.dip = r.number("dip", closed(0.0, kRightAngle), q.dip);
+  q.rake = r.number("rake", closed(-kHalfTurn, kHalfTurn), q.rake);
+  q.sourcePosition = r.optionalVec3("source_position", kAnyFinite);
+}
+
+// Writing helpers, up here because each data source's writer sits beside its reader.
+toml::array toArray(std::span<const double> values) {
+  toml::array a;
+  for (const double v : values) a.push_back(v);
+  return a;
+}
+toml::array toArray(const glm::dvec3& v) {
+  return toArray(std::array{v.x, v.y, v.z});
+}
+toml::array toArray(const glm::dvec2& v) {
+  return toArray(std::array{v.x, v.y});
+}
+
+template <class T>
+void setIf(toml::table& t, std::string_view key, const std::optional<T>& value) {
+  if (!value) return;
+  if constexpr (std::is_same_v<T, double>)
+    t.insert_or_assign(key, *value);
+  else
+    t.insert_or_assign(key, toArray(*value));
+}
+
+void writeQuake(const DataSettings& data, toml::table& t) {
+  const QuakeSettings& q = data.quake;
+  t.insert_or_assign("dims", toml::array{q.dims.x, q.dims.y, q.dims.z});
+  t.insert_or_assign("spacing", toArray(q.spacing));
+  t.insert_or_assign("origin", toArray(q.origin));
+  t.insert_or_assign("vp", q.vp);
+  t.insert_or_assign("vs", q.vs);
+  t.insert_or_assign("density", q.density);
+  t.insert_or_assign("moment", q.moment);
+  t.insert_or_assign("stf", nameOf(kStfNames, q.stf));
+  t.insert_or_assign("duration", q.duration);
+  t.insert_or_assign("strike", q.strike);
+  t.insert_or_assign("dip", q.dip);
+  t.insert_or_assign("rake", q.rake);
+  setIf(t, "source_position", q.sourcePosition);
+}
+
+// Each data source reads and writes its own keys of [data]; a key is allowed only with its
+// source.
+struct DataSource {
+  std::string_view name;
+  DataSourceKind value;
+  void (*read)(TableReader&, DataSettings&);
+  void (*write)(const DataSettings&, toml::table&);
+};
+constexpr std::array kDataSources{
+    DataSource{"quake", DataSourceKind::Quake, &readQuake, &writeQuake}};
+
+const DataSource& dataSource(DataSourceKind kind) {
+  const auto source = std::ranges::find(kDataSources, kind, &DataSource::value);
+  if (source == kDataSources.end())
+    throw SceneError("data source " + std::to_string(static_cast<int>(kind)) + " has no reader");
+  return *source;
+}
+
+void readData(TableReader r, DataSettings& data) {
+  data.source = r.choice("source", kDataSources, data.source);
+  data.time = r.number("time", kAnyFinite, data.time);
+  const DataSource& source = dataSource(data.source);
+  source.read(r, data);
+  r.setTitle("[data] with source = " + quote(source.name));
+
+  if (r.raw() != nullptr) {
+    for (const DataSource& other : kDataSources) {
+      if (other.value == data.source) continue;
+      // Run the other source's reader on nothing just to learn which keys it takes.
+      TableReader probe(r.origins(), nullptr, r.path());
+      DataSettings scratch;
+      other.read(probe, scratch);
+      for (auto&& [key, value] : *r.raw())
+        if (!r.knows(key.str()) && probe.knows(key.str()))
+          r.fail(&value, r.fullKey(key.str()),
+                 "only allowed with data.source = " + quote(other.name),
+                 "[data] with source = " + quote(source.name) + " takes: " + r.knownList());
+    }
+  }
+  r.finish();
+}
+
+void readDipole(TableReader r, DipoleSettings& d) {
+  d.exponent = r.number("exponent", atLeast(1.0), d.exponent);
+  d.ka = r.number("ka", closed(0.0, kMaxCoefficient), d.ka);
+  d.kd = r.number("kd", closed(0.0, kMaxCoefficient), d.kd);
+  d.ks = r.number("ks", closed(0.0, kMaxCoefficient), d.ks);
+  r.finish();
+}
+
+void readGlyphs(TableReader r, GlyphSettings& g) {
+  g.shape = r.choice("shape", kShapeNames, g.shape);
+  g.texture = r.choice("texture", kTextureNames, g.texture);
+  g.size = r.optionalNumber("size", kPositive);
+  g.ellipsoidRatio = r.number("ellipsoid_ratio", openClosed(0.0, 1.0), g.ellipsoidRatio);
+  g.scale = r.choice("scale", kScaleNames, g.scale);
+  g.scaleFactor = r.number("scale_factor", kPositive, g.scaleFactor);
+  g.magnitudeMax = r.optionalNumber("magnitude_max", kPositive);
+  g.minScale = r.number("min_scale", closedOpen(0.0, 1.0), g.minScale);
+  // materials owns the list, so a new colormap needs no change here.
+  static const std::vector<std::string> kColormapNames = materials::Colormap::names();
+  g.colormap = r.choice("colormap", kColormapNames, g.colormap);
+  g.colorRange = r.optionalVec2("color_range", kAnyFinite);
+  if (g.colorRange && !(g.colorRange->x < g.colorRange->y))
+    r.fail(r.node("color_range"), r.fullKey("color_range"),
+           "the low end " + formatNumber(g.colorRange->x) + " is not below the high end " +
+               formatNumber(g.colorRange->y),
+           allowed("[lo, hi] with lo < hi"));
+  g.color = r.optionalVec3("color", kUnitInterval);
+  g.jitter = r.number("jitter", closed(0.0, kMaxJitter), g.jitter);
+  g.zeroVectors = r.choice("zero_vectors", kZeroVectorNames, g.zeroVectors);
+  // The defaults depend on the shape, which an override may have changed: resolve only now.
+  g.dipole = defaultDipole(g.shape);
+  readDipole(r.table("dipole"), g.dipole);
+  r.finish();
+}
+
+void readLighting(TableReader r, LightingSettings& l) {
+  l.ambient = r.number("ambient", closed(0.0, kMaxCoefficient), l.ambient);
+
+  TableReader ao = r.table("ao");
+  l.ao.samples = ao.integer("samples", kAoSamples, l.ao.samples);
+  l.ao.distance = ao.optionalNumber("distance", kPositive);
+  l.ao.strength = ao.number("strength", kUnitInterval, l.ao.strength);
+  ao.finish();
+
+  TableReader light = r.table("light");
+  l.light.direction = light.vec3("direction", kAnyFinite, l.light.direction);
+  if (l.light.direction == glm::dvec3(0.0))
+    light.fail(light.node("direction"), light.fullKey("direction"), "the direction is zero",
+               allowed("a nonzero vector"));
+  l.light.intensity = light.number("intensity", closed(0.0, kMaxLightIntensity), l.light.intensity);
+  l.light.shadows = light.boolean("shadows", l.light.shadows);
+  light.finish();
+  r.finish();
+}
+
+Scene readScene(TableReader r, const fs::path& baseDir) {
+  Scene s;
+  s.format = r.integer("format", IntRange{kSceneFormatVersion, kSceneFormatVersion}, s.format);
+  s.seed = r.integer("seed", IntRange{0, kInt64Max}, s.seed);
+  readOutput(r.table("output"), s.output, baseDir);
+  readCamera(r.table("camera"), s.camera);
+  readData(r.table("data"), s.data);
+  readGlyphs(r.table("glyphs"), s.glyphs);
+  readLighting(r.table("lighting"), s.lighting);
+  r.finish();
+  return s;
+}
+
+// ------------------------------------------------------------------------------ overrides
+
+std::string_view trim(std::string_view s) {
+  constexpr std::string_view kSpace = " \t\r\n";
+  const std::size_t begin = s.find_first_not_of(kSpace);
+  if (begin == std::string_view::npos) return {};
+  return s.substr(begin, s.find_last_not_of(kSpace) - begin + 1);
+}
+
+std::string overrideLabel(const Override& o) {
+  return "--set " + o.key + "=" + o.value;
+}
+
+std::vector<std::string> splitKey(const Override& o) {
+  std::vector<std::string> parts;
+  std::string_view rest = o.key;
+  const auto bad = [&] {
+    fail(overrideLabel(o), o.key, "not a valid key",
+         allowed("dotted names of letters, digits, '_' and '-', e.g. camera.fov"));
+  };
+  while (true) {
+    const std::size_t dot = rest.find('.');
+    const std::string_view part = rest.substr(0, dot);
+    if (part.empty() || !std::ranges::all_of(part, [](unsigned char c) {
+          return std::isalnum(c) || c == '_' || c == '-';
+        }))
+      bad();
+    parts.emplace_back(part);
+    if (dot == std::string_view::npos) break;
+    rest.remove_prefix(dot + 1);
+  }
+  return parts;
+}
+
+// The key an override's value is parsed under, as a one-line TOML document.
+constexpr std::string_view kOverrideValueKey = "v";
+
+// The value as TOML, or, when it is not one TOML value, as the bare string. It stays in its
+// one-key table (toml::node is abstract) until applyOverride() moves it into the scene.
+toml::table parseOverrideValue(const Override& o) {
+  try {
+    toml::table parsed =
+        toml::parse(std::string(kOverrideValueKey) + " = " + o.value, std::string_view("--set"));
+    if (parsed.size() == 1 && parsed.contains(kOverrideValueKey)) return parsed;
+  } catch (const toml::parse_error&) {
+    // Not TOML: a bare word such as sphere.
+  }
+  toml::table fallback;
+  fallback.insert_or_assign(kOverrideValueKey, std::string(trim(o.value)));
+  return fallback;
+}
+
+void applyOverride(toml::table& root, const Override& o, Origins& origins) {
+  const std::string label = overrideLabel(o);
+  const std::vector<std::string> parts = splitKey(o);
+  toml::table* table = &root;
+  std::string path;
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+    path += (path.empty() ? "" : ".") + parts[i];
+    toml::node* next = table->get(parts[i]);
+    if (next == nullptr) {
+      next = &table->insert(parts[i], toml::table{}).first->second;
+      origins.markOverride(*next, label);
+    }
+    if (!next->is_table())
+      fail(label, o.key, path + " is " + describeFound(*next) + ", not a table",
+           allowed("keys inside tables, e.g. camera.fov"));
+    table = next->as_table();
+  }
+
+  const std::string& last = parts.back();
+  if (const toml::node* existing = table->get(last)) {
+    if (existing->is_table() || existing->is_array_of_tables())
+      fail(label, o.key, "cannot replace the table [" + o.key + "] with a value",
+           allowed("setting its keys one at a time, e.g. --set " + o.key + ".KEY=VALUE"));
+    origins.forget(*existing);
+  }
+  toml::table parsed = parseOverrideValue(o);
+  const toml::node& inserted =
+      table->insert_or_assign(last, std::move(*parsed.get(kOverrideValueKey))).first->second;
+  origins.markOverride(inserted, label);
+}
+
+// ------------------------------------------------------------------------------ writing
+
+toml::table writeOutput(const OutputSettings& out) {
+  toml::table t;
+  t.insert_or_assign("file", out.file.string());
+  t.insert_or_assign("width", out.width);
+  t.insert_or_assign("height", out.height);
+  t.insert_or_assign("samples", out.samples);
+  t.insert_or_assign("filter", nameOf(kPixelFilterNames, out.filter));
+  t.insert_or_assign("filter_radius", out.filterRadius);
+  t.insert_or_assign("background", toArray(out.background));
+  t.insert_or_assign("transparent", out.transparent);
+  t.insert_or_assign("pixel_type", nameOf(kPixelTypeNames, out.pixelType));
+  t.insert_or_assign("tile_size", out.tileSize);
+  return t;
+}
+
+toml::table writeCamera(const CameraSettings& cam) {
+  toml::table t;
+  t.insert_or_assign("projection", nameOf(kProjectionNames, cam.projection));
+  setIf(t, "position", cam.position);
+  setIf(t, "look_at", cam.lookAt);
+  t.insert_or_assign("up", toArray(cam.up));
+  t.insert_or_assign("fov", cam.fov);
+  setIf(t, "view_height", cam.viewHeight);
+  return t;
+}
+
+toml::table writeData(const DataSettings& data) {
+  toml::table t;
+  t.insert_or_assign("source", nameOf(kDataSources, data.source));
+  t.insert_or_assign("time", data.time);
+  dataSource(data.source).write(data, t);
+  return t;
+}
+
+toml::table writeGlyphs(const GlyphSettings& g) {
+  toml::table t;
+  t.insert_or_assign("shape", nameOf(kShapeNames, g.shape));
+  t.insert_or_assign("texture", nameOf(kTextureNames, g.texture));
+  setIf(t, "size", g.size);
+  t.insert_or_assign("ellipsoid_ratio", g.ellipsoidRatio);
+  t.insert_or_assign("scale", nameOf(kScaleNames, g.scale));
+  t.insert_or_assign("scale_factor", g.scaleFactor);
+  setIf(t, "magnitude_max", g.magnitudeMax);
+  t.insert_or_assign("min_scale", g.minScale);
+  t.insert_or_assign("colormap", g.colormap);
+  setIf(t, "color_range", g.colorRange);
+  setIf(t, "color", g.color);
+  t.insert_or_assign("jitter", g.jitter);
+  t.insert_or_assign("zero_vectors", nameOf(kZeroVectorNames, g.zeroVectors));
+  t.insert_or_assign("dipole", toml::table{{"exponent", g.dipole.exponent},
+                                           {"ka", g.dipole.ka},
+                                           {"kd", g.dipole.kd},
+                                           {"ks", g.dipole.ks}});
+  return t;
+}
+
+toml::table writeLighting(const LightingSettings& l) {
+  toml::table ao{{"samples", l.ao.samples}, {"strength", l.ao.strength}};
+  setIf(ao, "distance", l.ao.distance);
+  toml::table light{{"direction", toArray(l.light.direction)},
+                    {"intensity", l.light.intensity},
+                    {"shadows", l.light.shadows}};
+  return toml::table{{"ambient", l.ambient}, {"ao", std::move(ao)}, {"light", std::move(light)}};
+}
+
+std::string readFile(const fs::path& file) {
+  std::error_code ec;
+  if (fs::is_directory(file, ec))
+    throw SceneError(file.string() + ": cannot read scene file: " + std::strerror(EISDIR));
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(file.c_str(), "rb"), &std::fclose);
+  if (!f) {
+    const int err = errno;
+    throw SceneError(file.string() + ": cannot open scene file: " + std::strerror(err));
+  }
+  std::string text;
+  constexpr std::size_t kReadChunkBytes = 1 << 16;
+  std::array<char, kReadChunkBytes> buf{};
+  std::size_t n = 0;
+  while ((n = std::fread(buf.data(), 1, buf.size(), f.get())) > 0) text.append(buf.data(), n);
+  if (std::ferror(f.get())) {
+    const int err = errno;
+    throw SceneError(file.string() + ": cannot read scene file: " + std::strerror(err));
+  }
+  return text;
+}
+
+}  // namespace
+
+Override parseOverride(const std::string& assignment) {
+  const std::size_t eq = assignment.find('=');
+  if (eq == std::string::npos)
+    fail("--set " + assignment, "", "expected KEY=VALUE", allowed("e.g. --set camera.fov=30"));
+  Override o{std::string(trim(std::string_view(assignment).substr(0, eq))),
+             std::string(trim(std::string_view(assignment).substr(eq + 1)))};
+  splitKey(o);
+  return o;
+}
+
+Scene loadScene(const fs::path& file, const std::vector<Override>& overrides) {
+  const std::string text = readFile(file);
+  Scene scene = parseScene(text, file.string(), overrides, fs::absolute(file).parent_path());
+  scene.sourcePath = file;
+  return scene;
+}
+
+Scene parseScene(const std::string& text, const std::string& name,
+                 const std::vector<Override>& overrides, const fs::path& baseDir) {
+  toml::table root;
+  try {
+    root = toml::parse(std::string_view(text), std::string_view(name));
+  } catch (const toml::parse_error& e) {
+    const toml::source_position p = e.source().begin;
+    fail(name + ":" + std::to_string(p.line) + ":" + std::to_string(p.column), "",
+         "TOML syntax error: " + std::string(e.description()), "");
+  }
+  Origins origins(name);
+  for (const Override& o : overrides) applyOverride(root, o, origins);
+  Scene scene = readScene(TableReader(origins, &root, ""), baseDir);
+  scene.sourceText = text;
+  return scene;
+}
+
+std::string toToml(const Scene& scene) {
+  if (scene.seed > static_cast<std::uint64_t>(kInt64Max))
+    throw SceneError("toToml: seed " + std::to_string(scene.seed) +
+                     " does not fit a TOML integer; allowed: " + IntRange{0, kInt64Max}.describe());
+  toml::table root{{"format", scene.format},
+                   {"seed", static_cast<std::int64_t>(scene.seed)},
+                   {"output", writeOutput(scene.output)},
+                   {"camera", writeCamera(scene.camera)},
+                   {"data", writeData(scene.data)},
+                   {"glyphs", writeGlyphs(scene.glyphs)},
+                   {"lighting", writeLighting(scene.lighting)}};
+  // Basic strings only: toml++ 3.3 writes literal and multi-line strings that do not read back
+  // (parsing drops a leading newline, and a ''' inside ends the string early).
+  constexpr toml::format_flags kFlags =
+      toml::format_flags::allow_unicode_strings | toml::format_flags::indentation;
+  std::ostringstream out;
+  out << toml::toml_formatter(root, kFlags) << '\n';
+  return out.str();
+}
+
+}  // namespace gt::scene

@@ -33,13 +33,15 @@ Override parseOverride(const std::string& assignment);
 // Relative paths in the scene are made relative to the scene file's folder.
 Scene loadScene(const std::filesystem::path& file, const std::vector<Override>& overrides = {});
 
-// Same, from text in memory; `name` stands in for the file name in messages.
+// Same, from text in memory; `name` stands in for the file name in messages. With an empty
+// baseDir a relative output.file stays relative. sourcePath is left empty.
 Scene parseScene(const std::string& text, const std::string& name,
                  const std::vector<Override>& overrides = {},
                  const std::filesystem::path& baseDir = {});
 
-// The fully resolved scene as TOML: every key, every default filled in. Parsing the result
-// gives back an equal Scene.
+// The fully resolved scene as TOML: every key, every default filled in; optional keys that
+// are unset are left out. Parsing the result gives back an equal Scene (floats bit for bit).
+// Throws SceneError for a seed above TOML's largest integer, 2^63 - 1.
 std::string toToml(const Scene& scene);
 
 }  // namespace gt::scene
