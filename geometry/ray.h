@@ -20,9 +20,8 @@ struct Bounds3 {
   glm::vec3 upper;
 
   bool contains(const glm::vec3& p, float tolerance = 0.0f) const {
-    return p.x >= lower.x - tolerance && p.y >= lower.y - tolerance &&
-           p.z >= lower.z - tolerance && p.x <= upper.x + tolerance &&
-           p.y <= upper.y + tolerance && p.z <= upper.z + tolerance;
+    return p.x >= lower.x - tolerance && p.y >= lower.y - tolerance && p.z >= lower.z - tolerance &&
+           p.x <= upper.x + tolerance && p.y <= upper.y + tolerance && p.z <= upper.z + tolerance;
   }
 };
 

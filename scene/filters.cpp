@@ -93,8 +93,8 @@ void resolveDefaults(Scene& scene, const VectorField& field, const FieldStats& s
     } else if (stats.count > 0) {
       // Scattered points: the mean spacing of a uniform cloud filling the bounds.
       const glm::dvec3 extent = glm::dvec3(stats.upper - stats.lower);
-      const double volume = std::max(extent.x, 1e-30) * std::max(extent.y, 1e-30) *
-                            std::max(extent.z, 1e-30);
+      const double volume =
+          std::max(extent.x, 1e-30) * std::max(extent.y, 1e-30) * std::max(extent.z, 1e-30);
       spacing = std::cbrt(volume / static_cast<double>(stats.count));
     }
     g.size = kDefaultSizePerSpacing * spacing;
@@ -175,7 +175,8 @@ GlyphSet buildGlyphs(const Scene& scene, const VectorField& field, GlyphBuildRep
   const float baseSize = static_cast<float>(g.size.value_or(1.0));
   const float magMax = static_cast<float>(g.magnitudeMax.value_or(1.0));
   const glm::dvec2 range = g.colorRange.value_or(glm::dvec2(0.0, 1.0));
-  const materials::Colormap* colormap = g.color ? nullptr : &materials::Colormap::byName(g.colormap);
+  const materials::Colormap* colormap =
+      g.color ? nullptr : &materials::Colormap::byName(g.colormap);
   const glm::vec3 constantColor =
       g.color ? materials::srgbToLinear(glm::vec3(*g.color)) : glm::vec3(0.0f);
   const bool jitter = g.jitter > 0.0 && field.grid.has_value();

@@ -2,9 +2,10 @@
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <string>
 
-#include <glm/geometric.hpp>
 #include <gtest/gtest.h>
+#include <glm/geometric.hpp>
 
 #include "geometry/frame.h"
 #include "geometry/sphere.h"
@@ -70,7 +71,14 @@ TEST_P(SphereOccluder, MatchesFormFactor) {
 
 INSTANTIATE_TEST_SUITE_P(Tilted, SphereOccluder,
                          ::testing::Values(OccluderCase{0.3f, 30.0f}, OccluderCase{0.5f, 20.0f},
-                                           OccluderCase{0.2f, 60.0f}, OccluderCase{0.4f, 45.0f}));
+                                           OccluderCase{0.2f, 60.0f}, OccluderCase{0.4f, 45.0f}),
+                         [](const ::testing::TestParamInfo<OccluderCase>& info) {
+                           return "RoverD" +
+                                  std::to_string(
+                                      static_cast<int>(info.param.radiusOverDistance * 100)) +
+                                  "pct_theta" +
+                                  std::to_string(static_cast<int>(info.param.thetaDegrees)) + "deg";
+                         });
 
 TEST(AmbientOcclusion, OccluderBeyondDistanceDoesNotCount) {
   const glm::vec3 normal(0, 0, 1);
@@ -100,7 +108,8 @@ TEST(AmbientOcclusion, IsolatedConvexGlyphHasNoSelfOcclusion) {
     std::uniform_real_distribution<float> u(-1.0f, 1.0f);
     int hits = 0;
     for (int i = 0; i < 400; ++i) {
-      const glm::vec3 origin = glm::vec3(5, -3, 2) + 20.0f * glm::normalize(glm::vec3(u(rng), u(rng), u(rng)));
+      const glm::vec3 origin =
+          glm::vec3(5, -3, 2) + 20.0f * glm::normalize(glm::vec3(u(rng), u(rng), u(rng)));
       const glm::vec3 target = glm::vec3(5, -3, 2) + glm::vec3(u(rng), u(rng), u(rng));
       const geometry::Ray ray{origin, glm::normalize(target - origin)};
       const ShadedSample s = integrator.shade(ray, static_cast<std::uint64_t>(i), 0);

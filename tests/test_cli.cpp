@@ -59,14 +59,17 @@ class TempDir {
   fs::path operator/(const std::string& name) const { return path_ / name; }
   const fs::path& path() const { return path_; }
   std::size_t fileCount() const {
-    return static_cast<std::size_t>(std::distance(fs::directory_iterator(path_), fs::directory_iterator{}));
+    return static_cast<std::size_t>(
+        std::distance(fs::directory_iterator(path_), fs::directory_iterator{}));
   }
 
  private:
   fs::path path_;
 };
 
-void writeFile(const fs::path& p, const std::string& text) { std::ofstream(p) << text; }
+void writeFile(const fs::path& p, const std::string& text) {
+  std::ofstream(p) << text;
+}
 
 std::string readFile(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -77,10 +80,13 @@ std::string readFile(const fs::path& p) {
 
 const std::string kExample = std::string(GT_EXAMPLES_DIR) + "/quake.toml";
 // A quick version of the example: small, few samples, same scene otherwise.
-const std::string kSmall = "--width 160 --height 90 --samples 2 --set lighting.ao.samples=4 --quiet";
+const std::string kSmall =
+    "--width 160 --height 90 --samples 2 --set lighting.ao.samples=4 --quiet";
 
 // A scene file with one bad line, everything else default.
-std::string sceneWith(const std::string& body) { return "format = 1\n" + body; }
+std::string sceneWith(const std::string& body) {
+  return "format = 1\n" + body;
+}
 
 // Every failure: non-zero exit 1, the message, and nothing at the output path (or beside it).
 void expectFailure(const TempDir& dir, const std::string& args, const std::string& needle1,
@@ -90,7 +96,8 @@ void expectFailure(const TempDir& dir, const std::string& args, const std::strin
   EXPECT_EQ(r.code, 1) << r.err;
   EXPECT_NE(r.err.find(needle1), std::string::npos) << "missing '" << needle1 << "' in: " << r.err;
   if (!needle2.empty()) {
-    EXPECT_NE(r.err.find(needle2), std::string::npos) << "missing '" << needle2 << "' in: " << r.err;
+    EXPECT_NE(r.err.find(needle2), std::string::npos)
+        << "missing '" << needle2 << "' in: " << r.err;
   }
   EXPECT_FALSE(fs::exists(dir / "out.png"));
   EXPECT_EQ(dir.fileCount(), before) << "a failed render left files behind";
@@ -103,7 +110,8 @@ TEST(Cli, VersionHelpAndUsage) {
   EXPECT_EQ(glyphtrace("--help").code, 0);
   const RunResult rh = glyphtrace("render --help");
   EXPECT_EQ(rh.code, 0);
-  for (const char* flag : {"--output", "--width", "--height", "--samples", "--threads", "--set", "--quiet"}) {
+  for (const char* flag :
+       {"--output", "--width", "--height", "--samples", "--threads", "--set", "--quiet"}) {
     EXPECT_NE(rh.err.find(flag), std::string::npos) << flag;
   }
   EXPECT_EQ(glyphtrace("").code, 2);
@@ -127,8 +135,8 @@ TEST(Cli, ErrorsNameTheProblemAndLeaveNoFile) {
   expectFailure(dir, "render " + quote((dir / "typo.toml").string()) + out, "samples");
 
   writeFile(dir / "range.toml", sceneWith("[output]\nwidth = -5\n"));
-  expectFailure(dir, "render " + quote((dir / "range.toml").string()) + out, "range.toml:3:",
-                "output.width");
+  expectFailure(dir, "render " + quote((dir / "range.toml").string()) + out,
+                "range.toml:3:", "output.width");
 
   writeFile(dir / "enum.toml", sceneWith("[glyphs]\nshape = \"cube\"\n"));
   expectFailure(dir, "render " + quote((dir / "enum.toml").string()) + out, "glyphs.shape",
@@ -137,23 +145,27 @@ TEST(Cli, ErrorsNameTheProblemAndLeaveNoFile) {
   writeFile(dir / "ok.toml", sceneWith(""));
   expectFailure(dir, "render " + quote((dir / "ok.toml").string()) + out + " --set camera.fov=500",
                 "camera.fov");
-  expectFailure(dir, "render " + quote((dir / "ok.toml").string()) + out + " --set output.sampels=2",
+  expectFailure(dir,
+                "render " + quote((dir / "ok.toml").string()) + out + " --set output.sampels=2",
                 "output.sampels");
 
   // Unwritable outputs fail before any rendering.
   writeFile(dir / "afile", "x");
-  expectFailure(dir, "render " + quote((dir / "ok.toml").string()) + " --quiet -o " +
-                         quote((dir / "afile" / "x.png").string()),
+  expectFailure(dir,
+                "render " + quote((dir / "ok.toml").string()) + " --quiet -o " +
+                    quote((dir / "afile" / "x.png").string()),
                 "not an existing folder");
-  expectFailure(dir, "render " + quote((dir / "ok.toml").string()) + " --quiet -o " +
-                         quote((dir / "out.jpg").string()),
+  expectFailure(dir,
+                "render " + quote((dir / "ok.toml").string()) + " --quiet -o " +
+                    quote((dir / "out.jpg").string()),
                 ".exr");
-  expectFailure(dir, "render " + quote((dir / "ok.toml").string()) + " --quiet -o " +
-                         quote(dir.path().string()),
-                "folder");
-  expectFailure(dir, "render " + quote((dir / "ok.toml").string()) + out +
-                         " --set output.pixel_type=half",
-                "pixel_type");
+  expectFailure(
+      dir,
+      "render " + quote((dir / "ok.toml").string()) + " --quiet -o " + quote(dir.path().string()),
+      "folder");
+  expectFailure(
+      dir, "render " + quote((dir / "ok.toml").string()) + out + " --set output.pixel_type=half",
+      "pixel_type");
 }
 
 std::unique_ptr<OIIO::ImageInput> openImage(const fs::path& p) {
@@ -172,7 +184,8 @@ std::vector<float> pixelsOf(OIIO::ImageInput& in) {
 TEST(Cli, RendersTheExampleWithProvenance) {
   TempDir dir;
   const fs::path png = dir / "q.png";
-  const RunResult r = glyphtrace("render " + quote(kExample) + " -o " + quote(png.string()) + " " + kSmall);
+  const RunResult r =
+      glyphtrace("render " + quote(kExample) + " -o " + quote(png.string()) + " " + kSmall);
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(r.err.empty()) << "--quiet printed: " << r.err;
   auto in = openImage(png);
@@ -200,9 +213,12 @@ TEST(Cli, RendersTheExampleWithProvenance) {
   for (std::size_t i = 0; i < n; ++i) {
     const float r0 = px[3 * i], g0 = px[3 * i + 1], b0 = px[3 * i + 2];
     const float lum = 0.2126f * r0 + 0.7152f * g0 + 0.0722f * b0;
-    if (r0 == 1.0f && g0 == 1.0f && b0 == 1.0f) ++background;
-    else if (lum < 0.12f) ++dark;
-    else if (lum > 0.6f) ++bright;
+    if (r0 == 1.0f && g0 == 1.0f && b0 == 1.0f)
+      ++background;
+    else if (lum < 0.12f)
+      ++dark;
+    else if (lum > 0.6f)
+      ++bright;
     if (std::max({r0, g0, b0}) - std::min({r0, g0, b0}) > 0.2f) ++coloured;
   }
   const double glyphFraction = 1.0 - static_cast<double>(background) / n;
@@ -216,7 +232,8 @@ TEST(Cli, RendersTheExampleWithProvenance) {
 TEST(Cli, ExrCarriesDepthNormalAoAndId) {
   TempDir dir;
   const fs::path exr = dir / "q.exr";
-  const RunResult r = glyphtrace("render " + quote(kExample) + " -o " + quote(exr.string()) + " " + kSmall);
+  const RunResult r =
+      glyphtrace("render " + quote(kExample) + " -o " + quote(exr.string()) + " " + kSmall);
   ASSERT_EQ(r.code, 0) << r.err;
   auto in = openImage(exr);
   ASSERT_TRUE(in);
@@ -251,8 +268,9 @@ TEST(Cli, ExrCarriesDepthNormalAoAndId) {
     }
     ++hits;
     EXPECT_TRUE(std::isfinite(p[channel("Z")]) && p[channel("Z")] > 0.0f);
-    const float nl = std::sqrt(p[channel("N.x")] * p[channel("N.x")] + p[channel("N.y")] * p[channel("N.y")] +
-                               p[channel("N.z")] * p[channel("N.z")]);
+    const float nl =
+        std::sqrt(p[channel("N.x")] * p[channel("N.x")] + p[channel("N.y")] * p[channel("N.y")] +
+                  p[channel("N.z")] * p[channel("N.z")]);
     EXPECT_NEAR(nl, 1.0f, 2e-3f);  // half precision
     occluded += ao < 0.95f;
   }
@@ -279,7 +297,9 @@ TEST(Cli, TransparentAnd16BitFormats) {
   EXPECT_EQ(maxAlpha, 1.0f);
 
   const fs::path tif = dir / "t.tif";
-  ASSERT_EQ(glyphtrace("render " + quote(kExample) + " -o " + quote(tif.string()) + " " + kSmall).code, 0);
+  ASSERT_EQ(
+      glyphtrace("render " + quote(kExample) + " -o " + quote(tif.string()) + " " + kSmall).code,
+      0);
   auto tin = openImage(tif);
   ASSERT_TRUE(tin);
   EXPECT_EQ(tin->spec().format, OIIO::TypeDesc::UINT16);
@@ -291,7 +311,8 @@ TEST(Cli, TransparentAnd16BitFormats) {
 TEST(Cli, SameImageForAnyThreadCountAndTileSize) {
   TempDir dir;
   const fs::path out = dir / "r.png";
-  const std::string base = "render " + quote(kExample) + " -o " + quote(out.string()) + " " + kSmall;
+  const std::string base =
+      "render " + quote(kExample) + " -o " + quote(out.string()) + " " + kSmall;
   ASSERT_EQ(glyphtrace(base + " --threads 1 --tile-size 16").code, 0);
   const std::string first = readFile(out);
   ASSERT_EQ(glyphtrace(base + " --threads 2 --tile-size 7").code, 0);
@@ -302,8 +323,9 @@ TEST(Cli, SameImageForAnyThreadCountAndTileSize) {
 
 TEST(Cli, PlainProgressLinesWhenNotATerminal) {
   TempDir dir;
-  const RunResult r = glyphtrace("render " + quote(kExample) + " -o " + quote((dir / "p.png").string()) +
-                           " --width 160 --height 90 --samples 1");
+  const RunResult r =
+      glyphtrace("render " + quote(kExample) + " -o " + quote((dir / "p.png").string()) +
+                 " --width 160 --height 90 --samples 1");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find("render: 100.0%"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("rays/s"), std::string::npos) << r.err;

@@ -5,8 +5,8 @@
 #include <random>
 #include <set>
 
-#include <glm/geometric.hpp>
 #include <gtest/gtest.h>
+#include <glm/geometric.hpp>
 
 #include "geometry/ellipsoid.h"
 #include "geometry/sphere.h"
@@ -27,11 +27,15 @@ TEST(Sampler, IsAPureFunctionOfItsInputs) {
   const Sampler a(42);
   const Sampler b(42);
   for (std::uint32_t i = 0; i < 100; ++i) {
-    EXPECT_EQ(a.get2D(17, i, SampleDimension::PixelFilter), b.get2D(17, i, SampleDimension::PixelFilter));
+    EXPECT_EQ(a.get2D(17, i, SampleDimension::PixelFilter),
+              b.get2D(17, i, SampleDimension::PixelFilter));
   }
-  EXPECT_NE(a.get2D(17, 0, SampleDimension::PixelFilter), Sampler(43).get2D(17, 0, SampleDimension::PixelFilter));
-  EXPECT_NE(a.get2D(17, 0, SampleDimension::PixelFilter), a.get2D(18, 0, SampleDimension::PixelFilter));
-  EXPECT_NE(a.get2D(17, 0, SampleDimension::PixelFilter), a.get2D(17, 0, SampleDimension::AmbientOcclusion));
+  EXPECT_NE(a.get2D(17, 0, SampleDimension::PixelFilter),
+            Sampler(43).get2D(17, 0, SampleDimension::PixelFilter));
+  EXPECT_NE(a.get2D(17, 0, SampleDimension::PixelFilter),
+            a.get2D(18, 0, SampleDimension::PixelFilter));
+  EXPECT_NE(a.get2D(17, 0, SampleDimension::PixelFilter),
+            a.get2D(17, 0, SampleDimension::AmbientOcclusion));
 }
 
 // Owen-scrambled Sobol' keeps the (0, 2)-sequence property: the first 2^k points of a pixel
@@ -47,7 +51,8 @@ TEST(Sampler, FirstPowerOfTwoPointsAreStratified) {
         const int rows = 1 << (k - a);
         std::set<int> cells;
         for (int i = 0; i < n; ++i) {
-          const glm::vec2 u = s.get2D(pixel, static_cast<std::uint32_t>(i), SampleDimension::AmbientOcclusion);
+          const glm::vec2 u =
+              s.get2D(pixel, static_cast<std::uint32_t>(i), SampleDimension::AmbientOcclusion);
           ASSERT_GE(u.x, 0.0f);
           ASSERT_LT(u.x, 1.0f);
           cells.insert(static_cast<int>(u.x * cols) * rows + static_cast<int>(u.y * rows));
@@ -66,10 +71,15 @@ TEST(Sampler, NeighbouringPixelsAreDecorrelated) {
   for (int p = 0; p < kN; ++p) {
     const double x = s.get2D(p, 0, SampleDimension::PixelFilter).x;
     const double y = s.get2D(p + 1, 0, SampleDimension::PixelFilter).x;
-    sx += x; sy += y; sxy += x * y; sxx += x * x; syy += y * y;
+    sx += x;
+    sy += y;
+    sxy += x * y;
+    sxx += x * x;
+    syy += y * y;
   }
   const double cov = sxy / kN - (sx / kN) * (sy / kN);
-  const double corr = cov / std::sqrt((sxx / kN - sx * sx / kN / kN) * (syy / kN - sy * sy / kN / kN));
+  const double corr =
+      cov / std::sqrt((sxx / kN - sx * sx / kN / kN) * (syy / kN - sy * sy / kN / kN));
   EXPECT_LT(std::abs(corr), 0.03);
 }
 
@@ -179,7 +189,8 @@ scene::GlyphSet randomGlyphs(int n, std::uint32_t seed) {
 }
 
 template <class Shape>
-void compareWithBruteForce(scene::GlyphShape kind, const std::function<Shape(const scene::GlyphSet&, int)>& make) {
+void compareWithBruteForce(scene::GlyphShape kind,
+                           const std::function<Shape(const scene::GlyphSet&, int)>& make) {
   const scene::GlyphSet glyphs = randomGlyphs(300, 21);
   const EmbreeScene embree(glyphs, {kind, 0.4f});
   std::mt19937 rng(8);
@@ -213,15 +224,16 @@ void compareWithBruteForce(scene::GlyphShape kind, const std::function<Shape(con
 }
 
 TEST(EmbreeAdapter, SpheresMatchBruteForce) {
-  compareWithBruteForce<geometry::Sphere>(scene::GlyphShape::Sphere, [](const scene::GlyphSet& g, int i) {
-    return geometry::Sphere(g.center[i], g.size[i]);
-  });
+  compareWithBruteForce<geometry::Sphere>(
+      scene::GlyphShape::Sphere,
+      [](const scene::GlyphSet& g, int i) { return geometry::Sphere(g.center[i], g.size[i]); });
 }
 
 TEST(EmbreeAdapter, EllipsoidsMatchBruteForce) {
-  compareWithBruteForce<geometry::Ellipsoid>(scene::GlyphShape::Ellipsoid, [](const scene::GlyphSet& g, int i) {
-    return geometry::Ellipsoid(g.center[i], g.direction[i], g.size[i], g.size[i] * 0.4f);
-  });
+  compareWithBruteForce<geometry::Ellipsoid>(
+      scene::GlyphShape::Ellipsoid, [](const scene::GlyphSet& g, int i) {
+        return geometry::Ellipsoid(g.center[i], g.direction[i], g.size[i], g.size[i] * 0.4f);
+      });
 }
 
 TEST(EmbreeAdapter, CoincidentGlyphsResolveToTheLowerIndex) {

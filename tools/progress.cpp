@@ -47,8 +47,10 @@ void ProgressReporter::update(const tracer::RenderProgress& p) {
   if (quiet_) return;
   const auto now = std::chrono::steady_clock::now();
   const bool last = p.tilesDone == p.tilesTotal;
-  if (!last && now - lastPrint_ < (terminal_ ? std::chrono::duration_cast<std::chrono::milliseconds>(kBarInterval)
-                                             : std::chrono::duration_cast<std::chrono::milliseconds>(kPlainInterval))) {
+  if (!last &&
+      now - lastPrint_ <
+          (terminal_ ? std::chrono::duration_cast<std::chrono::milliseconds>(kBarInterval)
+                     : std::chrono::duration_cast<std::chrono::milliseconds>(kPlainInterval))) {
     return;
   }
   lastPrint_ = now;

@@ -17,7 +17,9 @@ namespace {
 
 std::atomic<bool> gCancel{false};
 
-extern "C" void onSignal(int /*signal*/) { gCancel.store(true); }
+extern "C" void onSignal(int /*signal*/) {
+  gCancel.store(true);
+}
 
 // CLI flags that name scene keys become --set overrides, so they are validated exactly like the
 // file and show up in the resolved scene written into the image.
@@ -53,7 +55,9 @@ void addRenderCommand(CLI::App& app, RenderOptions& o) {
       ->check(CLI::Range(1, 65536));
   render->add_option("--samples", o.samples, "Camera samples per pixel (output.samples)")
       ->check(CLI::Range(1, 65536));
-  render->add_option("--threads", o.threads, "Worker threads; 0 = all cores (never changes the image)")
+  render
+      ->add_option("--threads", o.threads,
+                   "Worker threads; 0 = all cores (never changes the image)")
       ->check(CLI::Range(0, 4096));
   render->add_option("--tile-size", o.tileSize, "Tile edge in pixels (never changes the image)")
       ->check(CLI::Range(1, 4096));
@@ -90,8 +94,8 @@ int runRender(const RenderOptions& o) {
       if (!control.onlyPixel) throw std::invalid_argument("--sample needs --pixel");
       if (*o.sample >= scene.output.samples) {
         throw std::invalid_argument("--sample " + std::to_string(*o.sample) +
-                                    ": the scene has only " +
-                                    std::to_string(scene.output.samples) + " samples per pixel");
+                                    ": the scene has only " + std::to_string(scene.output.samples) +
+                                    " samples per pixel");
       }
       control.onlySample = *o.sample;
     }

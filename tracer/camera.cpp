@@ -52,6 +52,8 @@ std::optional<glm::vec2> Camera::project(const glm::vec3& world) const {
                    (1.0f - ndcY) * 0.5f * static_cast<float>(height_));
 }
 
-float Camera::depth(const glm::vec3& world) const { return glm::dot(world - eye_, forward_); }
+float Camera::depth(const glm::vec3& world) const {
+  return glm::dot(world - eye_, forward_);
+}
 
 }  // namespace gt::tracer

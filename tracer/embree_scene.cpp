@@ -17,7 +17,6 @@ struct GlyphQueryContext {
   std::uint32_t ignoreGlyph;
 };
 
-
 // Per-shape knowledge the adapter needs: how to build the analytic shape of glyph i.
 struct SphereTraits {
   // A ray that leaves a convex glyph's surface cannot meet that glyph again.
@@ -66,8 +65,8 @@ void kernel(const Args* args, RTCRay& ray, RTCHit* committed) {
   for (int k = 0; k < crossings.count; ++k) {
     const float t = crossings.t[k];
     const bool nearer =
-        t < ray.tfar || (!Occluded && t == ray.tfar && committed->geomID != RTC_INVALID_GEOMETRY_ID &&
-                         prim < committed->primID);
+        t < ray.tfar || (!Occluded && t == ray.tfar &&
+                         committed->geomID != RTC_INVALID_GEOMETRY_ID && prim < committed->primID);
     if (!nearer) return;  // crossings are sorted: the rest are farther still
 
     const glm::vec3 n = shape.Normal(r.origin + t * r.direction);
@@ -82,9 +81,12 @@ void kernel(const Args* args, RTCRay& ray, RTCHit* committed) {
     const float savedTfar = ray.tfar;
     ray.tfar = t;
     int valid = -1;
-    RTCFilterFunctionNArguments filter{&valid, args->geometryUserPtr, args->context,
+    RTCFilterFunctionNArguments filter{&valid,
+                                       args->geometryUserPtr,
+                                       args->context,
                                        reinterpret_cast<RTCRayN*>(&ray),
-                                       reinterpret_cast<RTCHitN*>(&candidate), 1};
+                                       reinterpret_cast<RTCHitN*>(&candidate),
+                                       1};
     if constexpr (Occluded) {
       rtcFilterOcclusion(args, &filter);
       if (valid != 0) {
@@ -189,8 +191,7 @@ EmbreeScene::EmbreeScene(const scene::GlyphSet& glyphs, const GlyphGeometryParam
   }
   rtcCommitScene(scene_);
   throwOnEmbreeError(device_, "building the glyph BVH");
-  buildSeconds_ =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  buildSeconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
 EmbreeScene::~EmbreeScene() {
@@ -209,8 +210,8 @@ std::optional<TraceHit> EmbreeScene::intersect(const geometry::Ray& ray, float t
   rayhit.hit.primID = RTC_INVALID_GEOMETRY_ID;
   rtcIntersect1(scene_, &ctx.embree, &rayhit);
   if (rayhit.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
-  return TraceHit{rayhit.ray.tfar, {rayhit.hit.Ng_x, rayhit.hit.Ng_y, rayhit.hit.Ng_z},
-                  rayhit.hit.primID};
+  return TraceHit{
+      rayhit.ray.tfar, {rayhit.hit.Ng_x, rayhit.hit.Ng_y, rayhit.hit.Ng_z}, rayhit.hit.primID};
 }
 
 bool EmbreeScene::occluded(const geometry::Ray& ray, float tMin, float tMax,

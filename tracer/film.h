@@ -23,11 +23,11 @@ struct TileRect {
 
 // Per-pixel results: the filtered colour and the AOVs that EXR carries.
 struct PixelResult {
-  glm::vec4 rgba;        // linear, premultiplied
-  float depth;           // distance along the viewing axis to the centre ray's hit; +inf if none
-  glm::vec3 normal;      // at the centre ray's hit; 0 for background
-  float ao;              // filtered AO visibility, 1 = unoccluded
-  std::uint32_t id;      // glyph index at the centre ray, kBackgroundId for background
+  glm::vec4 rgba;    // linear, premultiplied
+  float depth;       // distance along the viewing axis to the centre ray's hit; +inf if none
+  glm::vec3 normal;  // at the centre ray's hit; 0 for background
+  float ao;          // filtered AO visibility, 1 = unoccluded
+  std::uint32_t id;  // glyph index at the centre ray, kBackgroundId for background
 };
 
 inline constexpr std::uint32_t kBackgroundId = 0xffffffffu;  // -1 as a signed 32-bit integer

@@ -8,9 +8,9 @@
 #include <cstring>
 #include <system_error>
 
-#include <glm/common.hpp>
 #include <OpenImageIO/half.h>
 #include <OpenImageIO/imageio.h>
+#include <glm/common.hpp>
 
 #include "materials/colormap.h"
 
@@ -29,21 +29,30 @@ std::string lowerExtension(const fs::path& path) {
 
 const char* pixelTypeName(scene::PixelType type) {
   switch (type) {
-    case scene::PixelType::Auto: return "auto";
-    case scene::PixelType::UInt8: return "uint8";
-    case scene::PixelType::UInt16: return "uint16";
-    case scene::PixelType::Half: return "half";
-    case scene::PixelType::Float: return "float";
+    case scene::PixelType::Auto:
+      return "auto";
+    case scene::PixelType::UInt8:
+      return "uint8";
+    case scene::PixelType::UInt16:
+      return "uint16";
+    case scene::PixelType::Half:
+      return "half";
+    case scene::PixelType::Float:
+      return "float";
   }
   return "?";
 }
 
 TypeDesc oiioType(scene::PixelType type) {
   switch (type) {
-    case scene::PixelType::UInt8: return TypeDesc::UINT8;
-    case scene::PixelType::UInt16: return TypeDesc::UINT16;
-    case scene::PixelType::Half: return TypeDesc::HALF;
-    default: return TypeDesc::FLOAT;
+    case scene::PixelType::UInt8:
+      return TypeDesc::UINT8;
+    case scene::PixelType::UInt16:
+      return TypeDesc::UINT16;
+    case scene::PixelType::Half:
+      return TypeDesc::HALF;
+    default:
+      return TypeDesc::FLOAT;
   }
 }
 
@@ -59,8 +68,8 @@ glm::vec4 encodePixel(const glm::vec4& premultiplied, bool integerEncoding) {
   glm::vec3 c(premultiplied);
   if (a > 0.0f) c /= a;
   c = glm::clamp(c, glm::vec3(0.0f), glm::vec3(1.0f));
-  return {materials::linearToSrgb(c.r), materials::linearToSrgb(c.g),
-          materials::linearToSrgb(c.b), std::clamp(a, 0.0f, 1.0f)};
+  return {materials::linearToSrgb(c.r), materials::linearToSrgb(c.g), materials::linearToSrgb(c.b),
+          std::clamp(a, 0.0f, 1.0f)};
 }
 
 std::string metadataBlock(const ImageMetadata& m) {
@@ -145,8 +154,8 @@ void checkOutputWritable(const fs::path& path) {
 fs::path temporaryPathFor(const fs::path& path) {
   // Same folder (so the rename is atomic on one file system) and the same extension (OIIO
   // picks the writer by extension); the pid keeps concurrent renders apart.
-  const std::string name = "." + path.stem().string() + ".tmp-" + std::to_string(::getpid()) +
-                           path.extension().string();
+  const std::string name =
+      "." + path.stem().string() + ".tmp-" + std::to_string(::getpid()) + path.extension().string();
   return path.parent_path() / name;
 }
 
@@ -224,7 +233,8 @@ void writeImage(const fs::path& path, const ImageFilm& film, const OutputOptions
     for (int y = 0; y < height && ok; ++y) {
       for (int x = 0; x < width; ++x) {
         const glm::vec4 v = encodePixel(film.at(x, y).rgba, integer);
-        for (int c = 0; c < colorChannels; ++c) line[static_cast<std::size_t>(x) * colorChannels + c] = v[c];
+        for (int c = 0; c < colorChannels; ++c)
+          line[static_cast<std::size_t>(x) * colorChannels + c] = v[c];
       }
       ok = out->write_scanline(y, 0, TypeDesc::FLOAT, line.data());
     }
@@ -237,8 +247,8 @@ void writeImage(const fs::path& path, const ImageFilm& film, const OutputOptions
   fs::rename(tmp, path, ec);
   if (ec) {
     fs::remove(tmp, ec);
-    throw OutputError(path.string() + ": cannot move the finished image into place: " +
-                      ec.message());
+    throw OutputError(path.string() +
+                      ": cannot move the finished image into place: " + ec.message());
   }
 }
 

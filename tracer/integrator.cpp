@@ -51,7 +51,8 @@ float Integrator::ambientVisibility(const glm::vec3& point, const glm::vec3& nor
     const auto index = sampleIndex * static_cast<std::uint32_t>(samples) + k;
     const glm::vec3 local =
         cosineHemisphere(sampler_.get2D(pixel, index, SampleDimension::AmbientOcclusion));
-    const glm::vec3 dir = frame.tangent * local.x + frame.bitangent * local.y + frame.axis * local.z;
+    const glm::vec3 dir =
+        frame.tangent * local.x + frame.bitangent * local.y + frame.axis * local.z;
     // The ray starts on the glyph itself: its own (convex) glyph is skipped, not offset around,
     // so touching neighbours still occlude.
     if (!scene_.occluded({point, dir}, 0.0f, settings_.aoDistance, ignoreGlyph)) ++open;
@@ -67,7 +68,8 @@ ShadedSample Integrator::shade(const geometry::Ray& ray, std::uint64_t pixel,
                                std::uint32_t sampleIndex) const {
   const auto hit = scene_.intersect(ray, 0.0f, kInfinity);
   if (!hit) {
-    const glm::vec4 bg = settings_.transparent ? glm::vec4(0.0f) : glm::vec4(settings_.background, 1.0f);
+    const glm::vec4 bg =
+        settings_.transparent ? glm::vec4(0.0f) : glm::vec4(settings_.background, 1.0f);
     return {bg, 1.0f, 1};
   }
   const scene::GlyphSet& glyphs = scene_.glyphs();

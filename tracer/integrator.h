@@ -44,9 +44,9 @@ struct ShadingSettings {
 };
 
 struct ShadedSample {
-  glm::vec4 rgba;          // linear, premultiplied by alpha
-  float aoVisibility;      // 1 = unoccluded; background counts as 1
-  std::uint32_t rays;      // rays traced for this sample, for the rays/s figure
+  glm::vec4 rgba;      // linear, premultiplied by alpha
+  float aoVisibility;  // 1 = unoccluded; background counts as 1
+  std::uint32_t rays;  // rays traced for this sample, for the rays/s figure
 };
 
 class Integrator {
@@ -59,8 +59,8 @@ class Integrator {
   // Cosine-weighted fraction of the hemisphere around `normal` that is open up to the AO
   // distance, estimated with `samples` rays keyed by (pixel, sampleIndex).
   float ambientVisibility(const glm::vec3& point, const glm::vec3& normal,
-                          std::uint32_t ignoreGlyph, std::uint64_t pixel,
-                          std::uint32_t sampleIndex, int samples) const;
+                          std::uint32_t ignoreGlyph, std::uint64_t pixel, std::uint32_t sampleIndex,
+                          int samples) const;
 
   // The nearest glyph along a ray, for the AOVs.
   std::optional<TraceHit> sceneHit(const geometry::Ray& ray) const;

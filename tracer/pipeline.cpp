@@ -28,13 +28,19 @@ PreparedFrame prepareFrame(const scene::Scene& scene) {
 ShadingSettings shadingSettingsFor(const scene::Scene& s) {
   ShadingSettings out;
   switch (s.glyphs.texture) {
-    case scene::Texture::Flat: out.texture = materials::TextureKind::Flat; break;
-    case scene::Texture::Diffuse: out.texture = materials::TextureKind::Diffuse; break;
-    case scene::Texture::Dipole: out.texture = materials::TextureKind::Dipole; break;
+    case scene::Texture::Flat:
+      out.texture = materials::TextureKind::Flat;
+      break;
+    case scene::Texture::Diffuse:
+      out.texture = materials::TextureKind::Diffuse;
+      break;
+    case scene::Texture::Dipole:
+      out.texture = materials::TextureKind::Dipole;
+      break;
   }
   const scene::DipoleSettings& d = s.glyphs.dipole;
-  out.dipole = {static_cast<float>(d.exponent), static_cast<float>(d.ka),
-                static_cast<float>(d.kd), static_cast<float>(d.ks)};
+  out.dipole = {static_cast<float>(d.exponent), static_cast<float>(d.ka), static_cast<float>(d.kd),
+                static_cast<float>(d.ks)};
   out.ambient = static_cast<float>(s.lighting.ambient);
   out.aoSamples = s.lighting.ao.samples;
   out.aoDistance = static_cast<float>(s.lighting.ao.distance.value_or(1.0));
@@ -49,9 +55,8 @@ ShadingSettings shadingSettingsFor(const scene::Scene& s) {
 
 RenderResult renderFrame(const PreparedFrame& frame, const RenderControl& control) {
   const scene::Scene& s = frame.resolved;
-  const EmbreeScene embree(frame.glyphs,
-                           {s.glyphs.shape, static_cast<float>(s.glyphs.ellipsoidRatio)},
-                           control.threads);
+  const EmbreeScene embree(
+      frame.glyphs, {s.glyphs.shape, static_cast<float>(s.glyphs.ellipsoidRatio)}, control.threads);
   const Camera camera(s.camera, s.output.width, s.output.height);
   const Sampler sampler(s.seed);
   const Integrator integrator(embree, shadingSettingsFor(s), sampler);

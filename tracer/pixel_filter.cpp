@@ -21,8 +21,7 @@ float mitchell1D(float x) {
   const float B = kMitchellB;
   const float C = kMitchellC;
   if (x <= 1.0f) {
-    return ((12 - 9 * B - 6 * C) * x * x * x + (-18 + 12 * B + 6 * C) * x * x + (6 - 2 * B)) /
-           6.0f;
+    return ((12 - 9 * B - 6 * C) * x * x * x + (-18 + 12 * B + 6 * C) * x * x + (6 - 2 * B)) / 6.0f;
   }
   if (x <= 2.0f) {
     return ((-B - 6 * C) * x * x * x + (6 * B + 30 * C) * x * x + (-12 * B - 48 * C) * x +

@@ -4,11 +4,11 @@
 #include <limits>
 #include <mutex>
 
-#include <glm/common.hpp>
-#include <glm/geometric.hpp>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
+#include <glm/common.hpp>
+#include <glm/geometric.hpp>
 
 namespace gt::tracer {
 
@@ -58,8 +58,7 @@ PixelResult Renderer::renderPixel(int x, int y, std::uint64_t* rays,
 
   // AOVs come from the ray through the pixel centre: an id or a depth cannot be averaged.
   const geometry::Ray centreRay = camera_.generateRay(centre);
-  const auto hit =
-      integrator_.sceneHit(centreRay);
+  const auto hit = integrator_.sceneHit(centreRay);
   ++traced;
   if (hit) {
     const glm::vec3 p = centreRay.origin + hit->t * centreRay.direction;
@@ -79,7 +78,8 @@ RenderStats Renderer::render(TileSink& sink,
                              const std::function<void(const RenderProgress&)>& progress,
                              const std::atomic<bool>* cancel) const {
   const auto start = std::chrono::steady_clock::now();
-  const std::vector<TileRect> tiles = makeTiles(settings_.width, settings_.height, settings_.tileSize);
+  const std::vector<TileRect> tiles =
+      makeTiles(settings_.width, settings_.height, settings_.tileSize);
   std::atomic<std::uint64_t> totalRays{0};
   std::atomic<std::size_t> tilesDone{0};
   std::atomic<bool> stopped{false};
@@ -103,7 +103,8 @@ RenderStats Renderer::render(TileSink& sink,
             for (int y = rect.y0; y < rect.y1; ++y) {
               for (int x = rect.x0; x < rect.x1; ++x) {
                 PixelResult& out =
-                    buffer.pixels[static_cast<std::size_t>(y - rect.y0) * rect.width() + (x - rect.x0)];
+                    buffer.pixels[static_cast<std::size_t>(y - rect.y0) * rect.width() +
+                                  (x - rect.x0)];
                 if (settings_.onlyPixel && *settings_.onlyPixel != glm::ivec2(x, y)) {
                   out = PixelResult{glm::vec4(0.0f), std::numeric_limits<float>::infinity(),
                                     glm::vec3(0.0f), 1.0f, kBackgroundId};

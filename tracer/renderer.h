@@ -47,7 +47,8 @@ class Renderer {
 
   // `progress` is called after each tile, serialised (never concurrently). A set `cancel`
   // stops scheduling new tiles; tiles already running finish.
-  RenderStats render(TileSink& sink, const std::function<void(const RenderProgress&)>& progress = {},
+  RenderStats render(TileSink& sink,
+                     const std::function<void(const RenderProgress&)>& progress = {},
                      const std::atomic<bool>* cancel = nullptr) const;
 
   // One pixel, all samples (or just `onlySample`): what the tiles compute for it.

@@ -34,7 +34,9 @@ std::uint32_t reverseBits(std::uint32_t x) {
 }
 
 // Sobol' dimension 0 is the van der Corput sequence in base 2.
-std::uint32_t sobolDimension0(std::uint32_t index) { return reverseBits(index); }
+std::uint32_t sobolDimension0(std::uint32_t index) {
+  return reverseBits(index);
+}
 
 // Sobol' dimension 1: generator matrix with direction numbers v_k = v_{k-1} ^ (v_{k-1} >> 1)
 // (primitive polynomial x + 1), the Pascal matrix mod 2.
