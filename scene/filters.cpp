@@ -131,8 +131,9 @@ void resolveDefaults(Scene& scene, const VectorField& field, const FieldStats& s
   }
 }
 
-float visibility(ScaleMapping mapping, float s, float x) {
-  x = std::max(x, 0.0f);
+float visibility(ScaleMapping mapping, float scaleFactor, float normalizedMagnitude) {
+  const float s = scaleFactor;
+  const float x = std::max(normalizedMagnitude, 0.0f);
   float v = 1.0f;
   switch (mapping) {
     case ScaleMapping::Linear:

@@ -434,7 +434,7 @@ class TableReader {
   E choice(std::string_view key, const Names& names, E fallback) {
     const toml::node* n = take(key);
     if (n == nullptr) return fallback;
-    const std::string given = chosenName(*n, key, names);
+    std::string given = chosenName(*n, key, names);
     for (const auto& entry : names)
       if (entry.name == given) return entry.value;
     failChoice(*n, key, given, names);

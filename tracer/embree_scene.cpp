@@ -165,15 +165,21 @@ bool EmbreeScene::memoryMonitor(void* self, ssize_t bytes, bool /*post*/) {
 EmbreeScene::EmbreeScene(const scene::GlyphSet& glyphs, const GlyphGeometryParams& params,
                          int buildThreads)
     : glyphs_(glyphs), params_(params) {
-  const std::string config = buildThreads > 0 ? "threads=" + std::to_string(buildThreads) : "";
-  device_ = rtcNewDevice(config.empty() ? nullptr : config.c_str());
+  // Up to two glyphs per BVH leaf (Embree's default for user geometry is one): fewer inner
+  // nodes, so a 1M-glyph BVH8 needs 71 instead of 88 bytes per glyph at the same speed
+  // (docs/performance.md). Each glyph of a leaf still gets its own callback: nothing else changes.
+  std::string config = "object_accel_max_leaf_size=2";
+  if (buildThreads > 0) config += ",threads=" + std::to_string(buildThreads);
+  device_ = rtcNewDevice(config.c_str());
   if (device_ == nullptr) throw std::runtime_error("Embree: cannot create a device");
   rtcSetDeviceMemoryMonitorFunction(device_, &EmbreeScene::memoryMonitor, this);
 
   const auto start = std::chrono::steady_clock::now();
   scene_ = rtcNewScene(device_);
-  // Glyph scenes are large and static: favour memory (compact nodes) and build quality.
-  rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_COMPACT);
+  // No RTC_SCENE_FLAG_COMPACT: for user geometry its only effect is BVH4 instead of BVH8 on AVX
+  // CPUs, which cost 15% of the primary and 20% of the AO throughput for 14 bytes per glyph;
+  // two-glyph leaves (above) save more than that (docs/performance.md).
+  rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_NONE);
   rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_MEDIUM);
 
   geometryData_ = std::make_unique<GeometryData>(GeometryData{&glyphs_, params_});

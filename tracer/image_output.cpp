@@ -73,10 +73,16 @@ glm::vec4 encodePixel(const glm::vec4& premultiplied, bool integerEncoding) {
 }
 
 std::string metadataBlock(const ImageMetadata& m) {
-  std::string text = "glyphtrace " + m.version + "\nscene_sha256 = " + m.sceneSha256 +
-                     "\nseed = " + std::to_string(m.seed) + "\n";
-  for (const auto& [k, v] : m.extra) text += k + " = " + v + "\n";
-  text += "--- resolved scene ---\n" + m.resolvedScene;
+  std::string text = "glyphtrace ";
+  text += m.version;
+  text += "\nscene_sha256 = ";
+  text += m.sceneSha256;
+  text += "\nseed = ";
+  text += std::to_string(m.seed);
+  text += "\n";
+  for (const auto& [k, v] : m.extra) text.append(k).append(" = ").append(v).append("\n");
+  text += "--- resolved scene ---\n";
+  text += m.resolvedScene;
   return text;
 }
 
@@ -85,7 +91,7 @@ void appendBytes(std::vector<unsigned char>& out, const void* data, std::size_t 
   out.insert(out.end(), p, p + n);
 }
 
-void appendChannel(std::vector<unsigned char>& out, float value, TypeDesc type) {
+void appendChannel(std::vector<unsigned char>& out, float value, const TypeDesc& type) {
   if (type == TypeDesc::HALF) {
     const half h(value);
     appendBytes(out, &h, sizeof h);
@@ -154,8 +160,12 @@ void checkOutputWritable(const fs::path& path) {
 fs::path temporaryPathFor(const fs::path& path) {
   // Same folder (so the rename is atomic on one file system) and the same extension (OIIO
   // picks the writer by extension); the pid keeps concurrent renders apart.
-  const std::string name =
-      "." + path.stem().string() + ".tmp-" + std::to_string(::getpid()) + path.extension().string();
+  // Built by appending: GCC 12 warns (-Wrestrict, a known false positive) on the "." + ... chain.
+  std::string name = ".";
+  name += path.stem().string();
+  name += ".tmp-";
+  name += std::to_string(::getpid());
+  name += path.extension().string();
   return path.parent_path() / name;
 }
 
@@ -172,7 +182,7 @@ void writeImage(const fs::path& path, const ImageFilm& film, const OutputOptions
   OIIO::ImageSpec spec(width, height, colorChannels, oiioType(pixelType));
   spec.channelnames = {"R", "G", "B"};
   if (options.transparent) {
-    spec.channelnames.push_back("A");
+    spec.channelnames.emplace_back("A");
     spec.alpha_channel = 3;
   }
   if (exr) {
@@ -181,10 +191,10 @@ void writeImage(const fs::path& path, const ImageFilm& film, const OutputOptions
     for (const char* aov : {"Z", "N.x", "N.y", "N.z", "AO"}) {
       spec.channelnames.emplace_back(aov);
       // Depth needs float's range; the rest follow the colour type.
-      spec.channelformats.push_back(std::string(aov) == "Z" ? TypeDesc::FLOAT : colorType);
+      spec.channelformats.emplace_back(std::string(aov) == "Z" ? TypeDesc::FLOAT : colorType);
     }
     spec.channelnames.emplace_back("id");
-    spec.channelformats.push_back(TypeDesc::UINT32);
+    spec.channelformats.emplace_back(TypeDesc::UINT32);
     spec.nchannels = static_cast<int>(spec.channelnames.size());
     spec.z_channel = colorChannels;
     spec.attribute("compression", "zip");

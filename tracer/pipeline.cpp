@@ -25,7 +25,8 @@ PreparedFrame prepareFrame(const scene::Scene& scene) {
   return frame;
 }
 
-ShadingSettings shadingSettingsFor(const scene::Scene& s) {
+ShadingSettings shadingSettingsFor(const scene::Scene& resolved) {
+  const scene::Scene& s = resolved;
   ShadingSettings out;
   switch (s.glyphs.texture) {
     case scene::Texture::Flat:
