@@ -63,6 +63,20 @@ TEST(Sampler, FirstPowerOfTwoPointsAreStratified) {
   }
 }
 
+// The table-driven generator against the textbook bit loop over the generator matrix.
+TEST(Sampler, SobolDimension1MatchesItsGeneratorMatrix) {
+  std::mt19937 rng(2);
+  for (int i = 0; i < 100000; ++i) {
+    const std::uint32_t index = i < 1000 ? static_cast<std::uint32_t>(i) : rng();
+    std::uint32_t expected = 0;
+    std::uint32_t bits = index;
+    for (std::uint32_t v = 1u << 31; bits != 0; bits >>= 1, v ^= v >> 1) {
+      if (bits & 1u) expected ^= v;
+    }
+    ASSERT_EQ(sobolDimension1(index), expected) << index;
+  }
+}
+
 TEST(Sampler, NeighbouringPixelsAreDecorrelated) {
   const Sampler s(1);
   // Correlation of the first sample's x between pixel p and p+1 over many pixels.

@@ -44,13 +44,13 @@ float Integrator::ambientVisibility(const glm::vec3& point, const glm::vec3& nor
                                     std::uint32_t sampleIndex, int samples) const {
   if (samples <= 0) return 1.0f;
   const geometry::Frame frame = geometry::frameAround(normal);
+  const SampleSequence directions = sampler_.sequence(pixel, SampleDimension::AmbientOcclusion);
   int open = 0;
   for (int k = 0; k < samples; ++k) {
     // One low-discrepancy sequence per pixel spans all camera samples, so the AO directions of
     // the whole pixel are stratified together, not just those of one camera sample.
     const auto index = sampleIndex * static_cast<std::uint32_t>(samples) + k;
-    const glm::vec3 local =
-        cosineHemisphere(sampler_.get2D(pixel, index, SampleDimension::AmbientOcclusion));
+    const glm::vec3 local = cosineHemisphere(directions.at(index));
     const glm::vec3 dir =
         frame.tangent * local.x + frame.bitangent * local.y + frame.axis * local.z;
     // The ray starts on the glyph itself: its own (convex) glyph is skipped, not offset around,

@@ -10,6 +10,7 @@ namespace {
 // Table resolution for the filter's inverse CDF: fine enough that the tabulated pdf follows
 // |f| to well under 1% for every filter here.
 constexpr int kTableSize = 512;
+constexpr int kGuideSize = 1024;
 // Gaussian: σ = radius / 3 puts the truncation at 3σ, where the tail is ~1% of the peak.
 constexpr float kGaussianRadiusInSigmas = 3.0f;
 // Mitchell–Netravali's recommended B = C = 1/3.
@@ -42,6 +43,9 @@ float blackmanHarris1D(float x, float radius) {
 }  // namespace
 
 PixelFilter::PixelFilter(scene::PixelFilter kind, float radius) : kind_(kind), radius_(radius) {
+  const float sigma = radius_ / kGaussianRadiusInSigmas;
+  gaussianK_ = 1.0f / (2.0f * sigma * sigma);
+  gaussianTail_ = std::exp(-radius_ * radius_ * gaussianK_);
   cdf_.resize(kTableSize + 1);
   absValue_.resize(kTableSize);
   cdf_[0] = 0.0f;
@@ -61,6 +65,15 @@ PixelFilter::PixelFilter(scene::PixelFilter kind, float radius) : kind_(kind), r
   }
   integralAbs_ = static_cast<float>(running);
   for (float& c : cdf_) c = static_cast<float>(c / running);
+  // Guide table: the first cell whose CDF interval can hold u ∈ [k/G, (k+1)/G), so sampling
+  // starts a step or two from its answer instead of binary-searching the whole CDF.
+  guide_.resize(kGuideSize);
+  int guideCell = 0;
+  for (int k = 0; k < kGuideSize; ++k) {
+    const float u = static_cast<float>(k) / kGuideSize;
+    while (guideCell + 1 < kTableSize && cdf_[guideCell + 1] <= u) ++guideCell;
+    guide_[k] = guideCell;
+  }
 }
 
 float PixelFilter::evaluate1D(float x) const {
@@ -71,11 +84,8 @@ float PixelFilter::evaluate1D(float x) const {
       return 1.0f;
     case scene::PixelFilter::Tent:
       return 1.0f - std::abs(x) / r;
-    case scene::PixelFilter::Gaussian: {
-      const float sigma = r / kGaussianRadiusInSigmas;
-      const float k = 1.0f / (2.0f * sigma * sigma);
-      return std::max(0.0f, std::exp(-x * x * k) - std::exp(-r * r * k));
-    }
+    case scene::PixelFilter::Gaussian:
+      return std::max(0.0f, std::exp(-x * x * gaussianK_) - gaussianTail_);
     case scene::PixelFilter::Mitchell:
       // Mitchell is defined on [−2, 2]; stretch it to the radius.
       return mitchell1D(2.0f * x / r);
@@ -86,9 +96,9 @@ float PixelFilter::evaluate1D(float x) const {
 }
 
 float PixelFilter::sample1D(float u, float* weight) const {
-  const auto it = std::upper_bound(cdf_.begin(), cdf_.end(), u);
-  int cell = static_cast<int>(it - cdf_.begin()) - 1;
-  cell = std::clamp(cell, 0, kTableSize - 1);
+  const int k = std::clamp(static_cast<int>(u * kGuideSize), 0, kGuideSize - 1);
+  int cell = guide_[k];
+  while (cell + 1 < kTableSize && cdf_[cell + 1] <= u) ++cell;
   // Skip empty cells (zero crossings of Mitchell) that upper_bound can land next to.
   while (absValue_[cell] == 0.0f && cell + 1 < kTableSize) ++cell;
   const float lo = cdf_[cell];

@@ -47,7 +47,10 @@ class PixelFilter {
   // Piecewise-constant distribution of |f| over [−r, r].
   std::vector<float> cdf_;
   std::vector<float> absValue_;
+  std::vector<int> guide_;
   float integralAbs_ = 0.0f;
+  float gaussianK_ = 0.0f;     // 1 / 2σ²
+  float gaussianTail_ = 0.0f;  // exp(−r²/2σ²), subtracted so the filter reaches 0 at r
 };
 
 }  // namespace gt::tracer

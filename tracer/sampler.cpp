@@ -39,13 +39,36 @@ std::uint32_t sobolDimension0(std::uint32_t index) {
 }
 
 // Sobol' dimension 1: generator matrix with direction numbers v_k = v_{k-1} ^ (v_{k-1} >> 1)
-// (primitive polynomial x + 1), the Pascal matrix mod 2.
-std::uint32_t sobolDimension1(std::uint32_t index) {
-  std::uint32_t result = 0;
-  for (std::uint32_t v = 1u << 31; index != 0; index >>= 1, v ^= v >> 1) {
-    if (index & 1u) result ^= v;
+// (primitive polynomial x + 1), the Pascal matrix mod 2. Applied a byte at a time through
+// tables of the XOR of the matrix columns each byte value selects: four lookups per point
+// instead of a 32-step loop (the sampler is on the path of every ray).
+namespace {
+struct SobolDimension1Tables {
+  std::uint32_t table[4][256];
+  SobolDimension1Tables() {
+    std::uint32_t columns[32];
+    std::uint32_t v = 1u << 31;
+    for (auto& c : columns) {
+      c = v;
+      v ^= v >> 1;
+    }
+    for (int byte = 0; byte < 4; ++byte) {
+      for (int value = 0; value < 256; ++value) {
+        std::uint32_t x = 0;
+        for (int bit = 0; bit < 8; ++bit) {
+          if (value & (1 << bit)) x ^= columns[8 * byte + bit];
+        }
+        table[byte][value] = x;
+      }
+    }
   }
-  return result;
+};
+const SobolDimension1Tables kSobol1;
+}  // namespace
+
+std::uint32_t sobolDimension1(std::uint32_t index) {
+  return kSobol1.table[0][index & 0xffu] ^ kSobol1.table[1][(index >> 8) & 0xffu] ^
+         kSobol1.table[2][(index >> 16) & 0xffu] ^ kSobol1.table[3][index >> 24];
 }
 
 // Nested uniform (Owen) scrambling: a hash that only lets each bit depend on the bits above it
@@ -60,21 +83,25 @@ std::uint32_t owenScramble(std::uint32_t x, std::uint32_t seed) {
   return reverseBits(x);
 }
 
-glm::vec2 Sampler::get2D(std::uint64_t pixel, std::uint32_t index,
-                         SampleDimension dimension) const {
-  const std::uint64_t key =
-      hashCombine(hashCombine(seed_, pixel), static_cast<std::uint64_t>(dimension));
+SampleSequence Sampler::sequence(std::uint64_t pixel, SampleDimension dimension) const {
+  SampleSequence seq;
+  seq.kind_ = kind_;
+  seq.key_ = hashCombine(hashCombine(seed_, pixel), static_cast<std::uint64_t>(dimension));
+  const std::uint64_t seeds = mix64(seq.key_);
+  seq.shuffleSeed_ = static_cast<std::uint32_t>(seeds);
+  seq.seedX_ = static_cast<std::uint32_t>(seeds >> 32);
+  seq.seedY_ = static_cast<std::uint32_t>(mix64(seeds));
+  return seq;
+}
+
+glm::vec2 SampleSequence::at(std::uint32_t index) const {
   if (kind_ == SamplerKind::Independent) {
-    const std::uint64_t h = hashCombine(key, index);
+    const std::uint64_t h = hashCombine(key_, index);
     return {toUnit(static_cast<std::uint32_t>(h)), toUnit(static_cast<std::uint32_t>(h >> 32))};
   }
-  const std::uint64_t seeds = mix64(key);
-  const auto shuffleSeed = static_cast<std::uint32_t>(seeds);
-  const auto seedX = static_cast<std::uint32_t>(seeds >> 32);
-  const auto seedY = static_cast<std::uint32_t>(mix64(seeds));
-  const std::uint32_t shuffled = owenScramble(index, shuffleSeed);
-  return {toUnit(owenScramble(sobolDimension0(shuffled), seedX)),
-          toUnit(owenScramble(sobolDimension1(shuffled), seedY))};
+  const std::uint32_t shuffled = owenScramble(index, shuffleSeed_);
+  return {toUnit(owenScramble(sobolDimension0(shuffled), seedX_)),
+          toUnit(owenScramble(sobolDimension1(shuffled), seedY_))};
 }
 
 }  // namespace gt::tracer

@@ -26,13 +26,30 @@ enum class SamplerKind {
   Independent,  // hashed uniform random numbers, for comparison in tests
 };
 
+// The samples of one (pixel, dimension) pair: the hashing that keys them is done once, so
+// drawing many points (AO directions) costs only the scrambles.
+class SampleSequence {
+ public:
+  glm::vec2 at(std::uint32_t index) const;
+
+ private:
+  friend class Sampler;
+  std::uint64_t key_ = 0;
+  std::uint32_t shuffleSeed_ = 0, seedX_ = 0, seedY_ = 0;
+  SamplerKind kind_ = SamplerKind::Sobol;
+};
+
 class Sampler {
  public:
   Sampler(std::uint64_t seed, SamplerKind kind = SamplerKind::Sobol) : seed_(seed), kind_(kind) {}
 
   // A point in [0, 1)². `pixel` is a linear pixel index (y · width + x); `index` counts the
   // samples of that pixel in that dimension.
-  glm::vec2 get2D(std::uint64_t pixel, std::uint32_t index, SampleDimension dimension) const;
+  glm::vec2 get2D(std::uint64_t pixel, std::uint32_t index, SampleDimension dimension) const {
+    return sequence(pixel, dimension).at(index);
+  }
+
+  SampleSequence sequence(std::uint64_t pixel, SampleDimension dimension) const;
 
  private:
   std::uint64_t seed_;
