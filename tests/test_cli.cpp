@@ -332,6 +332,26 @@ TEST(Cli, PlainProgressLinesWhenNotATerminal) {
   EXPECT_EQ(r.err.find('\r'), std::string::npos) << "terminal bar drawn into a pipe";
 }
 
+// On a terminal the progress is a bar redrawn in place. `script` gives the child a pty.
+TEST(Cli, ProgressBarOnATerminal) {
+  if (std::system("command -v script >/dev/null 2>&1") != 0) GTEST_SKIP() << "no script(1)";
+  TempDir dir;
+  const std::string inner = std::string(GT_BINARY) + " render " + quote(kExample) + " -o " +
+                            quote((dir / "p.png").string()) +
+                            " --width 160 --height 90 --samples 1";
+  const std::string cmd = "script -qec " + quote(inner) + " /dev/null";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (std::fgets(buf.data(), buf.size(), pipe) != nullptr) out += buf.data();
+  ASSERT_EQ(pclose(pipe), 0) << out;
+  EXPECT_NE(out.find('\r'), std::string::npos) << out;
+  EXPECT_NE(out.find("] 100.0%"), std::string::npos) << out;
+  EXPECT_NE(out.find("ETA"), std::string::npos) << out;
+  EXPECT_EQ(out.find("render: 100.0% ("), std::string::npos) << "plain lines on a terminal";
+}
+
 TEST(Cli, InterruptLeavesNoImage) {
   TempDir dir;
   const fs::path out = dir / "big.png";

@@ -10,6 +10,7 @@
 
 #include "geometry/ellipsoid.h"
 #include "geometry/sphere.h"
+#include "materials/textures.h"
 #include "tracer/camera.h"
 #include "tracer/embree_scene.h"
 #include "tracer/film.h"
@@ -367,6 +368,43 @@ TEST(Reproducibility, SinglePixelDebugRenderMatchesFullRender) {
   // Averaging the four single-sample renders by their weights gives the full pixel back.
   const PixelResult p = full.renderPixel(13, 17);
   EXPECT_EQ(std::memcmp(&p.rgba, &film.at(13, 17).rgba, sizeof(glm::vec4)), 0);
+}
+
+// The dipole seen through the whole tracer: a glyph whose vector points at the camera shows its
+// bright pole in the middle of its image; pointing away, its dark pole. Both shapes, their own
+// thesis constants.
+TEST(Dipole, BrightPoleTowardsTheVectorDarkPoleAway) {
+  for (auto shape : {scene::GlyphShape::Sphere, scene::GlyphShape::Ellipsoid}) {
+    float centre[2] = {0, 0};
+    for (int facing = 0; facing < 2; ++facing) {
+      const glm::vec3 towardsCamera(0, -1, 0);
+      scene::GlyphSet g;
+      g.push(glm::vec3(0), facing == 0 ? towardsCamera : -towardsCamera, 1.0f, 1.0f,
+             glm::vec3(0.5f, 0.3f, 0.2f), 0);
+      const EmbreeScene embree(g, {shape, 0.35f});
+      scene::CameraSettings c;
+      c.position = glm::dvec3(0, -5, 0);
+      c.lookAt = glm::dvec3(0);
+      c.fov = 30;
+      const Camera camera(c, 33, 33);
+      const Sampler sampler(0);
+      ShadingSettings s;
+      s.dipole = shape == scene::GlyphShape::Sphere ? materials::kSphereDipole
+                                                    : materials::kEllipsoidDipole;
+      s.lightDirection = glm::vec3(0, -1, 0);  // light from the camera: no shading asymmetry
+      const Integrator integrator(embree, s, sampler);
+      const PixelFilter filter(scene::PixelFilter::Box, 0.5f);
+      RenderSettings rs;
+      rs.width = rs.height = 33;
+      rs.samples = 4;
+      const Renderer renderer(camera, integrator, filter, sampler, rs);
+      const PixelResult p = renderer.renderPixel(16, 16);
+      ASSERT_EQ(p.id, 0u);
+      centre[facing] = 0.2126f * p.rgba.r + 0.7152f * p.rgba.g + 0.0722f * p.rgba.b;
+    }
+    EXPECT_GT(centre[0], 0.7f) << "bright pole, shape " << static_cast<int>(shape);
+    EXPECT_LT(centre[1], 0.01f) << "dark pole, shape " << static_cast<int>(shape);
+  }
 }
 
 TEST(Robustness, ZeroDirectionGlyphsShadeFinite) {
