@@ -63,6 +63,9 @@
 
 namespace {
 
+// The glyphs' grey in the Tachyon comparison, linear, in both renderers' scenes.
+constexpr double kTachyonGrey = 0.8;
+
 using gt::geometry::Ray;
 using gt::scene::GlyphSet;
 using gt::scene::GlyphShape;
@@ -215,7 +218,7 @@ GlyphSet makeGlyphs(std::size_t n) {
       d = glm::vec3(unit(rng), unit(rng), unit(rng));
     } while (glm::dot(d, d) > 1.0f || glm::dot(d, d) < 1e-6f);
     const float m = magnitude(rng);
-    g.push(c, glm::normalize(d), m, kGlyphSize * m, glm::vec3(0.8f), static_cast<std::uint32_t>(i));
+    g.push(c, glm::normalize(d), m, kGlyphSize * m);
   }
   return g;
 }
@@ -859,10 +862,11 @@ void writeTachyonScene(const std::filesystem::path& path, const GlyphSet& g, con
                "  UPDIR %.9g %.9g %.9g\n"
                "END_CAMERA\n"
                "BACKGROUND 1 1 1\n"
-               "TEXDEF glyph AMBIENT 0 DIFFUSE 1 SPECULAR 0 OPACITY 1 COLOR 0.8 0.8 0.8 "
+               "TEXDEF glyph AMBIENT 0 DIFFUSE 1 SPECULAR 0 OPACITY 1 COLOR %g %g %g "
                "TEXFUNC 0\n",
                g.count(), o.width, o.height, o.aoSamples, o.width, o.height, o.aoSamples, zoom,
-               eye.x, eye.y, eye.z, view.x, view.y, view.z, up.x, up.y, up.z);
+               eye.x, eye.y, eye.z, view.x, view.y, view.z, up.x, up.y, up.z, kTachyonGrey,
+               kTachyonGrey, kTachyonGrey);
   for (std::size_t i = 0; i < g.count(); ++i) {
     const glm::vec3 c = g.center[i] * mirror;
     std::fprintf(f, "SPHERE CENTER %.9g %.9g %.9g RAD %.9g glyph\n", c.x, c.y, c.z, g.size[i]);
@@ -896,6 +900,7 @@ int runTachyonMode(const Options& o) {
   gt::tracer::ShadingSettings shading;
   shading.texture = gt::materials::TextureKind::Diffuse;  // base colour, lit: AO only
   shading.ambient = 1.0f;                                 // colour = base · AO visibility
+  shading.coloring.constant = glm::vec3(kTachyonGrey);    // Tachyon's TEXDEF COLOR
   shading.aoSamples = o.aoSamples;
   shading.aoDistance = o.aoDistance;
   shading.aoStrength = 1.0f;

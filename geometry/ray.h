@@ -36,6 +36,27 @@ struct Crossings {
   void add(float value) { t[count++] = value; }
 };
 
+// Roots of |o + t·d|² = r² for a sphere of radius r at the origin and a unit direction d: the
+// same distance-to-centre form as below, in world units (scale-free: every term is relative to
+// r²), without the normalisation a general direction needs. The hot path for sphere glyphs.
+inline Crossings sphereCrossings(const glm::vec3& o, const glm::vec3& d, float radius, float tMin,
+                                 float tMax) {
+  Crossings out;
+  const float r2 = radius * radius;
+  const float b = glm::dot(o, d);
+  const glm::vec3 closest = o - b * d;
+  const float disc = r2 - glm::dot(closest, closest);
+  if (disc < 0.0f) return out;
+  const float c = glm::dot(o, o) - r2;
+  const float q = -b - std::copysign(std::sqrt(disc), b);
+  float t0 = (q != 0.0f) ? c / q : 0.0f;
+  float t1 = q;
+  if (t0 > t1) std::swap(t0, t1);
+  if (t0 > tMin && t0 < tMax) out.add(t0);
+  if (t1 > tMin && t1 < tMax && t1 != t0) out.add(t1);
+  return out;
+}
+
 // Roots of |o + t·d|² = 1 for a unit-radius sphere at the origin, with d of any length, kept
 // only when inside (tMin, tMax). Uses the distance-to-centre form of the discriminant
 // (Haines et al., "Precision Improvements for Ray/Sphere Intersection", Ray Tracing Gems ch. 7)

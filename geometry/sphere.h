@@ -25,13 +25,11 @@ class Sphere {
     return {center_ - r, center_ + r};
   }
 
-  // Crossings in (tMin, tMax). Works in the sphere's own scale (origin relative to the centre,
-  // divided by the radius) so sizes from 1e-3 to 1e5 keep the same relative precision.
+  // Crossings in (tMin, tMax), relative to the centre in the distance-to-centre form, so sizes
+  // from 1e-3 to 1e5 keep the same relative precision.
   Crossings Intersect(const Ray& ray, float tMin, float tMax) const {
     if (!(radius_ > 0.0f)) return {};
-    const float inv = 1.0f / radius_;
-    // A unit direction scaled by 1/r keeps t in world units.
-    return unitSphereCrossings((ray.origin - center_) * inv, ray.direction * inv, tMin, tMax);
+    return sphereCrossings(ray.origin - center_, ray.direction, radius_, tMin, tMax);
   }
 
   bool IntersectP(const Ray& ray, float tMin, float tMax) const {

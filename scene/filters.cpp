@@ -171,25 +171,30 @@ glm::vec3 jitterOffset(std::uint64_t pointIndex, std::uint64_t seed, const glm::
   return glm::vec3((2.0 * u - 1.0) * amount * spacing);
 }
 
-GlyphSet buildGlyphs(const Scene& scene, const VectorField& field, GlyphBuildReport* report) {
+materials::ColorMapping colorMappingFor(const Scene& resolved) {
+  const GlyphSettings& g = resolved.glyphs;
+  materials::ColorMapping m;
+  if (g.color) {
+    m.constant = materials::srgbToLinear(glm::vec3(*g.color));
+    return m;
+  }
+  const glm::dvec2 range = g.colorRange.value_or(glm::dvec2(0.0, 1.0));
+  m.colormap = &materials::Colormap::byName(g.colormap);
+  m.lo = static_cast<float>(range.x);
+  m.hi = static_cast<float>(range.y);
+  return m;
+}
+
+GlyphSet buildGlyphs(const Scene& scene, const VectorField& field, GlyphBuildReport* report,
+                     std::vector<std::uint32_t>* sourceIndex) {
   const GlyphSettings& g = scene.glyphs;
   const float baseSize = static_cast<float>(g.size.value_or(1.0));
   const float magMax = static_cast<float>(g.magnitudeMax.value_or(1.0));
-  const glm::dvec2 range = g.colorRange.value_or(glm::dvec2(0.0, 1.0));
-  const materials::Colormap* colormap =
-      g.color ? nullptr : &materials::Colormap::byName(g.colormap);
-  const glm::vec3 constantColor =
-      g.color ? materials::srgbToLinear(glm::vec3(*g.color)) : glm::vec3(0.0f);
   const bool jitter = g.jitter > 0.0 && field.grid.has_value();
-
-  auto colorOf = [&](float magnitude) {
-    if (!colormap) return constantColor;
-    const double t = (magnitude - range.x) / (range.y - range.x);
-    return (*colormap)(static_cast<float>(t));
-  };
 
   GlyphBuildReport local;
   GlyphSet set;
+  if (sourceIndex) sourceIndex->clear();
   set.reserve(field.vectors.size());
   for (std::size_t i = 0; i < field.vectors.size(); ++i) {
     const glm::vec3& v = field.vectors[i];
@@ -206,8 +211,8 @@ GlyphSet buildGlyphs(const Scene& scene, const VectorField& field, GlyphBuildRep
         ++local.hiddenZero;
         continue;
       }
-      set.push(p, glm::vec3(0.0f), 0.0f, baseSize * kZeroDotScale, colorOf(0.0f),
-               static_cast<std::uint32_t>(i));
+      set.push(p, glm::vec3(0.0f), 0.0f, baseSize * kZeroDotScale);
+      if (sourceIndex) sourceIndex->push_back(static_cast<std::uint32_t>(i));
       continue;
     }
     const float vis = visibility(g.scale, static_cast<float>(g.scaleFactor), magnitude / magMax);
@@ -215,8 +220,8 @@ GlyphSet buildGlyphs(const Scene& scene, const VectorField& field, GlyphBuildRep
       ++local.culledSmall;
       continue;
     }
-    set.push(p, glm::vec3(glm::dvec3(v) / norm), magnitude, baseSize * vis, colorOf(magnitude),
-             static_cast<std::uint32_t>(i));
+    set.push(p, glm::vec3(glm::dvec3(v) / norm), magnitude, baseSize * vis);
+    if (sourceIndex) sourceIndex->push_back(static_cast<std::uint32_t>(i));
   }
   if (report) *report = local;
   return set;

@@ -24,9 +24,11 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <vector>
 
 #include <glm/vec3.hpp>
 
+#include "materials/colormap.h"
 #include "scene/glyph_set.h"
 #include "scene/scene.h"
 #include "scene/vector_field.h"
@@ -68,6 +70,9 @@ float visibility(ScaleMapping mapping, float scaleFactor, float normalizedMagnit
 glm::vec3 jitterOffset(std::uint64_t pointIndex, std::uint64_t seed, const glm::dvec3& spacing,
                        double amount);
 
+// The glyph colour of the resolved scene: its colormap over color_range, or its constant colour.
+materials::ColorMapping colorMappingFor(const Scene& resolved);
+
 struct GlyphBuildReport {
   std::size_t skippedNonFinite = 0;
   std::size_t hiddenZero = 0;
@@ -75,7 +80,10 @@ struct GlyphBuildReport {
 };
 
 // `scene` must be resolved (resolveDefaults).
+// `sourceIndex`, when given, receives the data-point index of each glyph (for picking and
+// tests; the glyph set itself does not carry it).
 GlyphSet buildGlyphs(const Scene& scene, const VectorField& field,
-                     GlyphBuildReport* report = nullptr);
+                     GlyphBuildReport* report = nullptr,
+                     std::vector<std::uint32_t>* sourceIndex = nullptr);
 
 }  // namespace gt::scene

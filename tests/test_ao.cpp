@@ -20,7 +20,7 @@ constexpr float kPi = std::numbers::pi_v<float>;
 
 scene::GlyphSet singleGlyph(const glm::vec3& centre, const glm::vec3& dir, float size) {
   scene::GlyphSet g;
-  g.push(centre, dir, 1.0f, size, glm::vec3(0.5f), 0);
+  g.push(centre, dir, 1.0f, size);
   return g;
 }
 

@@ -104,6 +104,28 @@ void expectVecNear(const glm::vec3& a, const glm::vec3& b, double tol, const std
   EXPECT_NEAR(a.z, b.z, tol) << what;
 }
 
+// Glyph directions are stored octahedrally in 2 × 16 bits: within 1e-4 of the true unit vector.
+constexpr double kDirectionTolerance = 1e-4;
+
+// The glyph set plus what the tests read beside it: each glyph's data point, its decoded
+// direction and its mapped colour (the set stores neither colour nor source index).
+struct Tracked : GlyphSet {
+  std::vector<std::uint32_t> sourceIndex;
+  std::vector<glm::vec3> direction;  // decoded; hides the encoded GlyphSet::direction
+  std::vector<glm::vec3> color;
+};
+
+Tracked track(const Scene& scene, const VectorField& field, GlyphBuildReport* report = nullptr) {
+  Tracked t;
+  static_cast<GlyphSet&>(t) = buildGlyphs(scene, field, report, &t.sourceIndex);
+  const materials::ColorMapping coloring = colorMappingFor(scene);
+  for (std::size_t g = 0; g < t.count(); ++g) {
+    t.direction.push_back(t.directionOf(g));
+    t.color.push_back(coloring(t.magnitude[g]));
+  }
+  return t;
+}
+
 // A field on a regular grid; point (i, j, k) at origin + (i, j, k) * spacing, i fastest.
 VectorField gridField(const glm::ivec3& dims, const glm::dvec3& origin, const glm::dvec3& spacing,
                       std::uint32_t seed) {
@@ -363,7 +385,7 @@ TEST(Jitter, HalfCellKeepsGlyphInsideItsCell) {
   scene.seed = 31337;
   scene.glyphs.jitter = 0.5;
   GlyphBuildReport report;
-  const GlyphSet set = buildGlyphs(scene, field, &report);
+  const Tracked set = track(scene, field, &report);
   ASSERT_EQ(set.count(), field.vectors.size());
   glm::dvec3 maxDelta(0.0);
   for (std::size_t g = 0; g < set.count(); ++g) {
@@ -391,7 +413,7 @@ TEST(Jitter, HalfCellKeepsGlyphInsideItsCell) {
   // A different seed moves the glyphs differently; no jitter leaves them on the grid.
   Scene other = scene;
   other.seed = 31338;
-  const GlyphSet moved = buildGlyphs(other, field);
+  const Tracked moved = track(other, field);
   ASSERT_EQ(moved.count(), set.count());
   std::size_t differing = 0;
   for (std::size_t g = 0; g < set.count(); ++g) differing += moved.center[g] != set.center[g];
@@ -399,7 +421,7 @@ TEST(Jitter, HalfCellKeepsGlyphInsideItsCell) {
 
   Scene still = scene;
   still.glyphs.jitter = 0.0;
-  const GlyphSet onGrid = buildGlyphs(still, field);
+  const Tracked onGrid = track(still, field);
   ASSERT_EQ(onGrid.count(), field.vectors.size());
   for (std::size_t g = 0; g < onGrid.count(); ++g) {
     EXPECT_EQ(onGrid.center[g], field.positions[onGrid.sourceIndex[g]]) << g;
@@ -428,7 +450,7 @@ TEST(BuildGlyphs, SkipsAndCountsNonFinite) {
 
   const Scene scene = explicitScene();
   GlyphBuildReport report;
-  const GlyphSet set = buildGlyphs(scene, f, &report);
+  const Tracked set = track(scene, f, &report);
   EXPECT_EQ(report.skippedNonFinite, 6u);
   EXPECT_EQ(report.hiddenZero, 1u);
   EXPECT_EQ(report.culledSmall, 0u);
@@ -451,7 +473,7 @@ TEST(BuildGlyphs, ZeroVectorsHiddenByDefault) {
   Scene scene = explicitScene();
   ASSERT_EQ(scene.glyphs.zeroVectors, ZeroVectorLook::Hide);
   GlyphBuildReport report;
-  const GlyphSet set = buildGlyphs(scene, f, &report);
+  const Tracked set = track(scene, f, &report);
   EXPECT_EQ(report.hiddenZero, 3u);
   EXPECT_EQ(report.skippedNonFinite, 0u);
   EXPECT_EQ(report.culledSmall, 0u);
@@ -469,7 +491,7 @@ TEST(BuildGlyphs, ZeroVectorsAsDots) {
     scene.glyphs.colorRange = glm::dvec2(0.5, 2.0);  // magnitude 0 lies below: colormap(0)
     scene.glyphs.scale = ScaleMapping::Linear;
     GlyphBuildReport report;
-    const GlyphSet set = buildGlyphs(scene, f, &report);
+    const Tracked set = track(scene, f, &report);
     EXPECT_EQ(report.hiddenZero, 0u) << map;
     ASSERT_EQ(set.count(), 5u) << map;
     const glm::vec3 zeroColour = materials::Colormap::byName(map)(0.0f);
@@ -504,7 +526,7 @@ TEST(BuildGlyphs, DirectionsUnitAndSourceIndexPointsBack) {
   }
   const VectorField f = scatteredField(vectors, 77);
   Scene scene = explicitScene();  // uniform: nothing culled
-  const GlyphSet set = buildGlyphs(scene, f);
+  const Tracked set = track(scene, f);
   ASSERT_EQ(set.count(), f.vectors.size());
   ASSERT_EQ(set.direction.size(), set.count());
   ASSERT_EQ(set.magnitude.size(), set.count());
@@ -521,7 +543,8 @@ TEST(BuildGlyphs, DirectionsUnitAndSourceIndexPointsBack) {
     EXPECT_NEAR(set.magnitude[g], m, 1e-6 * m) << g;
     EXPECT_NEAR(length(set.direction[g]), 1.0, 1e-6) << g;
     const glm::dvec3 expectedDir = glm::dvec3(f.vectors[src]) / m;
-    expectVecNear(set.direction[g], glm::vec3(expectedDir), 1e-6, "direction " + std::to_string(g));
+    expectVecNear(set.direction[g], glm::vec3(expectedDir), kDirectionTolerance,
+                  "direction " + std::to_string(g));
   }
 }
 
@@ -542,7 +565,7 @@ TEST(BuildGlyphs, ExtremeButFiniteMagnitudes) {
   scene.glyphs.scale = ScaleMapping::Uniform;
   resolveDefaults(scene, f, stats);
   GlyphBuildReport report;
-  const GlyphSet set = buildGlyphs(scene, f, &report);
+  const Tracked set = track(scene, f, &report);
   EXPECT_EQ(report.hiddenZero, 0u);
   EXPECT_EQ(report.skippedNonFinite, 0u);
   ASSERT_EQ(set.count(), vectors.size());
@@ -551,7 +574,7 @@ TEST(BuildGlyphs, ExtremeButFiniteMagnitudes) {
     const double m = length(v);
     EXPECT_NEAR(set.magnitude[g], m, 1e-5 * m) << g;
     EXPECT_NEAR(length(set.direction[g]), 1.0, 1e-6) << g;
-    expectVecNear(set.direction[g], glm::vec3(glm::dvec3(v) / m), 1e-6, std::to_string(g));
+    expectVecNear(set.direction[g], glm::vec3(glm::dvec3(v) / m), kDirectionTolerance, std::to_string(g));
     EXPECT_TRUE(finite3(set.color[g])) << g;
     EXPECT_GT(set.size[g], 0.0f) << g;
   }
@@ -569,7 +592,7 @@ TEST(BuildGlyphs, SizeIsSizeTimesVisibility) {
       scene.glyphs.scale = m;
       scene.glyphs.scaleFactor = s;
       GlyphBuildReport report;
-      const GlyphSet set = buildGlyphs(scene, f, &report);
+      const Tracked set = track(scene, f, &report);
       ASSERT_EQ(set.count() + report.culledSmall, f.vectors.size()) << name(m);
       EXPECT_EQ(report.culledSmall, 0u) << name(m) << " s=" << s;
       for (std::size_t g = 0; g < set.count(); ++g) {
@@ -595,7 +618,7 @@ TEST(BuildGlyphs, MinScaleCulls) {
   scene.glyphs.size = 2.0;
   scene.glyphs.minScale = 0.25;
   GlyphBuildReport report;
-  const GlyphSet set = buildGlyphs(scene, f, &report);
+  const Tracked set = track(scene, f, &report);
   EXPECT_EQ(report.culledSmall, 2u);
   EXPECT_EQ(report.hiddenZero, 0u);
   // Exactly at min_scale is not "below" it: kept.
@@ -611,7 +634,7 @@ TEST(BuildGlyphs, MinScaleCulls) {
   scene.glyphs.minScale = 0.0;
   scene.glyphs.scale = ScaleMapping::Power;
   scene.glyphs.scaleFactor = 200.0;
-  const GlyphSet all = buildGlyphs(scene, f, &report);
+  const Tracked all = track(scene, f, &report);
   EXPECT_EQ(all.count() + report.culledSmall, mags.size());
   for (std::size_t g = 0; g < all.count(); ++g) EXPECT_GT(all.size[g], 0.0f) << g;
 }
@@ -629,7 +652,7 @@ TEST(BuildGlyphs, ColormapEndpointsAndMidpoint) {
     Scene scene = explicitScene();
     scene.glyphs.colormap = map;
     scene.glyphs.colorRange = glm::dvec2(0.5, 2.0);
-    const GlyphSet set = buildGlyphs(scene, f);
+    const Tracked set = track(scene, f);
     ASSERT_EQ(set.count(), vectors.size()) << map;
     const std::array<glm::vec3, 5> expected = {c0, c1, cm(0.5f), c0, c1};
     for (std::size_t g = 0; g < set.count(); ++g) {
@@ -664,7 +687,7 @@ TEST(BuildGlyphs, DefaultColorRangeRunsFromZeroToTheRobustMaximum) {
   scene.glyphs.colormap = "plasma";
   scene.glyphs.scale = ScaleMapping::Uniform;
   resolveDefaults(scene, f, computeStats(f));
-  const GlyphSet set = buildGlyphs(scene, f);
+  const Tracked set = track(scene, f);
   ASSERT_EQ(set.count(), f.vectors.size());
   const materials::Colormap& cm = materials::Colormap::byName("plasma");
   for (std::size_t g = 0; g < set.count(); ++g) {
@@ -684,7 +707,7 @@ TEST(BuildGlyphs, ConstantColourDecodedFromSrgb) {
   Scene scene = explicitScene();
   scene.glyphs.color = srgb;
   scene.glyphs.zeroVectors = ZeroVectorLook::Dot;
-  const GlyphSet set = buildGlyphs(scene, f);
+  const Tracked set = track(scene, f);
   ASSERT_EQ(set.count(), 4u);
   const glm::vec3 viaLibrary = materials::srgbToLinear(glm::vec3(srgb));
   const glm::vec3 byHand(decodeSrgb(srgb.x), decodeSrgb(srgb.y), decodeSrgb(srgb.z));
@@ -974,6 +997,54 @@ TEST(ResolveDefaults, OrthographicViewHeightContainsData) {
       }
     }
   }
+}
+
+}  // namespace
+}  // namespace gt::scene
+
+namespace gt::scene {
+namespace {
+
+// ---------------------------------------------------------------------------------------------
+// The glyph set's octahedral direction encoding.
+
+TEST(GlyphSetDirections, RoundTripWithinTheQuantisationBound) {
+  std::mt19937 rng(77);
+  std::normal_distribution<double> n(0.0, 1.0);
+  double worst = 0.0;
+  std::vector<glm::dvec3> cases = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0},
+                                   {0, 0, 1}, {0, 0, -1}, {1, 1, 1}, {-1, -1, -1}};
+  for (int i = 0; i < 200000; ++i) cases.emplace_back(n(rng), n(rng), n(rng));
+  for (const glm::dvec3& raw : cases) {
+    const glm::dvec3 v = glm::normalize(raw);
+    const std::uint32_t code = encodeDirection(glm::vec3(v));
+    ASSERT_NE(code, kZeroDirection);
+    const glm::dvec3 back(decodeDirection(code));
+    EXPECT_NEAR(glm::length(back), 1.0, 1e-6);
+    worst = std::max(worst, glm::length(back - v));
+  }
+  // 16 bits over [−1, 1] on the octahedron: half a quantum (1.5e-5) stretched by at most ~4 where
+  // the octahedron is most oblique to the sphere; measured 6.3e-5 (0.0036°).
+  EXPECT_LT(worst, kDirectionTolerance) << worst;
+}
+
+TEST(GlyphSetDirections, ZeroIsReservedAndNeverProduced) {
+  EXPECT_EQ(encodeDirection(glm::vec3(0.0f)), kZeroDirection);
+  EXPECT_EQ(encodeDirection(glm::vec3(-0.0f, 0.0f, -0.0f)), kZeroDirection);
+  EXPECT_EQ(decodeDirection(kZeroDirection), glm::vec3(0.0f));
+  // The one real direction whose code would be all ones (−1/32767, −1/32767 on the folded
+  // octahedron, i.e. almost straight down) still decodes to a unit vector near it.
+  const glm::vec3 nearlyDown = glm::normalize(glm::vec3(-1e-5f, -1e-5f, -1.0f));
+  const std::uint32_t code = encodeDirection(nearlyDown);
+  EXPECT_NE(code, kZeroDirection);
+  EXPECT_LT(glm::length(decodeDirection(code) - nearlyDown), 1e-3f);
+}
+
+TEST(GlyphSetDirections, TwentyFourBytesPerGlyph) {
+  GlyphSet set;
+  set.reserve(1000);
+  for (int i = 0; i < 1000; ++i) set.push(glm::vec3(static_cast<float>(i)), glm::vec3(1, 0, 0), 1.0f, 1.0f);
+  EXPECT_EQ(set.bytes(), 1000u * 24u);
 }
 
 }  // namespace

@@ -198,7 +198,7 @@ scene::GlyphSet randomGlyphs(int n, std::uint32_t seed) {
   for (int i = 0; i < n; ++i) {
     glm::vec3 d(u(rng), u(rng), u(rng));
     d = glm::length(d) > 1e-3f ? glm::normalize(d) : glm::vec3(0, 0, 1);
-    g.push({pos(rng), pos(rng), pos(rng)}, d, 1.0f, sz(rng), glm::vec3(0.5f), i);
+    g.push({pos(rng), pos(rng), pos(rng)}, d, 1.0f, sz(rng));
   }
   return g;
 }
@@ -247,13 +247,13 @@ TEST(EmbreeAdapter, SpheresMatchBruteForce) {
 TEST(EmbreeAdapter, EllipsoidsMatchBruteForce) {
   compareWithBruteForce<geometry::Ellipsoid>(
       scene::GlyphShape::Ellipsoid, [](const scene::GlyphSet& g, int i) {
-        return geometry::Ellipsoid(g.center[i], g.direction[i], g.size[i], g.size[i] * 0.4f);
+        return geometry::Ellipsoid(g.center[i], g.directionOf(i), g.size[i], g.size[i] * 0.4f);
       });
 }
 
 TEST(EmbreeAdapter, CoincidentGlyphsResolveToTheLowerIndex) {
   scene::GlyphSet g;
-  for (int i = 0; i < 8; ++i) g.push(glm::vec3(0), glm::vec3(0, 0, 1), 1, 1, glm::vec3(1), i);
+  for (int i = 0; i < 8; ++i) g.push(glm::vec3(0), glm::vec3(0, 0, 1), 1, 1);
   const EmbreeScene embree(g, {scene::GlyphShape::Sphere, 1.0f});
   const auto hit = embree.intersect({{0, 0, -5}, {0, 0, 1}}, 0, 100);
   ASSERT_TRUE(hit);
@@ -263,8 +263,8 @@ TEST(EmbreeAdapter, CoincidentGlyphsResolveToTheLowerIndex) {
 
 TEST(EmbreeAdapter, IgnoredGlyphIsSkipped) {
   scene::GlyphSet g;
-  g.push(glm::vec3(0), glm::vec3(0, 0, 1), 1, 1, glm::vec3(1), 0);
-  g.push(glm::vec3(0, 0, 5), glm::vec3(0, 0, 1), 1, 1, glm::vec3(1), 1);
+  g.push(glm::vec3(0), glm::vec3(0, 0, 1), 1, 1);
+  g.push(glm::vec3(0, 0, 5), glm::vec3(0, 0, 1), 1, 1);
   const EmbreeScene embree(g, {scene::GlyphShape::Sphere, 1.0f});
   const auto hit = embree.intersect({{0, 0, 0.999f}, {0, 0, 1}}, 0, 100, 0);
   ASSERT_TRUE(hit);
@@ -379,8 +379,7 @@ TEST(Dipole, BrightPoleTowardsTheVectorDarkPoleAway) {
     for (int facing = 0; facing < 2; ++facing) {
       const glm::vec3 towardsCamera(0, -1, 0);
       scene::GlyphSet g;
-      g.push(glm::vec3(0), facing == 0 ? towardsCamera : -towardsCamera, 1.0f, 1.0f,
-             glm::vec3(0.5f, 0.3f, 0.2f), 0);
+      g.push(glm::vec3(0), facing == 0 ? towardsCamera : -towardsCamera, 1.0f, 1.0f);
       const EmbreeScene embree(g, {shape, 0.35f});
       scene::CameraSettings c;
       c.position = glm::dvec3(0, -5, 0);
@@ -392,6 +391,7 @@ TEST(Dipole, BrightPoleTowardsTheVectorDarkPoleAway) {
       s.dipole = shape == scene::GlyphShape::Sphere ? materials::kSphereDipole
                                                     : materials::kEllipsoidDipole;
       s.lightDirection = glm::vec3(0, -1, 0);  // light from the camera: no shading asymmetry
+      s.coloring.constant = glm::vec3(0.5f, 0.3f, 0.2f);
       const Integrator integrator(embree, s, sampler);
       const PixelFilter filter(scene::PixelFilter::Box, 0.5f);
       RenderSettings rs;
@@ -409,7 +409,7 @@ TEST(Dipole, BrightPoleTowardsTheVectorDarkPoleAway) {
 
 TEST(Robustness, ZeroDirectionGlyphsShadeFinite) {
   scene::GlyphSet g;
-  g.push(glm::vec3(0), glm::vec3(0), 0.0f, 8.0f, glm::vec3(0.3f), 0);
+  g.push(glm::vec3(0), glm::vec3(0), 0.0f, 8.0f);
   for (auto shape : {scene::GlyphShape::Sphere, scene::GlyphShape::Ellipsoid}) {
     const auto pixels = renderWith(g, 1, 16, shape);
     int covered = 0;

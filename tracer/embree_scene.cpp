@@ -30,7 +30,7 @@ struct EllipsoidTraits {
   static constexpr bool kConvex = true;
   static geometry::Ellipsoid make(const GeometryData& d, unsigned i) {
     const float major = d.glyphs->size[i];
-    return {d.glyphs->center[i], d.glyphs->direction[i], major, major * d.params.ellipsoidRatio};
+    return {d.glyphs->center[i], d.glyphs->directionOf(i), major, major * d.params.ellipsoidRatio};
   }
 };
 
@@ -69,11 +69,16 @@ void kernel(const Args* args, RTCRay& ray, RTCHit* committed) {
                          committed->geomID != RTC_INVALID_GEOMETRY_ID && prim < committed->primID);
     if (!nearer) return;  // crossings are sorted: the rest are farther still
 
-    const glm::vec3 n = shape.Normal(r.origin + t * r.direction);
     RTCHit candidate{};
-    candidate.Ng_x = n.x;
-    candidate.Ng_y = n.y;
-    candidate.Ng_z = n.z;
+    // Occlusion rays need no normal unless a filter reads it: skipping it is worth 20% of the
+    // AO throughput. Nearest-hit rays keep it in the hit (measured faster than recomputing the
+    // committed glyph's normal after traversal; docs/performance.md).
+    if (!Occluded || data->filtersReadNormal) {
+      const glm::vec3 n = shape.Normal(r.origin + t * r.direction);
+      candidate.Ng_x = n.x;
+      candidate.Ng_y = n.y;
+      candidate.Ng_z = n.z;
+    }
     candidate.primID = prim;
     candidate.geomID = args->geomID;
     candidate.instID[0] = args->context->instID[0];
@@ -165,10 +170,10 @@ bool EmbreeScene::memoryMonitor(void* self, ssize_t bytes, bool /*post*/) {
 EmbreeScene::EmbreeScene(const scene::GlyphSet& glyphs, const GlyphGeometryParams& params,
                          int buildThreads)
     : glyphs_(glyphs), params_(params) {
-  // Up to two glyphs per BVH leaf (Embree's default for user geometry is one): fewer inner
-  // nodes, so a 1M-glyph BVH8 needs 71 instead of 88 bytes per glyph at the same speed
-  // (docs/performance.md). Each glyph of a leaf still gets its own callback: nothing else changes.
-  std::string config = "object_accel_max_leaf_size=2";
+  // Up to three glyphs per BVH leaf (Embree's default for user geometry is one): fewer inner
+  // nodes, so a 1M-glyph BVH8 peaks at 96 instead of 112 bytes per glyph during the build at
+  // about the same speed (docs/performance.md). Each glyph of a leaf still gets its own callback.
+  std::string config = "object_accel_max_leaf_size=3";
   if (buildThreads > 0) config += ",threads=" + std::to_string(buildThreads);
   device_ = rtcNewDevice(config.c_str());
   if (device_ == nullptr) throw std::runtime_error("Embree: cannot create a device");

@@ -42,6 +42,7 @@ struct TraceHit {
 struct GeometryData {
   const scene::GlyphSet* glyphs;
   GlyphGeometryParams params;
+  bool filtersReadNormal = false;  // set when a filter function that reads Ng is installed
 };
 
 class EmbreeScene {

@@ -79,8 +79,8 @@ ShadedSample Integrator::shade(const geometry::Ray& ray, std::uint64_t pixel,
   // texture still follows the outward normal, so the poles stay where they are.
   if (glm::dot(n, ray.direction) > 0.0f) n = -n;
 
-  const glm::vec3 base = glyphs.color[hit->glyph];
-  const glm::vec3 dir = glyphs.direction[hit->glyph];
+  const glm::vec3 base = settings_.coloring(glyphs.magnitude[hit->glyph]);
+  const glm::vec3 dir = glyphs.directionOf(hit->glyph);
   const glm::vec3 textured =
       materials::textureColor(settings_.texture, settings_.dipole, hit->normal, dir, base);
   if (!materials::isLit(settings_.texture)) return {glm::vec4(textured, 1.0f), 1.0f, 1};

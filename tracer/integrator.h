@@ -23,6 +23,7 @@
 #include <glm/vec4.hpp>
 
 #include "geometry/ray.h"
+#include "materials/colormap.h"
 #include "materials/textures.h"
 #include "tracer/embree_scene.h"
 #include "tracer/sampler.h"
@@ -32,6 +33,7 @@ namespace gt::tracer {
 struct ShadingSettings {
   materials::TextureKind texture = materials::TextureKind::Dipole;
   materials::DipoleParams dipole = materials::kEllipsoidDipole;
+  materials::ColorMapping coloring;  // glyph magnitude → base colour
   float ambient = 0.6f;
   int aoSamples = 16;
   float aoDistance = 1.0f;

@@ -42,6 +42,7 @@ ShadingSettings shadingSettingsFor(const scene::Scene& resolved) {
   const scene::DipoleSettings& d = s.glyphs.dipole;
   out.dipole = {static_cast<float>(d.exponent), static_cast<float>(d.ka), static_cast<float>(d.kd),
                 static_cast<float>(d.ks)};
+  out.coloring = scene::colorMappingFor(s);
   out.ambient = static_cast<float>(s.lighting.ambient);
   out.aoSamples = s.lighting.ao.samples;
   out.aoDistance = static_cast<float>(s.lighting.ao.distance.value_or(1.0));
