@@ -48,6 +48,20 @@ class Colormap {
   std::vector<glm::vec3> linearTable_;  // decoded once, interpolated in linear light
 };
 
+// How a glyph's scalar (its magnitude) becomes a colour: a colormap over [lo, hi] (clamped), or
+// one constant colour. Applied at shading time, so the glyph set stores only the scalar.
+struct ColorMapping {
+  const Colormap* colormap = nullptr;  // null: every glyph gets `constant`
+  float lo = 0.0f;
+  float hi = 1.0f;
+  glm::vec3 constant{1.0f};  // linear RGB
+
+  glm::vec3 operator()(float value) const {
+    if (colormap == nullptr) return constant;
+    return (*colormap)((value - lo) / (hi - lo));
+  }
+};
+
 // sRGB transfer functions (IEC 61966-2-1). Pure transfer curves: no clamping, so values outside
 // [0, 1] follow the extended curve (the linear segment below the knee, the power law above
 // one) and NaN stays NaN; clamp first if the value is bound for an 8-bit image.

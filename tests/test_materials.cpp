@@ -408,3 +408,31 @@ TEST(Colormap, RejectsDegenerateTables) {
 
 }  // namespace
 }  // namespace gt::materials
+
+namespace gt::materials {
+namespace {
+
+TEST(ColorMapping, MapsTheRangeOntoTheColormapAndClamps) {
+  const Colormap& cm = Colormap::byName("viridis");
+  ColorMapping m;
+  m.colormap = &cm;
+  m.lo = 2.0f;
+  m.hi = 6.0f;
+  EXPECT_EQ(m(2.0f), cm(0.0f));
+  EXPECT_EQ(m(6.0f), cm(1.0f));
+  EXPECT_EQ(m(4.0f), cm(0.5f));
+  EXPECT_EQ(m(-100.0f), cm(0.0f));
+  EXPECT_EQ(m(1e30f), cm(1.0f));
+  const glm::vec3 nan = m(std::numeric_limits<float>::quiet_NaN());
+  EXPECT_TRUE(std::isfinite(nan.r) && std::isfinite(nan.g) && std::isfinite(nan.b));
+}
+
+TEST(ColorMapping, ConstantColourIgnoresTheValue) {
+  ColorMapping m;
+  m.constant = glm::vec3(0.1f, 0.2f, 0.3f);
+  EXPECT_EQ(m(0.0f), m.constant);
+  EXPECT_EQ(m(1e9f), m.constant);
+}
+
+}  // namespace
+}  // namespace gt::materials
