@@ -14,6 +14,7 @@ endfunction()
 
 gt_add_test(test_materials SOURCES test_materials.cpp LIBS gt_materials)
 gt_add_test(test_geometry SOURCES test_geometry.cpp LIBS gt_geometry)
+gt_add_test(test_geometry_shapes SOURCES test_geometry_shapes.cpp LIBS gt_geometry)
 gt_add_test(test_quake SOURCES test_quake.cpp LIBS gt_scene)
 gt_add_test(test_scene_parser SOURCES test_scene_parser.cpp LIBS gt_scene)
 gt_add_test(test_filters SOURCES test_filters.cpp LIBS gt_scene)
