@@ -8,6 +8,10 @@ DipoleSettings defaultDipole(GlyphShape shape) {
     case GlyphShape::Sphere:
       return {.exponent = 10.0, .ka = 0.8, .kd = 0.3, .ks = 0.8};
     case GlyphShape::Ellipsoid:
+    // The thesis tuned only spheres and ellipsoids; the comet is a thin ellipsoid (§2.1.4)
+    // and the arrow as elongated, so both take the ellipsoid's set.
+    case GlyphShape::Comet:
+    case GlyphShape::Arrow:
       break;
   }
   return {.exponent = 100.0, .ka = 0.7, .kd = 0.4, .ks = 0.6};

@@ -80,7 +80,8 @@ struct DataSettings {
   bool operator==(const DataSettings&) const = default;
 };
 
-enum class GlyphShape { Sphere, Ellipsoid };
+enum class GlyphShape { Sphere, Ellipsoid, Comet, Arrow };
+enum class ArrowBase { Centred, AtCentre };
 enum class Texture { Flat, Diffuse, Dipole };
 enum class ScaleMapping { Linear, Log, Power, Exponential, Uniform };
 enum class ZeroVectorLook { Hide, Dot };
@@ -93,6 +94,23 @@ struct DipoleSettings {
   double ks = 0.6;
 
   bool operator==(const DipoleSettings&) const = default;
+};
+
+// Comet (thesis §2.1.4, §5.3.4): a hemisphere head of radius head_ratio · size joined to a
+// half-spheroid tail; 2 · size long in all (geometry/comet.h).
+struct CometSettings {
+  double headRatio = 0.35;
+  bool operator==(const CometSettings&) const = default;
+};
+
+// Arrow (§2.1.7): a cylinder shaft and a cone head with disc caps, 2 · size long
+// (geometry/arrow.h). Ratios are fractions of size.
+struct ArrowSettings {
+  double shaftRatio = 0.12;
+  double headLengthRatio = 0.6;
+  double headRadiusRatio = 0.3;
+  ArrowBase base = ArrowBase::Centred;
+  bool operator==(const ArrowSettings&) const = default;
 };
 
 struct GlyphSettings {
@@ -110,6 +128,8 @@ struct GlyphSettings {
   double jitter = 0.0;  // §2.3: maximum offset as a fraction of the cell, in [0, 0.5]
   ZeroVectorLook zeroVectors = ZeroVectorLook::Hide;
   DipoleSettings dipole;  // resolved per shape when not given
+  CometSettings comet;
+  ArrowSettings arrow;
 
   bool operator==(const GlyphSettings&) const = default;
 };

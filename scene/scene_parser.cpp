@@ -72,6 +72,12 @@ constexpr std::array kStfNames{
 constexpr std::array kShapeNames{
     EnumName<GlyphShape>{"sphere", GlyphShape::Sphere},
     EnumName<GlyphShape>{"ellipsoid", GlyphShape::Ellipsoid},
+    EnumName<GlyphShape>{"comet", GlyphShape::Comet},
+    EnumName<GlyphShape>{"arrow", GlyphShape::Arrow},
+};
+constexpr std::array kArrowBaseNames{
+    EnumName<ArrowBase>{"centred", ArrowBase::Centred},
+    EnumName<ArrowBase>{"at_centre", ArrowBase::AtCentre},
 };
 constexpr std::array kTextureNames{
     EnumName<Texture>{"flat", Texture::Flat},
@@ -846,6 +852,27 @@ void readDipole(TableReader r, DipoleSettings& d) {
   r.finish();
 }
 
+void readComet(TableReader r, CometSettings& c) {
+  // The head is at most the whole comet (2 · size long): beyond 1 the tail would vanish.
+  c.headRatio = r.number("head_ratio", openClosed(0.0, 1.0), c.headRatio);
+  r.finish();
+}
+
+void readArrow(TableReader r, ArrowSettings& a) {
+  a.shaftRatio = r.number("shaft_ratio", openClosed(0.0, 1.0), a.shaftRatio);
+  // The head fits in the arrow's length of 2 · size.
+  a.headLengthRatio = r.number("head_length_ratio", openClosed(0.0, 2.0), a.headLengthRatio);
+  a.headRadiusRatio = r.number("head_radius_ratio", openClosed(0.0, 1.0), a.headRadiusRatio);
+  if (a.headRadiusRatio < a.shaftRatio) {
+    r.fail(r.node("head_radius_ratio"), r.fullKey("head_radius_ratio"),
+           formatNumber(a.headRadiusRatio) +
+               " is narrower than the shaft (shaft_ratio = " + formatNumber(a.shaftRatio) + ")",
+           allowed("head_radius_ratio >= shaft_ratio"));
+  }
+  a.base = r.choice("base", kArrowBaseNames, a.base);
+  r.finish();
+}
+
 void readGlyphs(TableReader r, GlyphSettings& g) {
   g.shape = r.choice("shape", kShapeNames, g.shape);
   g.texture = r.choice("texture", kTextureNames, g.texture);
@@ -870,6 +897,8 @@ void readGlyphs(TableReader r, GlyphSettings& g) {
   // The defaults depend on the shape, which an override may have changed: resolve only now.
   g.dipole = defaultDipole(g.shape);
   readDipole(r.table("dipole"), g.dipole);
+  readComet(r.table("comet"), g.comet);
+  readArrow(r.table("arrow"), g.arrow);
   r.finish();
 }
 
@@ -1044,6 +1073,11 @@ toml::table writeGlyphs(const GlyphSettings& g) {
                                            {"ka", g.dipole.ka},
                                            {"kd", g.dipole.kd},
                                            {"ks", g.dipole.ks}});
+  t.insert_or_assign("comet", toml::table{{"head_ratio", g.comet.headRatio}});
+  t.insert_or_assign("arrow", toml::table{{"shaft_ratio", g.arrow.shaftRatio},
+                                          {"head_length_ratio", g.arrow.headLengthRatio},
+                                          {"head_radius_ratio", g.arrow.headRadiusRatio},
+                                          {"base", nameOf(kArrowBaseNames, g.arrow.base)}});
   return t;
 }
 

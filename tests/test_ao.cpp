@@ -96,10 +96,14 @@ TEST(AmbientOcclusion, OccluderBeyondDistanceDoesNotCount) {
 
 // An isolated convex glyph cannot occlude itself: rays leave into the outward hemisphere.
 TEST(AmbientOcclusion, IsolatedConvexGlyphHasNoSelfOcclusion) {
-  for (const auto shape : {scene::GlyphShape::Sphere, scene::GlyphShape::Ellipsoid}) {
+  for (const auto shape :
+       {scene::GlyphShape::Sphere, scene::GlyphShape::Ellipsoid, scene::GlyphShape::Comet}) {
     const glm::vec3 dir = glm::normalize(glm::vec3(1, 2, -0.5f));
     const scene::GlyphSet glyphs = singleGlyph(glm::vec3(5, -3, 2), dir, 2.0f);
-    const EmbreeScene scene(glyphs, {shape, 0.3f});
+    GlyphGeometryParams params;
+    params.shape = shape;
+    params.ellipsoidRatio = 0.3f;
+    const EmbreeScene scene(glyphs, params);
     const Sampler sampler(3);
     ShadingSettings settings = unboundedAo();
     settings.aoSamples = 64;

@@ -493,7 +493,7 @@ INSTANTIATE_TEST_SUITE_P(
         EnumCase{"output", "pixel_type", "\"auto\", \"uint8\", \"uint16\", \"half\", \"float\""},
         EnumCase{"camera", "projection", "\"perspective\", \"orthographic\""},
         EnumCase{"data", "source", "\"quake\""}, EnumCase{"data", "stf", "\"gaussian\", \"brune\""},
-        EnumCase{"glyphs", "shape", "\"sphere\", \"ellipsoid\""},
+        EnumCase{"glyphs", "shape", "\"sphere\", \"ellipsoid\", \"comet\", \"arrow\""},
         EnumCase{"glyphs", "texture", "\"flat\", \"diffuse\", \"dipole\""},
         EnumCase{"glyphs", "scale", "\"linear\", \"log\", \"power\", \"exponential\", \"uniform\""},
         EnumCase{"glyphs", "colormap",
@@ -868,7 +868,8 @@ class RandomScene {
     if (coin()) q.sourcePosition = vec3(-1e5, 1e5);
 
     GlyphSettings& g = s.glyphs;
-    g.shape = pick(std::array{GlyphShape::Sphere, GlyphShape::Ellipsoid});
+    g.shape = pick(std::array{GlyphShape::Sphere, GlyphShape::Ellipsoid, GlyphShape::Comet,
+                              GlyphShape::Arrow});
     g.texture = pick(std::array{Texture::Flat, Texture::Diffuse, Texture::Dipole});
     if (coin()) g.size = real(1e-3, 1e3);
     g.ellipsoidRatio = real(1e-6, 1.0);
@@ -890,6 +891,11 @@ class RandomScene {
                 .ka = real(0.0, 4.0),
                 .kd = real(0.0, 4.0),
                 .ks = real(0.0, 4.0)};
+    g.comet.headRatio = real(1e-3, 1.0);
+    g.arrow.shaftRatio = real(1e-3, 0.5);
+    g.arrow.headRadiusRatio = real(g.arrow.shaftRatio, 1.0);
+    g.arrow.headLengthRatio = real(1e-3, 2.0);
+    g.arrow.base = pick(std::array{ArrowBase::Centred, ArrowBase::AtCentre});
 
     LightingSettings& l = s.lighting;
     l.ambient = real(0.0, 4.0);
@@ -928,6 +934,52 @@ TEST(SceneRoundTrip, RandomScenes) {
       ADD_FAILURE() << "scene " << i << ": " << e.what() << "\n" << text;
     }
     if (HasFailure()) break;
+  }
+}
+
+}  // namespace
+}  // namespace gt::scene
+
+namespace gt::scene {
+namespace {
+
+TEST(GlyphShapes, CometAndArrowParametersParseAndValidate) {
+  const Scene s = parseScene(
+      "[glyphs]\nshape = \"arrow\"\n[glyphs.arrow]\nshaft_ratio = 0.2\nhead_radius_ratio = 0.4\n"
+      "head_length_ratio = 0.8\nbase = \"at_centre\"\n[glyphs.comet]\nhead_ratio = 0.5\n",
+      "shapes.toml");
+  EXPECT_EQ(s.glyphs.shape, GlyphShape::Arrow);
+  EXPECT_EQ(s.glyphs.arrow.shaftRatio, 0.2);
+  EXPECT_EQ(s.glyphs.arrow.headRadiusRatio, 0.4);
+  EXPECT_EQ(s.glyphs.arrow.headLengthRatio, 0.8);
+  EXPECT_EQ(s.glyphs.arrow.base, ArrowBase::AtCentre);
+  EXPECT_EQ(s.glyphs.comet.headRatio, 0.5);
+  // Arrows and comets take the ellipsoid's dipole constants.
+  EXPECT_EQ(s.glyphs.dipole, defaultDipole(GlyphShape::Ellipsoid));
+
+  try {
+    parseScene("[glyphs.arrow]\nshaft_ratio = 0.5\nhead_radius_ratio = 0.3\n", "narrow.toml");
+    FAIL() << "a head narrower than the shaft was accepted";
+  } catch (const SceneError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("narrow.toml:3:"), std::string::npos) << m;
+    EXPECT_NE(m.find("glyphs.arrow.head_radius_ratio"), std::string::npos) << m;
+    EXPECT_NE(m.find("shaft_ratio"), std::string::npos) << m;
+  }
+  try {
+    parseScene("[glyphs.comet]\nhead_ration = 0.5\n", "typo.toml");
+    FAIL() << "a misspelt comet key was accepted";
+  } catch (const SceneError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("typo.toml:2:1"), std::string::npos) << m;
+    EXPECT_NE(m.find("did you mean 'head_ratio'"), std::string::npos) << m;
+  }
+  try {
+    parseScene("[glyphs.arrow]\nbase = \"tail\"\n", "base.toml");
+    FAIL() << "an unknown arrow base was accepted";
+  } catch (const SceneError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("\"centred\", \"at_centre\""), std::string::npos) << m;
   }
 }
 

@@ -8,6 +8,8 @@
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>
 
+#include "geometry/arrow.h"
+#include "geometry/comet.h"
 #include "geometry/ellipsoid.h"
 #include "geometry/sphere.h"
 #include "materials/textures.h"
@@ -249,6 +251,59 @@ TEST(EmbreeAdapter, EllipsoidsMatchBruteForce) {
       scene::GlyphShape::Ellipsoid, [](const scene::GlyphSet& g, int i) {
         return geometry::Ellipsoid(g.center[i], g.directionOf(i), g.size[i], g.size[i] * 0.4f);
       });
+}
+
+TEST(EmbreeAdapter, CometsMatchBruteForce) {
+  compareWithBruteForce<geometry::Comet>(
+      scene::GlyphShape::Comet, [](const scene::GlyphSet& g, int i) {
+        return geometry::Comet(g.center[i], g.directionOf(i), g.size[i],
+                               GlyphGeometryParams{}.cometHeadRatio);
+      });
+}
+
+TEST(EmbreeAdapter, ArrowsMatchBruteForce) {
+  const GlyphGeometryParams p;
+  compareWithBruteForce<geometry::Arrow>(
+      scene::GlyphShape::Arrow, [&](const scene::GlyphSet& g, int i) {
+        return geometry::Arrow(g.center[i], g.directionOf(i), g.size[i], p.arrowShaftRatio,
+                               p.arrowHeadLengthRatio, p.arrowHeadRadiusRatio);
+      });
+}
+
+// Rays spawned on a non-convex arrow skip only its crossings at the spawn point: they never
+// re-hit the glyph right where they start, but do meet its other parts.
+TEST(EmbreeAdapter, ArrowRaysSkipTheirOwnSpawnPointOnly) {
+  scene::GlyphSet g;
+  const glm::vec3 axis = glm::normalize(glm::vec3(0.3f, -0.5f, 0.8f));
+  g.push(glm::vec3(1000.0f, -2000.0f, 500.0f), axis, 1.0f, 10.0f);
+  GlyphGeometryParams p;
+  p.shape = scene::GlyphShape::Arrow;
+  p.arrowShaftRatio = 0.15f;
+  p.arrowHeadRadiusRatio = 0.5f;
+  const EmbreeScene embree(g, p);
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<float> u(-1, 1);
+  int spawned = 0, reHits = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const glm::vec3 o = g.center[0] + 60.0f * glm::normalize(glm::vec3(u(rng), u(rng), u(rng)));
+    const glm::vec3 target = g.center[0] + 10.0f * glm::vec3(u(rng), u(rng), u(rng));
+    const geometry::Ray ray{o, glm::normalize(target - o)};
+    const auto hit = embree.intersect(ray, 0.0f, std::numeric_limits<float>::infinity());
+    if (!hit) continue;
+    const glm::vec3 p0 = o + hit->t * ray.direction;
+    glm::vec3 d(u(rng), u(rng), u(rng));
+    if (glm::dot(d, hit->normal) < 0.0f) d = -d;
+    if (glm::length(d) < 1e-3f) continue;
+    d = glm::normalize(d);
+    ++spawned;
+    const auto again = embree.intersect({p0, d}, 0.0f, std::numeric_limits<float>::infinity(), 0);
+    if (again) {
+      ++reHits;
+      EXPECT_GT(again->t, 1e-3f * 10.0f) << "self-hit at the spawn point, ray " << i;
+    }
+  }
+  EXPECT_GT(spawned, 1000);
+  EXPECT_GT(reHits, 0) << "the head never shadowed the shaft: self-occlusion lost";
 }
 
 TEST(EmbreeAdapter, CoincidentGlyphsResolveToTheLowerIndex) {

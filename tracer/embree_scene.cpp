@@ -1,10 +1,15 @@
 #include "tracer/embree_scene.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
+#include <glm/common.hpp>
+
+#include "geometry/arrow.h"
+#include "geometry/comet.h"
 #include "geometry/ellipsoid.h"
 #include "geometry/sphere.h"
 
@@ -34,6 +39,35 @@ struct EllipsoidTraits {
   }
 };
 
+struct CometTraits {
+  static constexpr bool kConvex = true;
+  static geometry::Comet make(const GeometryData& d, unsigned i) {
+    return {d.glyphs->center[i], d.glyphs->directionOf(i), d.glyphs->size[i],
+            d.params.cometHeadRatio};
+  }
+};
+
+struct ArrowTraits {
+  // Shaft and head form a non-convex solid: a ray leaving the shaft can meet the head.
+  static constexpr bool kConvex = false;
+  static geometry::Arrow make(const GeometryData& d, unsigned i) {
+    const GlyphGeometryParams& p = d.params;
+    return {d.glyphs->center[i],
+            d.glyphs->directionOf(i),
+            d.glyphs->size[i],
+            p.arrowShaftRatio,
+            p.arrowHeadLengthRatio,
+            p.arrowHeadRadiusRatio,
+            p.arrowBaseAtCentre ? geometry::ArrowBase::AtCentre : geometry::ArrowBase::Centred};
+  }
+};
+
+// A ray spawned on a non-convex glyph ignores that glyph's crossings this close to its origin
+// (as a fraction of the glyph size, plus float resolution at the origin's magnitude): the
+// rounding of the spawn point, which can lie a few ulps inside the surface.
+constexpr float kSelfHitFraction = 1e-4f;
+constexpr float kSelfHitUlps = 64.0f * std::numeric_limits<float>::epsilon();
+
 template <class Traits>
 void boundsCallback(const RTCBoundsFunctionArguments* args) {
   const auto* data = static_cast<const GeometryData*>(args->geometryUserPtr);
@@ -59,8 +93,13 @@ void kernel(const Args* args, RTCRay& ray, RTCHit* committed) {
 
   const auto shape = Traits::make(*data, prim);
   const geometry::Ray r{{ray.org_x, ray.org_y, ray.org_z}, {ray.dir_x, ray.dir_y, ray.dir_z}};
-  const geometry::Crossings crossings =
-      shape.Intersect(r, ray.tnear, std::numeric_limits<float>::infinity());
+  float tMin = ray.tnear;
+  if (!Traits::kConvex && prim == ctx->ignoreGlyph) {
+    const glm::vec3 o = glm::abs(r.origin);
+    tMin = std::max(tMin, kSelfHitFraction * data->glyphs->size[prim] +
+                              kSelfHitUlps * std::max({o.x, o.y, o.z}));
+  }
+  const auto crossings = shape.Intersect(r, tMin, std::numeric_limits<float>::infinity());
 
   for (int k = 0; k < crossings.count; ++k) {
     const float t = crossings.t[k];
@@ -150,6 +189,18 @@ RTCRay toEmbree(const geometry::Ray& ray, float tMin, float tMax) {
 
 }  // namespace
 
+GlyphGeometryParams geometryParamsFor(const scene::GlyphSettings& g) {
+  GlyphGeometryParams p;
+  p.shape = g.shape;
+  p.ellipsoidRatio = static_cast<float>(g.ellipsoidRatio);
+  p.cometHeadRatio = static_cast<float>(g.comet.headRatio);
+  p.arrowShaftRatio = static_cast<float>(g.arrow.shaftRatio);
+  p.arrowHeadLengthRatio = static_cast<float>(g.arrow.headLengthRatio);
+  p.arrowHeadRadiusRatio = static_cast<float>(g.arrow.headRadiusRatio);
+  p.arrowBaseAtCentre = g.arrow.base == scene::ArrowBase::AtCentre;
+  return p;
+}
+
 void throwOnEmbreeError(RTCDevice device, const char* what) {
   const RTCError err = rtcGetDeviceError(device);
   if (err != RTC_ERROR_NONE) {
@@ -197,6 +248,12 @@ EmbreeScene::EmbreeScene(const scene::GlyphSet& glyphs, const GlyphGeometryParam
         break;
       case scene::GlyphShape::Ellipsoid:
         attach<EllipsoidTraits>(device_, scene_, data, count);
+        break;
+      case scene::GlyphShape::Comet:
+        attach<CometTraits>(device_, scene_, data, count);
+        break;
+      case scene::GlyphShape::Arrow:
+        attach<ArrowTraits>(device_, scene_, data, count);
         break;
     }
   }

@@ -30,7 +30,15 @@ inline constexpr std::uint32_t kNoGlyph = std::numeric_limits<std::uint32_t>::ma
 struct GlyphGeometryParams {
   scene::GlyphShape shape = scene::GlyphShape::Ellipsoid;
   float ellipsoidRatio = 0.35f;
+  float cometHeadRatio = 0.35f;
+  float arrowShaftRatio = 0.12f;
+  float arrowHeadLengthRatio = 0.6f;
+  float arrowHeadRadiusRatio = 0.3f;
+  bool arrowBaseAtCentre = false;
 };
+
+// The geometry parameters of a resolved scene's glyphs.
+GlyphGeometryParams geometryParamsFor(const scene::GlyphSettings& glyphs);
 
 struct TraceHit {
   float t;
@@ -54,7 +62,9 @@ class EmbreeScene {
   EmbreeScene(const EmbreeScene&) = delete;
   EmbreeScene& operator=(const EmbreeScene&) = delete;
 
-  // Nearest crossing in (tMin, tMax). `ignoreGlyph`: a convex glyph the ray starts on.
+  // Nearest crossing in (tMin, tMax). `ignoreGlyph`: the glyph the ray starts on; a convex one
+  // is skipped outright, a non-convex one (arrow) only within kSelfHitFraction of its size of
+  // the origin, so its head can still shade its own shaft.
   std::optional<TraceHit> intersect(const geometry::Ray& ray, float tMin, float tMax,
                                     std::uint32_t ignoreGlyph = kNoGlyph) const;
   bool occluded(const geometry::Ray& ray, float tMin, float tMax,
