@@ -6,6 +6,8 @@
 // | flat    | §2.2.1  | none: the base colour, unlit      |
 // | diffuse | §2.2.2  | none: the base colour, lit        |
 // | dipole  | §2.2.4, §5.4.1 | exponent s, Ka, Kd, Ks (per shape defaults) |
+// | cross   | §2.2.5, §5.4.2 | see CrossParams below                       |
+// | rings   | §2.2.6, §5.4.3 | see RingParams below                        |
 //
 //   [glyphs]
 //   texture = "dipole"
@@ -15,11 +17,46 @@
 //   kd = 0.4
 //   ks = 0.6
 //
+// CrossParams (§5.4.2; every default is the thesis value unless marked "ours"):
+//
+// | field       | default       | meaning                                                   |
+// |-------------|---------------|-----------------------------------------------------------|
+// | armAngle    | 0.08π rad     | θ_ε: half-width of an arm, as an azimuth about v          |
+// | armScale    | 0.45          | triangle colour = clamp(armScale·c + armLift, 0, 1)       |
+// | armLift     | (0.65, ...)   | (thesis: ⟨1,1,1⟩·0.65)                                    |
+// | spotAngle   | 35° (ours)    | angular radius of the tail spot around -v; 0 turns it off |
+// | spotColor   | (0, 0, 0)     | (ours; the thesis says "dark painted spot") hard edge     |
+//
+// RingParams (§5.4.3): `count` open intervals (lo, hi) of x = v·n, up to kMaxRings of them;
+// hi may be +inf (a cap).
+//
+// | field     | default                                    | meaning                       |
+// |-----------|--------------------------------------------|-------------------------------|
+// | intervals | (-0.05, 0.25), (0.63, 0.75), (0.97, +inf)  | 2 rings and a cap (thesis)    |
+// | count     | 3                                          | leading intervals used        |
+// | color     | (0.05, 0.05, 0.05) (ours)                  | the thesis's "solid color"    |
+//
+//   [glyphs]
+//   texture = "cross"            # or "rings"
+//   [glyphs.cross]               # optional, field for field as above (radians)
+//   arm_angle = 0.2513           # 0.08π
+//   spot_angle = 0.6109          # 35°
+//   [glyphs.rings]
+//   intervals = [[-0.05, 0.25], [0.63, 0.75], [0.97, inf]]
+//   color = [0.05, 0.05, 0.05]
+//
+// (The TOML keys for cross and rings are the proposed spelling; scene_parser does not read
+// them yet.)
+//
 // Everything here is inline: textureColor() runs once per shaded sample, and keeping it visible
 // to the integrator lets the compiler fold the dispatch and the per-shape constants.
 #pragma once
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstddef>
+#include <limits>
 
 #include <glm/geometric.hpp>
 #include <glm/vec3.hpp>
@@ -38,7 +75,7 @@ inline constexpr DipoleParams kSphereDipole{10.0f, 0.8f, 0.3f, 0.8f};
 inline constexpr DipoleParams kEllipsoidDipole{100.0f, 0.7f, 0.4f, 0.6f};
 
 // Does the texture want the scene's lighting applied on top (flat does not)?
-enum class TextureKind { Flat, Diffuse, Dipole };
+enum class TextureKind { Flat, Diffuse, Dipole, Cross, Rings };
 inline bool isLit(TextureKind kind) {
   return kind != TextureKind::Flat;
 }
@@ -76,8 +113,160 @@ inline glm::vec3 dipole(const DipoleParams& params, const glm::vec3& normal,
   return detail::saturate(params.ka * base + glm::vec3(params.kd * d + params.ks * is));
 }
 
-// One entry point for the integrator. Flat and diffuse return the base colour untouched; they
-// differ only in isLit().
+// ---------------------------------------------------------------------------------------------
+// Cross mark texture
+
+inline constexpr float kPi = 3.14159265358979323846f;
+
+struct CrossParams {
+  // θ_ε of §5.4.2: a normal on the head hemisphere is on an arm when its projection onto the
+  // plane ⟂ v lies within this angle of ±tangent or ±bitangent. Constant in angle while the
+  // projected radius shrinks to 0 at the pole, so each arm is a triangle (a lune) whose tip is
+  // the pole. Values >= π/4 merge the four arms into the whole head hemisphere.
+  float armAngle = 0.08f * kPi;
+  // Triangle colour of §5.4.2: clamp(c·0.45 + ⟨1,1,1⟩·0.65, 0, 1), c the base colour.
+  float armScale = 0.45f;
+  glm::vec3 armLift{0.65f, 0.65f, 0.65f};
+  // Tail spot (ours: §2.2.5 only says "a dark painted spot (similar to dipole texture)"):
+  // the normals within spotAngle of -v, i.e. v·n < -cos(spotAngle), get spotColor, with a
+  // hard edge like the arms. 35° is about where the sphere dipole (kSphereDipole, mid-grey
+  // base) reaches black. spotAngle <= 0 disables the spot.
+  float spotAngle = 35.0f * kPi / 180.0f;
+  glm::vec3 spotColor{0.0f, 0.0f, 0.0f};
+};
+
+// Cross mark texture of §2.2.5 / §5.4.2. `normal` and `direction` (v) are unit vectors, or v is
+// zero. `tangent` and `bitangent` are the caller's orthonormal basis (y, z) of the plane ⟂ v:
+// the arms point along ±tangent and ±bitangent, so the caller decides where they lie; the
+// tracer passes geometry::frameAround(v).tangent/.bitangent, the same frame the glyph geometry
+// uses (detail::basisAround below is an identical inline copy for callers without one).
+//
+// Head (v·n > 0): on an arm, the triangle colour; elsewhere the base colour. Equator and tail
+// (v·n <= 0) never show arms. Tail: inside the spot (v·n < -cos(spotAngle)) spotColor, else
+// the base colour. At the pole itself the projection is zero and has no azimuth;
+// atan2(0, 0) = 0 puts it on an arm, i.e. at the arms' common tip.
+//
+// §5.4.2 writes the test as arccos(pos_yz·y_yz)/|pos_yz| < θ_ε against +y and +z only; we read
+// it as "angle of the projected normal to the axis" and test all four half-axes, which is what
+// gives the four triangles the text and Figure 2.8 describe.
+//
+// Like dipole(): a zero direction gives the clamped base colour (no poles, no marks), NaN in
+// normal, direction, tangent or bitangent gives the clamped base colour (or, with only the
+// bitangent NaN, a finite colour), NaN base channels come out as 0; the result is always in
+// [0, 1].
+inline glm::vec3 crossMark(const CrossParams& params, const glm::vec3& normal,
+                           const glm::vec3& direction, const glm::vec3& tangent,
+                           const glm::vec3& bitangent, const glm::vec3& base) {
+  const float x = glm::dot(direction, normal);
+  if (glm::dot(direction, direction) == 0.0f || std::isnan(x)) return detail::saturate(base);
+  if (x > 0.0f) {
+    // The projection of n onto the plane ⟂ v has coordinates (n·y, n·z). Folding both signs and
+    // both axes together, atan2(min, max) is its angle to the nearest half-axis, in [0, π/4].
+    const float py = std::abs(glm::dot(normal, tangent));
+    const float pz = std::abs(glm::dot(normal, bitangent));
+    const float offAxis = std::atan2(std::min(py, pz), std::max(py, pz));
+    if (offAxis < params.armAngle) return detail::saturate(params.armScale * base + params.armLift);
+    return detail::saturate(base);
+  }
+  if (params.spotAngle > 0.0f && x < -std::cos(params.spotAngle)) {
+    return detail::saturate(params.spotColor);
+  }
+  return detail::saturate(base);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Concentric ring texture
+
+// An open interval (lo, hi) of x = v·n; hi = +inf makes a cap around the head pole.
+struct RingInterval {
+  float lo;
+  float hi;
+};
+
+inline constexpr std::size_t kMaxRings = 8;
+
+struct RingParams {
+  // §5.4.3: 2 rings and a cap, {[-0.05, 0.25], [0.63, 0.75], [0.97, ∞]}, compared strictly
+  // (x > a and x < b) as in the thesis. Only the first `count` entries are used.
+  std::array<RingInterval, kMaxRings> intervals{
+      {{-0.05f, 0.25f}, {0.63f, 0.75f}, {0.97f, std::numeric_limits<float>::infinity()}}};
+  std::size_t count = 3;  // values above kMaxRings are read as kMaxRings
+  // The "solid color" of §5.4.3 (ours: dark, so the rings read like the dipole's dark spot and
+  // stay distinct for every colormap). Linear RGB; clamped on output.
+  glm::vec3 color{0.05f, 0.05f, 0.05f};
+};
+
+// Concentric ring texture of §2.2.6 / §5.4.3: rings around the axis v, at positions given by
+// x = v·n, the cosine between normal and axis (the thesis's v_x in the glyph frame). On a sphere
+// that is the position along the axis; on an ellipsoid elongated along v the normal turns
+// towards v only near the tips, so the rings crowd there. x inside any interval: the ring
+// colour, else the base colour. Zero direction and NaN as for dipole(): the clamped base
+// colour; the result is always in [0, 1].
+inline glm::vec3 concentricRings(const RingParams& params, const glm::vec3& normal,
+                                 const glm::vec3& direction, const glm::vec3& base) {
+  const float x = glm::dot(direction, normal);
+  if (glm::dot(direction, direction) == 0.0f || std::isnan(x)) return detail::saturate(base);
+  const std::size_t count = params.count < kMaxRings ? params.count : kMaxRings;
+  for (std::size_t i = 0; i < count; ++i) {
+    if (x > params.intervals[i].lo && x < params.intervals[i].hi) {
+      return detail::saturate(params.color);
+    }
+  }
+  return detail::saturate(base);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Dispatch
+
+namespace detail {
+// Inline copy of geometry::frameAround (Duff et al., JCGT 2017): the same tangent and bitangent
+// for the same unit axis, for callers that have no frame of their own (the legacy
+// textureColor overload). Materials does not link against geometry.
+struct Basis {
+  glm::vec3 tangent;
+  glm::vec3 bitangent;
+};
+inline Basis basisAround(const glm::vec3& axis) {
+  const float sign = std::copysign(1.0f, axis.z);
+  const float a = -1.0f / (sign + axis.z);
+  const float b = axis.x * axis.y * a;
+  return {glm::vec3(1.0f + sign * axis.x * axis.x * a, sign * b, -sign * axis.x),
+          glm::vec3(b, sign + axis.y * axis.y * a, -axis.y)};
+}
+}  // namespace detail
+
+// Everything the textures can be tuned with. The dipole weights depend on the glyph shape;
+// the caller picks kSphereDipole or kEllipsoidDipole (the sphere's is only the default here).
+struct TextureParams {
+  DipoleParams dipole = kSphereDipole;
+  CrossParams cross;
+  RingParams rings;
+};
+
+// Full entry point: `tangent`/`bitangent` are the caller's basis ⟂ `direction` (see
+// crossMark); only the cross texture reads them. Flat and diffuse return the base colour
+// untouched; they differ only in isLit().
+inline glm::vec3 textureColor(TextureKind kind, const TextureParams& params,
+                              const glm::vec3& normal, const glm::vec3& direction,
+                              const glm::vec3& tangent, const glm::vec3& bitangent,
+                              const glm::vec3& base) {
+  switch (kind) {
+    case TextureKind::Flat:
+    case TextureKind::Diffuse:
+      return base;
+    case TextureKind::Dipole:
+      return dipole(params.dipole, normal, direction, base);
+    case TextureKind::Cross:
+      return crossMark(params.cross, normal, direction, tangent, bitangent, base);
+    case TextureKind::Rings:
+      return concentricRings(params.rings, normal, direction, base);
+  }
+  return base;  // out-of-range enum value cast in from a file: fall back to the plain colour
+}
+
+// One entry point for the integrator (the original overload, unchanged for flat, diffuse and
+// dipole). Cross and rings get their thesis defaults; cross builds its basis with
+// detail::basisAround(direction), i.e. the frame geometry::frameAround would give.
 inline glm::vec3 textureColor(TextureKind kind, const DipoleParams& params, const glm::vec3& normal,
                               const glm::vec3& direction, const glm::vec3& base) {
   switch (kind) {
@@ -86,6 +275,12 @@ inline glm::vec3 textureColor(TextureKind kind, const DipoleParams& params, cons
       return base;
     case TextureKind::Dipole:
       return dipole(params, normal, direction, base);
+    case TextureKind::Cross: {
+      const detail::Basis basis = detail::basisAround(direction);
+      return crossMark(CrossParams{}, normal, direction, basis.tangent, basis.bitangent, base);
+    }
+    case TextureKind::Rings:
+      return concentricRings(RingParams{}, normal, direction, base);
   }
   return base;  // out-of-range enum value cast in from a file: fall back to the plain colour
 }

@@ -436,3 +436,465 @@ TEST(ColorMapping, ConstantColourIgnoresTheValue) {
 
 }  // namespace
 }  // namespace gt::materials
+
+// ---------------------------------------------------------------------------------------------
+// Cross mark and concentric ring textures (§2.2.5, §2.2.6, §5.4.2, §5.4.3)
+
+namespace gt::materials {
+namespace {
+
+constexpr float kTestPi = 3.14159265358979323846f;
+constexpr float kMargin = 1e-3f;  // radians (or cosine units) kept away from every boundary
+
+// The thesis's triangle colour, written out independently of CrossParams.
+glm::vec3 thesisTriangle(const glm::vec3& c) {
+  return glm::clamp(c * 0.45f + glm::vec3(1.0f, 1.0f, 1.0f) * 0.65f, 0.0f, 1.0f);
+}
+
+// A random right-handed orthonormal frame (v, y, z) built by Gram–Schmidt, independent of
+// detail::basisAround.
+struct TestFrame {
+  glm::vec3 v, y, z;
+};
+TestFrame randomFrame(std::mt19937& rng) {
+  const glm::vec3 v = randomUnit(rng);
+  for (;;) {
+    const glm::vec3 r = randomUnit(rng);
+    const glm::vec3 t = r - glm::dot(r, v) * v;
+    if (glm::length(t) < 0.1f) continue;
+    const glm::vec3 y = glm::normalize(t);
+    return {v, y, glm::cross(v, y)};
+  }
+}
+
+// The unit normal at polar angle theta from v and azimuth phi from y towards z.
+glm::vec3 normalAt(const TestFrame& f, float theta, float phi) {
+  return glm::normalize(std::cos(theta) * f.v +
+                        std::sin(theta) * (std::cos(phi) * f.y + std::sin(phi) * f.z));
+}
+
+// Distance of the azimuth phi to the nearest multiple of π/2, in [0, π/4].
+float offAxis(float phi) {
+  const float quarter = kTestPi / 2.0f;
+  float r = std::fmod(phi, quarter);
+  if (r < 0.0f) r += quarter;
+  return std::min(r, quarter - r);
+}
+
+glm::vec3 cross(const TestFrame& f, const glm::vec3& n, const glm::vec3& base,
+                const CrossParams& p = CrossParams{}) {
+  return crossMark(p, n, f.v, f.y, f.z, base);
+}
+
+TEST(CrossMark, DefaultsAreTheThesisValues) {
+  const CrossParams p;
+  EXPECT_FLOAT_EQ(p.armAngle, 0.08f * kTestPi);
+  EXPECT_FLOAT_EQ(p.armScale, 0.45f);
+  EXPECT_EQ(p.armLift, glm::vec3(0.65f));
+  EXPECT_FLOAT_EQ(p.spotAngle, 35.0f * kTestPi / 180.0f);
+  EXPECT_EQ(p.spotColor, glm::vec3(0.0f));
+  EXPECT_TRUE(isLit(TextureKind::Cross));
+  EXPECT_TRUE(isLit(TextureKind::Rings));
+}
+
+TEST(CrossMark, HeadArmsFollowTheAngleTolerance) {
+  std::mt19937 rng(5402);
+  std::uniform_real_distribution<float> polar(0.01f, kTestPi / 2.0f - 0.01f);
+  std::uniform_real_distribution<float> azimuth(-kTestPi, kTestPi);
+  const float eps = CrossParams{}.armAngle;
+  const glm::vec3 bases[] = {{0.2f, 0.4f, 0.6f}, {0.9f, 0.95f, 1.0f}, {0.0f, 0.0f, 0.0f}};
+  int onArm = 0;
+  int offArm = 0;
+  for (int trial = 0; trial < 20; ++trial) {
+    const TestFrame f = randomFrame(rng);
+    for (const glm::vec3& base : bases) {
+      for (int i = 0; i < 500; ++i) {
+        const float theta = polar(rng);
+        const float phi = azimuth(rng);
+        const float off = offAxis(phi);
+        if (std::abs(off - eps) < kMargin) continue;
+        const glm::vec3 n = normalAt(f, theta, phi);
+        const glm::vec3 c = cross(f, n, base);
+        if (off < eps) {
+          ++onArm;
+          expectNear(c, thesisTriangle(base), 1e-6f, "on arm");
+        } else {
+          ++offArm;
+          EXPECT_EQ(c, base) << "off arm at theta " << theta << " phi " << phi;
+        }
+      }
+    }
+  }
+  // Both sides were exercised: the arms cover 4·2θ_ε / 2π = 32% of the azimuths.
+  EXPECT_GT(onArm, 5000);
+  EXPECT_GT(offArm, 15000);
+}
+
+TEST(CrossMark, TriangleColourIsTheClampedThesisBlend) {
+  const TestFrame f{{0, 0, 1}, {1, 0, 0}, {0, 1, 0}};
+  const glm::vec3 n = normalAt(f, 0.5f, 0.0f);  // on the +y arm
+  // Unsaturated, saturating and out-of-range bases.
+  EXPECT_EQ(cross(f, n, glm::vec3(0.2f, 0.4f, 0.6f)),
+            glm::vec3(0.45f * 0.2f + 0.65f, 0.45f * 0.4f + 0.65f, 0.45f * 0.6f + 0.65f));
+  EXPECT_EQ(cross(f, n, glm::vec3(1.0f)), glm::vec3(1.0f));
+  EXPECT_EQ(cross(f, n, glm::vec3(-2.0f, 0.0f, 3.0f)), glm::vec3(0.0f, 0.65f, 1.0f));
+  // Other weights are honoured.
+  CrossParams p;
+  p.armScale = 0.5f;
+  p.armLift = glm::vec3(0.1f, 0.2f, 0.3f);
+  expectNear(cross(f, n, glm::vec3(0.2f), p), glm::vec3(0.2f, 0.3f, 0.4f), 1e-6f, "weights");
+}
+
+TEST(CrossMark, TailHasTheSpotAndNoArms) {
+  std::mt19937 rng(5422);
+  std::uniform_real_distribution<float> azimuth(-kTestPi, kTestPi);
+  const float spot = CrossParams{}.spotAngle;
+  const glm::vec3 base(0.3f, 0.5f, 0.7f);
+  for (int trial = 0; trial < 20; ++trial) {
+    const TestFrame f = randomFrame(rng);
+    // rho: angle from -v. Inside the spot: black. Outside, on the tail: base, even at the
+    // azimuths of the arms (phi = 0, π/2, ...), which belong to the head only.
+    std::uniform_real_distribution<float> inside(0.0f, spot - kMargin);
+    std::uniform_real_distribution<float> outside(spot + kMargin, kTestPi / 2.0f - kMargin);
+    for (int i = 0; i < 300; ++i) {
+      const float phi = i % 3 == 0 ? static_cast<float>(i % 4) * kTestPi / 2.0f : azimuth(rng);
+      EXPECT_EQ(cross(f, normalAt(f, kTestPi - inside(rng), phi), base), glm::vec3(0.0f));
+      EXPECT_EQ(cross(f, normalAt(f, kTestPi - outside(rng), phi), base), base);
+    }
+    EXPECT_EQ(cross(f, -f.v, base), glm::vec3(0.0f));
+    // The equator itself (v·n = 0 up to rounding) is never an arm.
+    EXPECT_NE(cross(f, normalAt(f, kTestPi / 2.0f + kMargin, 0.0f), base), thesisTriangle(base));
+  }
+  // spotAngle = 0 turns the spot off; a coloured spot is honoured.
+  const TestFrame f{{0, 0, 1}, {1, 0, 0}, {0, 1, 0}};
+  CrossParams p;
+  p.spotAngle = 0.0f;
+  EXPECT_EQ(cross(f, -f.v, base, p), base);
+  p.spotAngle = 0.5f;
+  p.spotColor = glm::vec3(0.2f, 0.0f, 0.1f);
+  EXPECT_EQ(cross(f, -f.v, base, p), p.spotColor);
+  EXPECT_EQ(cross(f, normalAt(f, kTestPi - (0.5f - kMargin), 1.0f), base, p), p.spotColor);
+  EXPECT_EQ(cross(f, normalAt(f, kTestPi - (0.5f + kMargin), 1.0f), base, p), base);
+}
+
+// Runs of `true` around a circle of samples: (first, last) index of each; `last` runs past
+// size() - 1 when a run wraps around through index 0.
+std::vector<std::pair<int, int>> circularRuns(const std::vector<bool>& on) {
+  const int n = static_cast<int>(on.size());
+  if (std::all_of(on.begin(), on.end(), [](bool b) { return b; })) return {{0, n - 1}};
+  std::vector<std::pair<int, int>> runs;
+  for (int i = 0; i < n; ++i) {
+    if (!on[i] || on[(i + n - 1) % n]) continue;  // not the first sample of a run
+    int j = i;
+    while (on[(j + 1) % n]) ++j;
+    runs.emplace_back(i, j);
+  }
+  return runs;
+}
+
+TEST(CrossMark, FourArmsCentredOnTheAxes) {
+  std::mt19937 rng(1234);
+  const float eps = CrossParams{}.armAngle;
+  const glm::vec3 base(0.2f, 0.4f, 0.6f);
+  constexpr int kSteps = 7200;  // 0.05° per step
+  const float step = 2.0f * kTestPi / kSteps;
+  for (int trial = 0; trial < 6; ++trial) {
+    const TestFrame f = randomFrame(rng);
+    // At 30° as the brief's circle, and nearer the pole and the equator: the arms have the
+    // same angular width everywhere, so they narrow in arc length towards the pole: triangles.
+    for (const float polarDeg : {30.0f, 5.0f, 80.0f}) {
+      const float theta = polarDeg * kTestPi / 180.0f;
+      std::vector<bool> on(kSteps);
+      for (int i = 0; i < kSteps; ++i) {
+        const glm::vec3 c = cross(f, normalAt(f, theta, static_cast<float>(i) * step), base);
+        on[i] = c != base;
+        if (on[i]) {
+          expectNear(c, thesisTriangle(base), 1e-6f, "arm sample");
+        }
+      }
+      const auto runs = circularRuns(on);
+      ASSERT_EQ(runs.size(), 4u) << "at polar angle " << polarDeg;
+      std::vector<float> centres;
+      for (const auto& [first, last] : runs) {
+        const float width = static_cast<float>(last - first + 1) * step;
+        EXPECT_NEAR(width, 2.0f * eps, 2.0f * step) << polarDeg;
+        float centre = 0.5f * static_cast<float>(first + last) * step;
+        if (centre >= 2.0f * kTestPi - 2.0f * step) centre -= 2.0f * kTestPi;
+        centres.push_back(centre);
+      }
+      std::sort(centres.begin(), centres.end());
+      for (int k = 0; k < 4; ++k) {
+        EXPECT_NEAR(centres[k], static_cast<float>(k) * kTestPi / 2.0f, step)
+            << "arm " << k << " at polar angle " << polarDeg;
+      }
+      // The arm colour is the thesis's.
+      expectNear(cross(f, normalAt(f, theta, 0.0f), base), thesisTriangle(base), 1e-6f, "arm");
+    }
+  }
+}
+
+TEST(CrossMark, ArmsFollowTheCallersFrame) {
+  std::mt19937 rng(77);
+  const glm::vec3 base(0.2f, 0.4f, 0.6f);
+  for (int trial = 0; trial < 10; ++trial) {
+    const TestFrame f = randomFrame(rng);
+    // The same frame turned by 45° about v: its arms lie between the original ones.
+    const float h = std::sqrt(0.5f);
+    const glm::vec3 y45 = h * (f.y + f.z);
+    const glm::vec3 z45 = h * (f.z - f.y);
+    const glm::vec3 n = normalAt(f, 0.7f, 0.0f);
+    EXPECT_EQ(crossMark(CrossParams{}, n, f.v, f.y, f.z, base), thesisTriangle(base));
+    EXPECT_EQ(crossMark(CrossParams{}, n, f.v, y45, z45, base), base);
+  }
+}
+
+TEST(CrossMark, ZeroDirectionAndNaN) {
+  const glm::vec3 nanVec(kNaN, kNaN, kNaN);
+  const glm::vec3 base(0.25f, 0.5f, 0.75f);
+  const CrossParams p;
+  const glm::vec3 y(1, 0, 0), z(0, 1, 0), v(0, 0, 1);
+  for (const glm::vec3& n : {glm::vec3(0, 0, 1), glm::vec3(0, 0, -1), glm::vec3(1, 0, 0)}) {
+    EXPECT_EQ(crossMark(p, n, glm::vec3(0.0f), y, z, base), base);
+  }
+  EXPECT_EQ(crossMark(p, v, glm::vec3(0.0f), y, z, glm::vec3(1.5f, -0.5f, 0.5f)),
+            glm::vec3(1.0f, 0.0f, 0.5f));
+  const glm::vec3 onArm = glm::normalize(glm::vec3(1, 0, 1));
+  const glm::vec3 results[] = {crossMark(p, nanVec, v, y, z, base),
+                               crossMark(p, onArm, nanVec, y, z, base),
+                               crossMark(p, onArm, v, nanVec, z, base),
+                               crossMark(p, onArm, v, y, nanVec, base),
+                               crossMark(p, onArm, v, y, z, nanVec),
+                               crossMark(p, -v, v, y, z, nanVec),
+                               crossMark(p, nanVec, glm::vec3(0.0f), nanVec, nanVec, nanVec)};
+  for (const glm::vec3& c : results) {
+    EXPECT_TRUE(finite(c));
+    EXPECT_GE(std::min({c.r, c.g, c.b}), 0.0f);
+    EXPECT_LE(std::max({c.r, c.g, c.b}), 1.0f);
+  }
+  EXPECT_EQ(results[0], base);
+  EXPECT_EQ(results[1], base);
+  EXPECT_EQ(results[2], base);
+}
+
+TEST(CrossMark, InlineBasisIsFrameAround) {
+  std::mt19937 rng(31);
+  for (int i = 0; i < 1000; ++i) {
+    const glm::vec3 v = randomUnit(rng);
+    const detail::Basis b = detail::basisAround(v);
+    EXPECT_NEAR(glm::length(b.tangent), 1.0f, 1e-5f);
+    EXPECT_NEAR(glm::length(b.bitangent), 1.0f, 1e-5f);
+    EXPECT_NEAR(glm::dot(b.tangent, v), 0.0f, 1e-5f);
+    EXPECT_NEAR(glm::dot(b.bitangent, v), 0.0f, 1e-5f);
+    EXPECT_NEAR(glm::dot(b.tangent, b.bitangent), 0.0f, 1e-5f);
+    expectNear(glm::cross(b.tangent, b.bitangent), v, 1e-5f, "right-handed");
+  }
+  // Duff et al.'s values at the two poles, as geometry::frameAround gives them.
+  const detail::Basis up = detail::basisAround({0, 0, 1});
+  EXPECT_EQ(up.tangent, glm::vec3(1, 0, 0));
+  EXPECT_EQ(up.bitangent, glm::vec3(0, 1, 0));
+  const detail::Basis down = detail::basisAround({0, 0, -1});
+  EXPECT_EQ(down.tangent, glm::vec3(1, 0, 0));
+  EXPECT_EQ(down.bitangent, glm::vec3(0, -1, 0));
+}
+
+// --- rings
+
+glm::vec3 ringAtCosine(const RingParams& p, const TestFrame& f, float x, float phi,
+                       const glm::vec3& base) {
+  return concentricRings(p, normalAt(f, std::acos(x), phi), f.v, base);
+}
+
+TEST(ConcentricRings, DefaultsAreTheThesisIntervals) {
+  const RingParams p;
+  ASSERT_EQ(p.count, 3u);
+  EXPECT_EQ(p.intervals[0].lo, -0.05f);
+  EXPECT_EQ(p.intervals[0].hi, 0.25f);
+  EXPECT_EQ(p.intervals[1].lo, 0.63f);
+  EXPECT_EQ(p.intervals[1].hi, 0.75f);
+  EXPECT_EQ(p.intervals[2].lo, 0.97f);
+  EXPECT_EQ(p.intervals[2].hi, std::numeric_limits<float>::infinity());
+  EXPECT_EQ(p.color, glm::vec3(0.05f));
+}
+
+TEST(ConcentricRings, InsideIntervalsRingOutsideBase) {
+  std::mt19937 rng(5430);
+  std::uniform_real_distribution<float> azimuth(-kTestPi, kTestPi);
+  std::uniform_real_distribution<float> anyX(-1.0f, 1.0f);
+  const RingParams p;
+  const glm::vec3 base(0.8f, 0.6f, 0.4f);
+  int inside = 0;
+  int outside = 0;
+  for (int trial = 0; trial < 20; ++trial) {
+    const TestFrame f = randomFrame(rng);
+    for (std::size_t k = 0; k < p.count; ++k) {
+      const float hi = std::min(p.intervals[k].hi, 1.0f);
+      std::uniform_real_distribution<float> inX(p.intervals[k].lo + kMargin, hi - kMargin);
+      for (int i = 0; i < 100; ++i) {
+        EXPECT_EQ(ringAtCosine(p, f, inX(rng), azimuth(rng), base), p.color) << "ring " << k;
+      }
+    }
+    for (int i = 0; i < 1000; ++i) {
+      const float x = anyX(rng);
+      bool near = false;
+      bool in = false;
+      for (std::size_t k = 0; k < p.count; ++k) {
+        near = near || std::abs(x - p.intervals[k].lo) < kMargin ||
+               std::abs(x - p.intervals[k].hi) < kMargin;
+        in = in || (x > p.intervals[k].lo && x < p.intervals[k].hi);
+      }
+      if (near) continue;
+      (in ? inside : outside)++;
+      EXPECT_EQ(ringAtCosine(p, f, x, azimuth(rng), base), in ? p.color : base) << "x " << x;
+    }
+    // The cap runs right up to the pole.
+    EXPECT_EQ(concentricRings(p, f.v, f.v, base), p.color);
+    for (float x = 0.97f + kMargin; x < 1.0f; x += 1e-4f) {
+      EXPECT_EQ(ringAtCosine(p, f, x, azimuth(rng), base), p.color) << "cap at x " << x;
+    }
+    // And the tail pole is plain.
+    EXPECT_EQ(concentricRings(p, -f.v, f.v, base), base);
+  }
+  // Rings cover 0.30 + 0.12 + 0.03 of the 2 units of x.
+  EXPECT_GT(inside, 3000);
+  EXPECT_GT(outside, 12000);
+}
+
+TEST(ConcentricRings, GreatCircleShowsTwoRingsAndACapInOrder) {
+  std::mt19937 rng(2026);
+  const RingParams p;
+  const glm::vec3 base(0.8f, 0.6f, 0.4f);
+  constexpr int kSteps = 20000;
+  const float step = kTestPi / kSteps;
+  for (int trial = 0; trial < 6; ++trial) {
+    const TestFrame f = randomFrame(rng);
+    const float phi = std::uniform_real_distribution<float>(-kTestPi, kTestPi)(rng);
+    // theta from π (n = -v) down to 0 (n = +v).
+    std::vector<std::pair<float, float>> runs;  // (theta entering, theta leaving)
+    bool was = false;
+    for (int i = 0; i <= kSteps; ++i) {
+      const float theta = kTestPi - static_cast<float>(i) * step;
+      const glm::vec3 c = concentricRings(p, normalAt(f, theta, phi), f.v, base);
+      const bool ring = c == p.color;
+      if (!ring) {
+        EXPECT_EQ(c, base);
+      }
+      if (ring && !was) runs.emplace_back(theta, theta);
+      if (ring) runs.back().second = theta;
+      was = ring;
+    }
+    ASSERT_EQ(runs.size(), 3u);
+    for (std::size_t k = 0; k < 3; ++k) {
+      EXPECT_NEAR(runs[k].first, std::acos(p.intervals[k].lo), step) << "ring " << k << " start";
+      const float end = p.intervals[k].hi > 1.0f ? 0.0f : std::acos(p.intervals[k].hi);
+      EXPECT_NEAR(runs[k].second, end, step) << "ring " << k << " end";
+    }
+  }
+}
+
+TEST(ConcentricRings, CustomIntervalsCountAndColour) {
+  const TestFrame f{{0, 0, 1}, {1, 0, 0}, {0, 1, 0}};
+  const glm::vec3 base(0.8f, 0.6f, 0.4f);
+  RingParams p;
+  p.count = 0;
+  for (float x = -1.0f; x <= 1.0f; x += 0.01f) EXPECT_EQ(ringAtCosine(p, f, x, 0.3f, base), base);
+  // Every slot filled and count beyond the capacity: clamped, and all kMaxRings read.
+  const float inf = std::numeric_limits<float>::infinity();
+  for (std::size_t k = 0; k < kMaxRings; ++k) p.intervals[k] = {2.0f, 3.0f};
+  p.intervals[kMaxRings - 1] = {-inf, inf};
+  p.count = 1000;
+  p.color = glm::vec3(1.0f, 0.0f, 0.0f);
+  EXPECT_EQ(ringAtCosine(p, f, 0.1f, 0.3f, base), p.color);
+  p.count = kMaxRings - 1;
+  EXPECT_EQ(ringAtCosine(p, f, 0.1f, 0.3f, base), base);
+  // Out-of-range ring colours are clamped.
+  p.count = kMaxRings;
+  p.color = glm::vec3(2.0f, -1.0f, 0.5f);
+  EXPECT_EQ(ringAtCosine(p, f, 0.1f, 0.3f, base), glm::vec3(1.0f, 0.0f, 0.5f));
+}
+
+TEST(ConcentricRings, ZeroDirectionAndNaN) {
+  const glm::vec3 nanVec(kNaN, kNaN, kNaN);
+  const glm::vec3 base(0.25f, 0.5f, 0.75f);
+  const RingParams p;
+  const glm::vec3 v(0, 0, 1);
+  // Zero direction: x = 0 would sit in the equatorial ring; it must not.
+  for (const glm::vec3& n : {glm::vec3(0, 0, 1), glm::vec3(1, 0, 0), glm::vec3(0, -1, 0)}) {
+    EXPECT_EQ(concentricRings(p, n, glm::vec3(0.0f), base), base);
+  }
+  EXPECT_EQ(concentricRings(p, v, glm::vec3(0.0f), glm::vec3(1.5f, -0.5f, 0.5f)),
+            glm::vec3(1.0f, 0.0f, 0.5f));
+  const glm::vec3 results[] = {concentricRings(p, nanVec, v, base),
+                               concentricRings(p, v, nanVec, base),
+                               concentricRings(p, glm::vec3(1, 0, 0), v, nanVec),
+                               concentricRings(p, nanVec, glm::vec3(0.0f), nanVec)};
+  for (const glm::vec3& c : results) {
+    EXPECT_TRUE(finite(c));
+    EXPECT_GE(std::min({c.r, c.g, c.b}), 0.0f);
+    EXPECT_LE(std::max({c.r, c.g, c.b}), 1.0f);
+  }
+  EXPECT_EQ(results[0], base);
+  EXPECT_EQ(results[1], base);
+  RingParams nanRing;
+  nanRing.color = nanVec;
+  EXPECT_TRUE(finite(concentricRings(nanRing, v, v, base)));
+}
+
+// --- dispatch
+
+TEST(Textures, DispatchNewKinds) {
+  const glm::vec3 v = glm::normalize(glm::vec3(1, 2, -2));
+  const detail::Basis b = detail::basisAround(v);
+  const TestFrame f{v, b.tangent, b.bitangent};
+  const glm::vec3 base(0.1f, 0.2f, 0.3f);
+  // nArm: on the +y arm with x = 0.5 (between the rings); nRing: x = 0.7 (second ring), off the
+  // arms. Together they tell every texture apart.
+  const glm::vec3 nArm = normalAt(f, std::acos(0.5f), 0.0f);
+  const glm::vec3 nRing = normalAt(f, std::acos(0.7f), kTestPi / 4.0f);
+  ASSERT_EQ(crossMark(CrossParams{}, nArm, v, f.y, f.z, base), thesisTriangle(base));
+  ASSERT_EQ(crossMark(CrossParams{}, nRing, v, f.y, f.z, base), base);
+  ASSERT_EQ(concentricRings(RingParams{}, nArm, v, base), base);
+  ASSERT_EQ(concentricRings(RingParams{}, nRing, v, base), RingParams{}.color);
+
+  // Old overload: thesis defaults, basis from detail::basisAround(v).
+  for (const glm::vec3& n : {nArm, nRing}) {
+    EXPECT_EQ(textureColor(TextureKind::Cross, kSphereDipole, n, v, base),
+              crossMark(CrossParams{}, n, v, f.y, f.z, base));
+    EXPECT_EQ(textureColor(TextureKind::Rings, kEllipsoidDipole, n, v, base),
+              concentricRings(RingParams{}, n, v, base));
+    EXPECT_EQ(textureColor(TextureKind::Dipole, kEllipsoidDipole, n, v, base),
+              dipole(kEllipsoidDipole, n, v, base));
+    EXPECT_EQ(textureColor(TextureKind::Flat, kEllipsoidDipole, n, v, base), base);
+  }
+
+  // New overload: every parameter block and the caller's frame reach their texture.
+  TextureParams params;
+  params.dipole = {5.0f, 0.5f, 0.2f, 0.1f};
+  params.cross.armAngle = 0.3f;
+  params.cross.armLift = glm::vec3(0.3f);
+  params.rings.color = glm::vec3(0.9f, 0.1f, 0.1f);
+  const float h = std::sqrt(0.5f);
+  const glm::vec3 y45 = h * (f.y + f.z);
+  const glm::vec3 z45 = h * (f.z - f.y);
+  for (const glm::vec3& n : {nArm, nRing}) {
+    EXPECT_EQ(textureColor(TextureKind::Flat, params, n, v, y45, z45, base), base);
+    EXPECT_EQ(textureColor(TextureKind::Diffuse, params, n, v, y45, z45, base), base);
+    EXPECT_EQ(textureColor(TextureKind::Dipole, params, n, v, y45, z45, base),
+              dipole(params.dipole, n, v, base));
+    EXPECT_EQ(textureColor(TextureKind::Cross, params, n, v, y45, z45, base),
+              crossMark(params.cross, n, v, y45, z45, base));
+    EXPECT_EQ(textureColor(TextureKind::Rings, params, n, v, y45, z45, base),
+              concentricRings(params.rings, n, v, base));
+  }
+  // In the turned frame nRing is on an arm and nArm is not.
+  EXPECT_EQ(textureColor(TextureKind::Cross, params, nRing, v, y45, z45, base),
+            glm::clamp(0.45f * base + glm::vec3(0.3f), 0.0f, 1.0f));
+  EXPECT_EQ(textureColor(TextureKind::Cross, params, nArm, v, y45, z45, base), base);
+  EXPECT_EQ(textureColor(TextureKind::Rings, params, nRing, v, y45, z45, base), params.rings.color);
+  // An out-of-range kind falls back to the base colour in both overloads.
+  const auto bogus = static_cast<TextureKind>(99);
+  EXPECT_EQ(textureColor(bogus, params, nArm, v, f.y, f.z, base), base);
+  EXPECT_EQ(textureColor(bogus, kSphereDipole, nArm, v, base), base);
+}
+
+}  // namespace
+}  // namespace gt::materials
