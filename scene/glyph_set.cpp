@@ -16,8 +16,8 @@ std::uint32_t encodeDirection(const glm::vec3& v) {
   const auto qy = static_cast<std::int16_t>(std::lround(std::clamp(e.y, -1.0f, 1.0f) * kScale));
   // (−1, −1) in 16 bits is the all-ones word reserved for zero vectors; move that one real
   // direction by one quantum so the two never collide.
-  const std::uint32_t code =
-      static_cast<std::uint16_t>(qx) | (static_cast<std::uint32_t>(static_cast<std::uint16_t>(qy)) << 16);
+  const std::uint32_t code = static_cast<std::uint16_t>(qx) |
+                             (static_cast<std::uint32_t>(static_cast<std::uint16_t>(qy)) << 16);
   return code == kZeroDirection ? (code & 0xfffffffeu) : code;
 }
 

@@ -20,8 +20,9 @@
 namespace gt::scene {
 
 // Octahedral encoding of unit vectors (Cigolle et al., "A Survey of Efficient Representations
-// for Independent Unit Vectors", JCGT 2014) in 2 × 16 bits: worst-case error under 1e-4 rad (0.006°; measured 0.0036°).
-// kZeroDirection marks a zero vector (an isotropic glyph); no unit vector encodes to it.
+// for Independent Unit Vectors", JCGT 2014) in 2 × 16 bits: worst-case error under 1e-4 rad
+// (0.006°; measured 0.0036°). kZeroDirection marks a zero vector (an isotropic glyph); no unit
+// vector encodes to it.
 inline constexpr std::uint32_t kZeroDirection = 0xffffffffu;
 
 std::uint32_t encodeDirection(const glm::vec3& unitOrZero);

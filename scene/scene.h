@@ -7,8 +7,10 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
@@ -82,7 +84,7 @@ struct DataSettings {
 
 enum class GlyphShape { Sphere, Ellipsoid, Comet, Arrow };
 enum class ArrowBase { Centred, AtCentre };
-enum class Texture { Flat, Diffuse, Dipole };
+enum class Texture { Flat, Diffuse, Dipole, Cross, Rings };
 enum class ScaleMapping { Linear, Log, Power, Exponential, Uniform };
 enum class ZeroVectorLook { Hide, Dot };
 
@@ -94,6 +96,21 @@ struct DipoleSettings {
   double ks = 0.6;
 
   bool operator==(const DipoleSettings&) const = default;
+};
+
+// Cross-mark texture (thesis §2.2.5, §5.4.2); angles in degrees.
+struct CrossSettings {
+  double armAngle = 0.08 * 180.0;  // θε = 0.08π (§5.4.2)
+  double spotAngle = 35.0;         // the dark tail spot's angular radius (ours; 0 = none)
+  bool operator==(const CrossSettings&) const = default;
+};
+
+// Concentric-ring texture (§2.2.6, §5.4.3): bands of x = v·n; an upper end may be +inf.
+struct RingSettings {
+  std::vector<glm::dvec2> intervals{
+      {-0.05, 0.25}, {0.63, 0.75}, {0.97, std::numeric_limits<double>::infinity()}};
+  glm::dvec3 color{0.05, 0.05, 0.05};  // sRGB
+  bool operator==(const RingSettings&) const = default;
 };
 
 // Comet (thesis §2.1.4, §5.3.4): a hemisphere head of radius head_ratio · size joined to a
@@ -130,6 +147,8 @@ struct GlyphSettings {
   DipoleSettings dipole;  // resolved per shape when not given
   CometSettings comet;
   ArrowSettings arrow;
+  CrossSettings cross;
+  RingSettings rings;
 
   bool operator==(const GlyphSettings&) const = default;
 };

@@ -80,9 +80,9 @@ constexpr std::array kArrowBaseNames{
     EnumName<ArrowBase>{"at_centre", ArrowBase::AtCentre},
 };
 constexpr std::array kTextureNames{
-    EnumName<Texture>{"flat", Texture::Flat},
-    EnumName<Texture>{"diffuse", Texture::Diffuse},
-    EnumName<Texture>{"dipole", Texture::Dipole},
+    EnumName<Texture>{"flat", Texture::Flat},     EnumName<Texture>{"diffuse", Texture::Diffuse},
+    EnumName<Texture>{"dipole", Texture::Dipole}, EnumName<Texture>{"cross", Texture::Cross},
+    EnumName<Texture>{"rings", Texture::Rings},
 };
 constexpr std::array kScaleNames{
     EnumName<ScaleMapping>{"linear", ScaleMapping::Linear},
@@ -468,6 +468,40 @@ class TableReader {
     if (!numbers(key, range, v)) return std::nullopt;
     return glm::dvec2{v[0], v[1]};
   }
+  // An array of [lo, hi] pairs, lo finite, hi finite or +inf, lo < hi; at most `maxCount`.
+  std::vector<glm::dvec2> intervals(std::string_view key, std::size_t maxCount,
+                                    std::vector<glm::dvec2> fallback) {
+    const toml::node* n = take(key);
+    if (n == nullptr) return fallback;
+    const std::string full = fullKey(key);
+    const std::string what = "up to " + std::to_string(maxCount) +
+                             " pairs [lo, hi], lo finite, hi finite or inf, lo < hi";
+    const toml::array* outer = n->as_array();
+    if (outer == nullptr)
+      fail(n, full, "expected an array of pairs, found " + describeFound(*n), allowed(what));
+    if (outer->size() > maxCount)
+      fail(n, full, std::to_string(outer->size()) + " intervals are too many", allowed(what));
+    std::vector<glm::dvec2> out;
+    for (std::size_t i = 0; i < outer->size(); ++i) {
+      const std::string element = elementKey(full, i);
+      const toml::array& pair = arrayOf(*outer->get(i), element, 2, "numbers", allowed(what));
+      const auto value = [&](std::size_t k) {
+        const toml::node& v = *pair.get(k);
+        if (const auto* f = v.as_floating_point()) return f->get();
+        if (const auto* iv = v.as_integer()) return static_cast<double>(iv->get());
+        fail(&v, element, "expected a number, found " + describeFound(v), allowed(what));
+      };
+      const double lo = value(0);
+      const double hi = value(1);
+      if (!std::isfinite(lo) || std::isnan(hi) || hi == -std::numeric_limits<double>::infinity() ||
+          !(lo < hi))
+        fail(&pair, element, "[" + formatNumber(lo) + ", " + formatNumber(hi) + "] is not valid",
+             allowed(what));
+      out.emplace_back(lo, hi);
+    }
+    return out;
+  }
+
   glm::ivec3 ivec3(std::string_view key, IntRange range, glm::ivec3 fallback) {
     const toml::node* n = take(key);
     if (n == nullptr) return fallback;
@@ -852,6 +886,22 @@ void readDipole(TableReader r, DipoleSettings& d) {
   r.finish();
 }
 
+void readCross(TableReader r, CrossSettings& c) {
+  // Beyond 45° the four arms would merge into the whole head.
+  c.armAngle = r.number("arm_angle", openClosed(0.0, 45.0), c.armAngle);
+  c.spotAngle = r.number("spot_angle", closed(0.0, 90.0), c.spotAngle);
+  r.finish();
+}
+
+// As many bands as the ring texture can hold (materials::kMaxRings).
+constexpr std::size_t kMaxRingIntervals = 8;
+
+void readRings(TableReader r, RingSettings& s) {
+  s.intervals = r.intervals("intervals", kMaxRingIntervals, s.intervals);
+  s.color = r.vec3("color", kUnitInterval, s.color);
+  r.finish();
+}
+
 void readComet(TableReader r, CometSettings& c) {
   // The head is at most the whole comet (2 · size long): beyond 1 the tail would vanish.
   c.headRatio = r.number("head_ratio", openClosed(0.0, 1.0), c.headRatio);
@@ -898,6 +948,8 @@ void readGlyphs(TableReader r, GlyphSettings& g) {
   g.dipole = defaultDipole(g.shape);
   readDipole(r.table("dipole"), g.dipole);
   readComet(r.table("comet"), g.comet);
+  readCross(r.table("cross"), g.cross);
+  readRings(r.table("rings"), g.rings);
   readArrow(r.table("arrow"), g.arrow);
   r.finish();
 }
@@ -1074,6 +1126,12 @@ toml::table writeGlyphs(const GlyphSettings& g) {
                                            {"kd", g.dipole.kd},
                                            {"ks", g.dipole.ks}});
   t.insert_or_assign("comet", toml::table{{"head_ratio", g.comet.headRatio}});
+  t.insert_or_assign(
+      "cross", toml::table{{"arm_angle", g.cross.armAngle}, {"spot_angle", g.cross.spotAngle}});
+  toml::array intervals;
+  for (const glm::dvec2& i : g.rings.intervals) intervals.push_back(toml::array{i.x, i.y});
+  toml::array ringColor{g.rings.color.x, g.rings.color.y, g.rings.color.z};
+  t.insert_or_assign("rings", toml::table{{"intervals", intervals}, {"color", ringColor}});
   t.insert_or_assign("arrow", toml::table{{"shaft_ratio", g.arrow.shaftRatio},
                                           {"head_length_ratio", g.arrow.headLengthRatio},
                                           {"head_radius_ratio", g.arrow.headRadiusRatio},

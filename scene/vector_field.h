@@ -19,9 +19,7 @@ struct GridGeometry {
     return static_cast<std::size_t>(dims.x) * static_cast<std::size_t>(dims.y) *
            static_cast<std::size_t>(dims.z);
   }
-  glm::dvec3 position(int i, int j, int k) const {
-    return origin + glm::dvec3(i, j, k) * spacing;
-  }
+  glm::dvec3 position(int i, int j, int k) const { return origin + glm::dvec3(i, j, k) * spacing; }
   glm::ivec3 index(std::size_t linear) const {
     const auto nx = static_cast<std::size_t>(dims.x);
     const auto ny = static_cast<std::size_t>(dims.y);

@@ -574,7 +574,8 @@ TEST(BuildGlyphs, ExtremeButFiniteMagnitudes) {
     const double m = length(v);
     EXPECT_NEAR(set.magnitude[g], m, 1e-5 * m) << g;
     EXPECT_NEAR(length(set.direction[g]), 1.0, 1e-6) << g;
-    expectVecNear(set.direction[g], glm::vec3(glm::dvec3(v) / m), kDirectionTolerance, std::to_string(g));
+    expectVecNear(set.direction[g], glm::vec3(glm::dvec3(v) / m), kDirectionTolerance,
+                  std::to_string(g));
     EXPECT_TRUE(finite3(set.color[g])) << g;
     EXPECT_GT(set.size[g], 0.0f) << g;
   }
@@ -1043,7 +1044,8 @@ TEST(GlyphSetDirections, ZeroIsReservedAndNeverProduced) {
 TEST(GlyphSetDirections, TwentyFourBytesPerGlyph) {
   GlyphSet set;
   set.reserve(1000);
-  for (int i = 0; i < 1000; ++i) set.push(glm::vec3(static_cast<float>(i)), glm::vec3(1, 0, 0), 1.0f, 1.0f);
+  for (int i = 0; i < 1000; ++i)
+    set.push(glm::vec3(static_cast<float>(i)), glm::vec3(1, 0, 0), 1.0f, 1.0f);
   EXPECT_EQ(set.bytes(), 1000u * 24u);
 }
 

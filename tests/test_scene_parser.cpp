@@ -494,7 +494,7 @@ INSTANTIATE_TEST_SUITE_P(
         EnumCase{"camera", "projection", "\"perspective\", \"orthographic\""},
         EnumCase{"data", "source", "\"quake\""}, EnumCase{"data", "stf", "\"gaussian\", \"brune\""},
         EnumCase{"glyphs", "shape", "\"sphere\", \"ellipsoid\", \"comet\", \"arrow\""},
-        EnumCase{"glyphs", "texture", "\"flat\", \"diffuse\", \"dipole\""},
+        EnumCase{"glyphs", "texture", "\"flat\", \"diffuse\", \"dipole\", \"cross\", \"rings\""},
         EnumCase{"glyphs", "scale", "\"linear\", \"log\", \"power\", \"exponential\", \"uniform\""},
         EnumCase{"glyphs", "colormap",
                  "\"viridis\", \"magma\", \"inferno\", \"plasma\", \"cividis\", \"coolwarm\""},
@@ -870,7 +870,8 @@ class RandomScene {
     GlyphSettings& g = s.glyphs;
     g.shape = pick(std::array{GlyphShape::Sphere, GlyphShape::Ellipsoid, GlyphShape::Comet,
                               GlyphShape::Arrow});
-    g.texture = pick(std::array{Texture::Flat, Texture::Diffuse, Texture::Dipole});
+    g.texture = pick(std::array{Texture::Flat, Texture::Diffuse, Texture::Dipole, Texture::Cross,
+                                Texture::Rings});
     if (coin()) g.size = real(1e-3, 1e3);
     g.ellipsoidRatio = real(1e-6, 1.0);
     g.scale = pick(std::array{ScaleMapping::Linear, ScaleMapping::Log, ScaleMapping::Power,
@@ -892,6 +893,15 @@ class RandomScene {
                 .kd = real(0.0, 4.0),
                 .ks = real(0.0, 4.0)};
     g.comet.headRatio = real(1e-3, 1.0);
+    g.cross.armAngle = real(1e-3, 45.0);
+    g.cross.spotAngle = real(0.0, 90.0);
+    g.rings.intervals.clear();
+    for (int i = integer(0, 8); i > 0; --i) {
+      const double lo = real(-1.0, 1.0);
+      g.rings.intervals.emplace_back(
+          lo, coin() ? std::numeric_limits<double>::infinity() : lo + real(1e-6, 1.0));
+    }
+    g.rings.color = vec3(0.0, 1.0);
     g.arrow.shaftRatio = real(1e-3, 0.5);
     g.arrow.headRadiusRatio = real(g.arrow.shaftRatio, 1.0);
     g.arrow.headLengthRatio = real(1e-3, 2.0);
@@ -981,6 +991,49 @@ TEST(GlyphShapes, CometAndArrowParametersParseAndValidate) {
     const std::string m = e.what();
     EXPECT_NE(m.find("\"centred\", \"at_centre\""), std::string::npos) << m;
   }
+}
+
+}  // namespace
+}  // namespace gt::scene
+
+namespace gt::scene {
+namespace {
+
+TEST(GlyphTextures, CrossAndRingParametersParseAndValidate) {
+  const Scene s = parseScene(
+      "[glyphs]\ntexture = \"rings\"\n[glyphs.rings]\nintervals = [[-0.1, 0.2], [0.9, inf]]\n"
+      "color = [1, 0, 0]\n[glyphs.cross]\narm_angle = 10\nspot_angle = 0\n",
+      "tex.toml");
+  EXPECT_EQ(s.glyphs.texture, Texture::Rings);
+  ASSERT_EQ(s.glyphs.rings.intervals.size(), 2u);
+  EXPECT_EQ(s.glyphs.rings.intervals[1].x, 0.9);
+  EXPECT_TRUE(std::isinf(s.glyphs.rings.intervals[1].y));
+  EXPECT_EQ(s.glyphs.rings.color, glm::dvec3(1, 0, 0));
+  EXPECT_EQ(s.glyphs.cross.armAngle, 10.0);
+  EXPECT_EQ(s.glyphs.cross.spotAngle, 0.0);
+  // Thesis defaults when absent: θε = 0.08π, the three bands of §5.4.3.
+  const Scene d = parseScene("", "empty.toml");
+  EXPECT_DOUBLE_EQ(d.glyphs.cross.armAngle, 0.08 * 180.0);
+  ASSERT_EQ(d.glyphs.rings.intervals.size(), 3u);
+  EXPECT_EQ(d.glyphs.rings.intervals[0], glm::dvec2(-0.05, 0.25));
+  EXPECT_EQ(d.glyphs.rings.intervals[1], glm::dvec2(0.63, 0.75));
+  EXPECT_EQ(d.glyphs.rings.intervals[2].x, 0.97);
+  // The round trip keeps the infinite end.
+  EXPECT_EQ(parseScene(toToml(s), "again.toml").glyphs.rings, s.glyphs.rings);
+
+  for (const char* bad : {"[[0.5, 0.2]]", "[[-inf, 0.2]]", "[[0.1]]", "[[0, nan]]",
+                          "[[0,1],[0,1],[0,1],[0,1],[0,1],[0,1],[0,1],[0,1],[0,1]]", "0.5"}) {
+    try {
+      parseScene(std::string("[glyphs.rings]\nintervals = ") + bad + "\n", "bad.toml");
+      ADD_FAILURE() << "accepted " << bad;
+    } catch (const SceneError& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find("bad.toml:2:"), std::string::npos) << m;
+      EXPECT_NE(m.find("glyphs.rings.intervals"), std::string::npos) << m;
+      EXPECT_NE(m.find("lo < hi"), std::string::npos) << m;
+    }
+  }
+  EXPECT_THROW(parseScene("[glyphs.cross]\narm_angle = 50\n", "x.toml"), SceneError);
 }
 
 }  // namespace

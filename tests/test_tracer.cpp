@@ -443,8 +443,8 @@ TEST(Dipole, BrightPoleTowardsTheVectorDarkPoleAway) {
       const Camera camera(c, 33, 33);
       const Sampler sampler(0);
       ShadingSettings s;
-      s.dipole = shape == scene::GlyphShape::Sphere ? materials::kSphereDipole
-                                                    : materials::kEllipsoidDipole;
+      s.textures.dipole = shape == scene::GlyphShape::Sphere ? materials::kSphereDipole
+                                                             : materials::kEllipsoidDipole;
       s.lightDirection = glm::vec3(0, -1, 0);  // light from the camera: no shading asymmetry
       s.coloring.constant = glm::vec3(0.5f, 0.3f, 0.2f);
       const Integrator integrator(embree, s, sampler);
@@ -460,6 +460,39 @@ TEST(Dipole, BrightPoleTowardsTheVectorDarkPoleAway) {
     EXPECT_GT(centre[0], 0.7f) << "bright pole, shape " << static_cast<int>(shape);
     EXPECT_LT(centre[1], 0.01f) << "dark pole, shape " << static_cast<int>(shape);
   }
+}
+
+// Rings through the whole tracer: a sphere whose vector points at the camera shows the ring
+// cap (x = v·n > 0.97) at its centre and the base colour between the bands.
+TEST(Rings, CapFacesTheVector) {
+  scene::GlyphSet g;
+  g.push(glm::vec3(0), glm::vec3(0, -1, 0), 1.0f, 1.0f);
+  const EmbreeScene embree(g, {scene::GlyphShape::Sphere, 1.0f});
+  scene::CameraSettings c;
+  c.position = glm::dvec3(0, -5, 0);
+  c.lookAt = glm::dvec3(0);
+  c.fov = 30;
+  const Camera camera(c, 65, 65);
+  const Sampler sampler(0);
+  ShadingSettings s;
+  s.texture = materials::TextureKind::Rings;
+  s.coloring.constant = glm::vec3(0.8f);
+  s.textures.rings.color = glm::vec3(0.0f, 0.0f, 1.0f);
+  s.lightDirection = glm::vec3(0, -1, 0);
+  s.aoSamples = 0;
+  const Integrator integrator(embree, s, sampler);
+  const geometry::Ray centre = camera.generateRay({32.5f, 32.5f});
+  const ShadedSample atPole = integrator.shade(centre, 0, 0);
+  EXPECT_GT(atPole.rgba.b, 0.5f);
+  EXPECT_LT(atPole.rgba.r, 0.05f);
+  // Where v·n = 0.45 (between the bands (-0.05, 0.25) and (0.63, 0.75)): the base grey. On a unit
+  // sphere seen along -v that is at distance sqrt(1 - 0.45²) from the axis.
+  const float offAxis = std::sqrt(1.0f - 0.45f * 0.45f);
+  const auto px = camera.project(glm::vec3(offAxis, -0.45f, 0.0f));
+  ASSERT_TRUE(px.has_value());
+  const ShadedSample between = integrator.shade(camera.generateRay(*px), 0, 0);
+  EXPECT_NEAR(between.rgba.r, between.rgba.b, 1e-4f);
+  EXPECT_GT(between.rgba.r, 0.2f);
 }
 
 TEST(Robustness, ZeroDirectionGlyphsShadeFinite) {

@@ -81,8 +81,12 @@ ShadedSample Integrator::shade(const geometry::Ray& ray, std::uint64_t pixel,
 
   const glm::vec3 base = settings_.coloring(glyphs.magnitude[hit->glyph]);
   const glm::vec3 dir = glyphs.directionOf(hit->glyph);
+  // The cross texture's arms follow the same frame around the vector as the glyph geometry.
+  const geometry::Frame frame =
+      glm::dot(dir, dir) > 0.0f ? geometry::frameAround(dir) : geometry::Frame{};
   const glm::vec3 textured =
-      materials::textureColor(settings_.texture, settings_.dipole, hit->normal, dir, base);
+      materials::textureColor(settings_.texture, settings_.textures, hit->normal, dir,
+                              frame.tangent, frame.bitangent, base);
   if (!materials::isLit(settings_.texture)) return {glm::vec4(textured, 1.0f), 1.0f, 1};
 
   std::uint32_t rays = 1;

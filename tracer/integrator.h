@@ -32,7 +32,7 @@ namespace gt::tracer {
 
 struct ShadingSettings {
   materials::TextureKind texture = materials::TextureKind::Dipole;
-  materials::DipoleParams dipole = materials::kEllipsoidDipole;
+  materials::TextureParams textures{materials::kEllipsoidDipole, {}, {}};
   materials::ColorMapping coloring;  // glyph magnitude → base colour
   float ambient = 0.6f;
   int aoSamples = 16;

@@ -1,6 +1,9 @@
 #include "tracer/pipeline.h"
 
+#include <algorithm>
+
 #include <glm/geometric.hpp>
+#include <glm/trigonometric.hpp>
 
 #include "glyphtrace/version.h"
 #include "materials/colormap.h"
@@ -38,10 +41,25 @@ ShadingSettings shadingSettingsFor(const scene::Scene& resolved) {
     case scene::Texture::Dipole:
       out.texture = materials::TextureKind::Dipole;
       break;
+    case scene::Texture::Cross:
+      out.texture = materials::TextureKind::Cross;
+      break;
+    case scene::Texture::Rings:
+      out.texture = materials::TextureKind::Rings;
+      break;
   }
   const scene::DipoleSettings& d = s.glyphs.dipole;
-  out.dipole = {static_cast<float>(d.exponent), static_cast<float>(d.ka), static_cast<float>(d.kd),
-                static_cast<float>(d.ks)};
+  out.textures.dipole = {static_cast<float>(d.exponent), static_cast<float>(d.ka),
+                         static_cast<float>(d.kd), static_cast<float>(d.ks)};
+  out.textures.cross.armAngle = static_cast<float>(glm::radians(s.glyphs.cross.armAngle));
+  out.textures.cross.spotAngle = static_cast<float>(glm::radians(s.glyphs.cross.spotAngle));
+  const std::vector<glm::dvec2>& bands = s.glyphs.rings.intervals;
+  out.textures.rings.count = std::min(bands.size(), materials::kMaxRings);
+  for (std::size_t i = 0; i < out.textures.rings.count; ++i) {
+    out.textures.rings.intervals[i] = {static_cast<float>(bands[i].x),
+                                       static_cast<float>(bands[i].y)};
+  }
+  out.textures.rings.color = materials::srgbToLinear(glm::vec3(s.glyphs.rings.color));
   out.coloring = scene::colorMappingFor(s);
   out.ambient = static_cast<float>(s.lighting.ambient);
   out.aoSamples = s.lighting.ao.samples;
