@@ -220,7 +220,9 @@ GlyphSet buildGlyphs(const Scene& scene, const VectorField& field, GlyphBuildRep
       ++local.culledSmall;
       continue;
     }
-    set.push(p, glm::vec3(glm::dvec3(v) / norm), magnitude, baseSize * vis);
+    // With visibility driving opacity only, every drawn glyph keeps the full size.
+    const float scale = g.visibilityTo == VisibilityTarget::Opacity ? 1.0f : vis;
+    set.push(p, glm::vec3(glm::dvec3(v) / norm), magnitude, baseSize * scale);
     if (sourceIndex) sourceIndex->push_back(static_cast<std::uint32_t>(i));
   }
   if (report) *report = local;

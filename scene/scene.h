@@ -87,6 +87,8 @@ enum class ArrowBase { Centred, AtCentre };
 enum class Texture { Flat, Diffuse, Dipole, Cross, Rings };
 enum class ScaleMapping { Linear, Log, Power, Exponential, Uniform };
 enum class ZeroVectorLook { Hide, Dot };
+// What the visibility value of §2.5 drives: glyph scale (§2.6), opacity (§2.7) or both.
+enum class VisibilityTarget { Scale, Opacity, Both };
 
 // Dipole constants of thesis §5.4.1; the defaults depend on the shape (see defaultDipole()).
 struct DipoleSettings {
@@ -144,6 +146,8 @@ struct GlyphSettings {
   std::optional<glm::dvec3> color;       // constant sRGB colour instead of the colormap
   double jitter = 0.0;  // §2.3: maximum offset as a fraction of the cell, in [0, 0.5]
   ZeroVectorLook zeroVectors = ZeroVectorLook::Hide;
+  double opacity = 1.0;  // constant opacity, multiplied by visibility when visibility_to has it
+  VisibilityTarget visibilityTo = VisibilityTarget::Scale;
   DipoleSettings dipole;  // resolved per shape when not given
   CometSettings comet;
   ArrowSettings arrow;

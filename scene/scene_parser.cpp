@@ -75,6 +75,11 @@ constexpr std::array kShapeNames{
     EnumName<GlyphShape>{"comet", GlyphShape::Comet},
     EnumName<GlyphShape>{"arrow", GlyphShape::Arrow},
 };
+constexpr std::array kVisibilityTargetNames{
+    EnumName<VisibilityTarget>{"scale", VisibilityTarget::Scale},
+    EnumName<VisibilityTarget>{"opacity", VisibilityTarget::Opacity},
+    EnumName<VisibilityTarget>{"both", VisibilityTarget::Both},
+};
 constexpr std::array kArrowBaseNames{
     EnumName<ArrowBase>{"centred", ArrowBase::Centred},
     EnumName<ArrowBase>{"at_centre", ArrowBase::AtCentre},
@@ -944,6 +949,8 @@ void readGlyphs(TableReader r, GlyphSettings& g) {
   g.color = r.optionalVec3("color", kUnitInterval);
   g.jitter = r.number("jitter", closed(0.0, kMaxJitter), g.jitter);
   g.zeroVectors = r.choice("zero_vectors", kZeroVectorNames, g.zeroVectors);
+  g.opacity = r.number("opacity", openClosed(0.0, 1.0), g.opacity);
+  g.visibilityTo = r.choice("visibility_to", kVisibilityTargetNames, g.visibilityTo);
   // The defaults depend on the shape, which an override may have changed: resolve only now.
   g.dipole = defaultDipole(g.shape);
   readDipole(r.table("dipole"), g.dipole);
@@ -1121,6 +1128,8 @@ toml::table writeGlyphs(const GlyphSettings& g) {
   setIf(t, "color", g.color);
   t.insert_or_assign("jitter", g.jitter);
   t.insert_or_assign("zero_vectors", nameOf(kZeroVectorNames, g.zeroVectors));
+  t.insert_or_assign("opacity", g.opacity);
+  t.insert_or_assign("visibility_to", nameOf(kVisibilityTargetNames, g.visibilityTo));
   t.insert_or_assign("dipole", toml::table{{"exponent", g.dipole.exponent},
                                            {"ka", g.dipole.ka},
                                            {"kd", g.dipole.kd},

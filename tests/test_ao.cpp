@@ -80,6 +80,32 @@ INSTANTIATE_TEST_SUITE_P(Tilted, SphereOccluder,
                                   std::to_string(static_cast<int>(info.param.thetaDegrees)) + "deg";
                          });
 
+// A partly opaque occluder blocks each AO ray with probability equal to its opacity (the coin
+// is a function of the ray and the glyph), so the occlusion is opacity × (R/d)² cos θ.
+TEST(AmbientOcclusion, PartlyOpaqueOccluderScalesTheFormFactor) {
+  const float d = 10.0f, R = 4.0f, theta = 30.0f * kPi / 180.0f;
+  scene::GlyphSet glyphs;
+  glyphs.push(d * glm::vec3(std::sin(theta), 0.0f, std::cos(theta)), glm::vec3(0, 0, 1), 0.4f, R);
+  OpacityMapping opacity;
+  opacity.fromVisibility = true;  // linear: opacity = magnitude / 1 = 0.4
+  const EmbreeScene scene(glyphs, {scene::GlyphShape::Sphere, 1.0f}, 0, opacity);
+  const Sampler sampler(2);
+  const Integrator integrator(scene, unboundedAo(), sampler);
+  double occlusion = 0.0;
+  constexpr int kPixels = 64;
+  for (int p = 0; p < kPixels; ++p) {
+    occlusion +=
+        1.0 - integrator.ambientVisibility(glm::vec3(0), glm::vec3(0, 0, 1), kNoGlyph, p, 0, 1024);
+  }
+  occlusion /= kPixels;
+  const double expected = 0.4 * (R / d) * (R / d) * std::cos(theta);
+  // 65536 rays, each a Bernoulli(0.4) coin on top of the geometry: a few 1e-3 of noise.
+  EXPECT_NEAR(occlusion, expected, 0.03 * expected);
+  // The same pixel and sample give the same answer every time.
+  EXPECT_EQ(integrator.ambientVisibility(glm::vec3(0), glm::vec3(0, 0, 1), kNoGlyph, 7, 3, 64),
+            integrator.ambientVisibility(glm::vec3(0), glm::vec3(0, 0, 1), kNoGlyph, 7, 3, 64));
+}
+
 TEST(AmbientOcclusion, OccluderBeyondDistanceDoesNotCount) {
   const glm::vec3 normal(0, 0, 1);
   const scene::GlyphSet glyphs = singleGlyph(glm::vec3(0, 0, 10), glm::vec3(0, 0, 1), 3.0f);

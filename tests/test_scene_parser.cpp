@@ -893,6 +893,9 @@ class RandomScene {
                 .kd = real(0.0, 4.0),
                 .ks = real(0.0, 4.0)};
     g.comet.headRatio = real(1e-3, 1.0);
+    g.opacity = real(1e-3, 1.0);
+    g.visibilityTo = pick(
+        std::array{VisibilityTarget::Scale, VisibilityTarget::Opacity, VisibilityTarget::Both});
     g.cross.armAngle = real(1e-3, 45.0);
     g.cross.spotAngle = real(0.0, 90.0);
     g.rings.intervals.clear();

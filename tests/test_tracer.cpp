@@ -12,6 +12,7 @@
 #include "geometry/comet.h"
 #include "geometry/ellipsoid.h"
 #include "geometry/sphere.h"
+#include "materials/colormap.h"
 #include "materials/textures.h"
 #include "tracer/camera.h"
 #include "tracer/embree_scene.h"
@@ -336,8 +337,8 @@ TEST(EmbreeAdapter, EmptyGlyphSetHitsNothing) {
 // --- reproducibility -----------------------------------------------------------------------------
 
 std::vector<PixelResult> renderWith(const scene::GlyphSet& glyphs, int threads, int tileSize,
-                                    scene::GlyphShape shape) {
-  const EmbreeScene embree(glyphs, {shape, 0.35f}, threads);
+                                    scene::GlyphShape shape, const OpacityMapping& opacity = {}) {
+  const EmbreeScene embree(glyphs, {shape, 0.35f}, threads, opacity);
   scene::CameraSettings c;
   c.position = glm::dvec3(25, -30, 18);
   c.lookAt = glm::dvec3(0, 0, 0);
@@ -396,6 +397,17 @@ TEST(Reproducibility, BitIdenticalForAnyThreadCountAndTileSize) {
     EXPECT_TRUE(ids.count(kBackgroundId));
     EXPECT_LT(minAo, 0.9f);
   }
+}
+
+TEST(Reproducibility, TransparentGlyphsAreBitIdenticalToo) {
+  const scene::GlyphSet glyphs = randomGlyphs(2000, 7);
+  OpacityMapping opacity;
+  opacity.constant = 0.6f;
+  const auto reference = renderWith(glyphs, 1, 16, scene::GlyphShape::Ellipsoid, opacity);
+  EXPECT_TRUE(
+      bitIdentical(reference, renderWith(glyphs, 2, 9, scene::GlyphShape::Ellipsoid, opacity)));
+  EXPECT_FALSE(bitIdentical(reference, renderWith(glyphs, 1, 16, scene::GlyphShape::Ellipsoid)))
+      << "opacity changed nothing";
 }
 
 TEST(Reproducibility, SinglePixelDebugRenderMatchesFullRender) {
@@ -493,6 +505,45 @@ TEST(Rings, CapFacesTheVector) {
   const ShadedSample between = integrator.shade(camera.generateRay(*px), 0, 0);
   EXPECT_NEAR(between.rgba.r, between.rgba.b, 1e-4f);
   EXPECT_GT(between.rgba.r, 0.2f);
+}
+
+// Transparency (§2.7, §5.6): a half-opaque glyph in front of an opaque one gives the 50/50 blend
+// of their colours, from any view direction; seen from the other side only the opaque glyph
+// shows. Opacity comes from visibility: magnitude 0.5 → opacity 0.5, magnitude 1 → 1.
+TEST(Transparency, HalfOpaqueGlyphBlendsWithWhatIsBehindFromEveryDirection) {
+  std::mt19937 rng(31);
+  std::normal_distribution<float> n(0.0f, 1.0f);
+  const materials::Colormap& cm = materials::Colormap::byName("viridis");
+  for (int trial = 0; trial < 12; ++trial) {
+    const glm::vec3 u = glm::normalize(glm::vec3(n(rng), n(rng), n(rng)));
+    scene::GlyphSet g;
+    g.push(3.0f * u, glm::vec3(0, 0, 1), 0.5f, 1.0f);   // glyph 0: half opaque, nearer the eye
+    g.push(-3.0f * u, glm::vec3(0, 0, 1), 1.0f, 1.0f);  // glyph 1: opaque, behind it
+    OpacityMapping opacity;
+    opacity.fromVisibility = true;
+    opacity.mapping = scene::ScaleMapping::Linear;
+    opacity.magnitudeMax = 1.0f;
+    const EmbreeScene embree(g, {scene::GlyphShape::Sphere, 1.0f}, 0, opacity);
+    const Sampler sampler(0);
+    ShadingSettings s;
+    s.texture = materials::TextureKind::Flat;
+    s.coloring.colormap = &cm;
+    const Integrator integrator(embree, s, sampler);
+    const glm::vec3 expected = 0.5f * cm(0.5f) + 0.5f * cm(1.0f);
+    const ShadedSample front = integrator.shade({20.0f * u, -u}, 0, 0);
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(front.rgba[c], expected[c], 1e-5f) << trial;
+    EXPECT_FLOAT_EQ(front.rgba.a, 1.0f);
+    const ShadedSample back = integrator.shade({-20.0f * u, u}, 0, 0);
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(back.rgba[c], cm(1.0f)[c], 1e-5f) << trial;
+    // With a transparent background and only the half-opaque glyph on the ray: alpha 0.5.
+    ShadingSettings t = s;
+    t.transparent = true;
+    const Integrator overNothing(embree, t, sampler);
+    const glm::vec3 side = glm::normalize(glm::cross(u, glm::vec3(0.3f, 0.5f, 0.7f)));
+    const ShadedSample alone = overNothing.shade({3.0f * u + 20.0f * side, -side}, 0, 0);
+    EXPECT_NEAR(alone.rgba.a, 0.5f, 1e-6f);
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(alone.rgba[c], 0.5f * cm(0.5f)[c], 1e-5f);
+  }
 }
 
 TEST(Robustness, ZeroDirectionGlyphsShadeFinite) {

@@ -12,6 +12,7 @@
 #include "geometry/comet.h"
 #include "geometry/ellipsoid.h"
 #include "geometry/sphere.h"
+#include "scene/filters.h"
 
 namespace gt::tracer {
 namespace {
@@ -20,7 +21,36 @@ namespace {
 struct GlyphQueryContext {
   RTCIntersectContext embree;
   std::uint32_t ignoreGlyph;
+  const std::uint32_t* skip;
+  int skipCount;
+  std::uint64_t transmissionKey;
 };
+
+bool skipped(const GlyphQueryContext& ctx, unsigned prim) {
+  for (int i = 0; i < ctx.skipCount; ++i) {
+    if (ctx.skip[i] == prim) return true;
+  }
+  return false;
+}
+
+// SplitMix64's finaliser: the per-(ray, glyph) coin of stochastic transparency.
+std::uint64_t mixBits(std::uint64_t z) {
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+
+// Occlusion filter for partially opaque glyphs (installed only when some glyph can be).
+void transparencyFilter(const RTCFilterFunctionNArguments* args) {
+  if (args->valid[0] == 0) return;
+  const auto* data = static_cast<const GeometryData*>(args->geometryUserPtr);
+  const auto* ctx = reinterpret_cast<const GlyphQueryContext*>(args->context);
+  const unsigned prim = RTCHitN_primID(args->hit, args->N, 0);
+  const float alpha = data->opacity(data->glyphs->magnitude[prim]);
+  const std::uint64_t bits = mixBits(ctx->transmissionKey ^ mixBits(prim + 0x9e3779b97f4a7c15ULL));
+  const double coin = static_cast<double>(bits >> 11) * 0x1p-53;
+  if (coin >= alpha) args->valid[0] = 0;  // this ray passes through this glyph
+}
 
 // Per-shape knowledge the adapter needs: how to build the analytic shape of glyph i.
 struct SphereTraits {
@@ -90,6 +120,7 @@ void kernel(const Args* args, RTCRay& ray, RTCHit* committed) {
   const auto* ctx = reinterpret_cast<const GlyphQueryContext*>(args->context);
   const unsigned prim = args->primID;
   if (Traits::kConvex && prim == ctx->ignoreGlyph) return;
+  if (ctx->skipCount > 0 && skipped(*ctx, prim)) return;
 
   const auto shape = Traits::make(*data, prim);
   const geometry::Ray r{{ray.org_x, ray.org_y, ray.org_z}, {ray.dir_x, ray.dir_y, ray.dir_z}};
@@ -161,12 +192,14 @@ void occludedCallback(const RTCOccludedFunctionNArguments* args) {
 
 template <class Traits>
 void attach(RTCDevice device, RTCScene scene, GeometryData* data, unsigned count) {
+  const bool transparent = !data->opacity.opaque();
   RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_USER);
   rtcSetGeometryUserPrimitiveCount(geom, count);
   rtcSetGeometryUserData(geom, data);
   rtcSetGeometryBoundsFunction(geom, boundsCallback<Traits>, data);
   rtcSetGeometryIntersectFunction(geom, intersectCallback<Traits>);
   rtcSetGeometryOccludedFunction(geom, occludedCallback<Traits>);
+  if (transparent) rtcSetGeometryOccludedFilterFunction(geom, transparencyFilter);
   rtcCommitGeometry(geom);
   rtcAttachGeometry(scene, geom);
   rtcReleaseGeometry(geom);
@@ -201,6 +234,16 @@ GlyphGeometryParams geometryParamsFor(const scene::GlyphSettings& g) {
   return p;
 }
 
+OpacityMapping opacityMappingFor(const scene::GlyphSettings& g) {
+  OpacityMapping m;
+  m.constant = static_cast<float>(g.opacity);
+  m.fromVisibility = g.visibilityTo != scene::VisibilityTarget::Scale;
+  m.mapping = g.scale;
+  m.scaleFactor = static_cast<float>(g.scaleFactor);
+  m.magnitudeMax = static_cast<float>(g.magnitudeMax.value_or(1.0));
+  return m;
+}
+
 void throwOnEmbreeError(RTCDevice device, const char* what) {
   const RTCError err = rtcGetDeviceError(device);
   if (err != RTC_ERROR_NONE) {
@@ -218,8 +261,13 @@ bool EmbreeScene::memoryMonitor(void* self, ssize_t bytes, bool /*post*/) {
   return true;
 }
 
+float OpacityMapping::operator()(float magnitude) const {
+  if (!fromVisibility || magnitude == 0.0f) return constant;  // zero-vector dots: no visibility
+  return constant * scene::visibility(mapping, scaleFactor, magnitude / magnitudeMax);
+}
+
 EmbreeScene::EmbreeScene(const scene::GlyphSet& glyphs, const GlyphGeometryParams& params,
-                         int buildThreads)
+                         int buildThreads, const OpacityMapping& opacity)
     : glyphs_(glyphs), params_(params) {
   // Up to three glyphs per BVH leaf (Embree's default for user geometry is one): fewer inner
   // nodes, so a 1M-glyph BVH8 peaks at 96 instead of 112 bytes per glyph during the build at
@@ -238,7 +286,7 @@ EmbreeScene::EmbreeScene(const scene::GlyphSet& glyphs, const GlyphGeometryParam
   rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_NONE);
   rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_MEDIUM);
 
-  geometryData_ = std::make_unique<GeometryData>(GeometryData{&glyphs_, params_});
+  geometryData_ = std::make_unique<GeometryData>(GeometryData{&glyphs_, params_, false, opacity});
   GeometryData* data = geometryData_.get();
   const auto count = static_cast<unsigned>(glyphs_.count());
   if (count > 0) {
@@ -268,10 +316,13 @@ EmbreeScene::~EmbreeScene() {
 }
 
 std::optional<TraceHit> EmbreeScene::intersect(const geometry::Ray& ray, float tMin, float tMax,
-                                               std::uint32_t ignoreGlyph) const {
+                                               std::uint32_t ignoreGlyph, const std::uint32_t* skip,
+                                               int skipCount) const {
   GlyphQueryContext ctx{};
   rtcInitIntersectContext(&ctx.embree);
   ctx.ignoreGlyph = ignoreGlyph;
+  ctx.skip = skip;
+  ctx.skipCount = skipCount;
   RTCRayHit rayhit{};
   rayhit.ray = toEmbree(ray, tMin, tMax);
   rayhit.hit.geomID = RTC_INVALID_GEOMETRY_ID;
@@ -283,10 +334,11 @@ std::optional<TraceHit> EmbreeScene::intersect(const geometry::Ray& ray, float t
 }
 
 bool EmbreeScene::occluded(const geometry::Ray& ray, float tMin, float tMax,
-                           std::uint32_t ignoreGlyph) const {
+                           std::uint32_t ignoreGlyph, std::uint64_t transmissionKey) const {
   GlyphQueryContext ctx{};
   rtcInitIntersectContext(&ctx.embree);
   ctx.ignoreGlyph = ignoreGlyph;
+  ctx.transmissionKey = transmissionKey;
   RTCRay r = toEmbree(ray, tMin, tMax);
   rtcOccluded1(scene_, &ctx.embree, &r);
   return r.tfar == -std::numeric_limits<float>::infinity();

@@ -37,8 +37,23 @@ struct GlyphGeometryParams {
   bool arrowBaseAtCentre = false;
 };
 
-// The geometry parameters of a resolved scene's glyphs.
+// A glyph's opacity (thesis §2.7): a constant, times the visibility of its magnitude when the
+// scene sends visibility to opacity. Evaluated when a ray meets the glyph, so the glyph set
+// stores nothing for it.
+struct OpacityMapping {
+  float constant = 1.0f;
+  bool fromVisibility = false;
+  scene::ScaleMapping mapping = scene::ScaleMapping::Linear;
+  float scaleFactor = 1.0f;
+  float magnitudeMax = 1.0f;
+
+  bool opaque() const { return constant >= 1.0f && !fromVisibility; }
+  float operator()(float magnitude) const;
+};
+
+// The geometry parameters and opacity of a resolved scene's glyphs.
 GlyphGeometryParams geometryParamsFor(const scene::GlyphSettings& glyphs);
+OpacityMapping opacityMappingFor(const scene::GlyphSettings& glyphs);
 
 struct TraceHit {
   float t;
@@ -51,13 +66,18 @@ struct GeometryData {
   const scene::GlyphSet* glyphs;
   GlyphGeometryParams params;
   bool filtersReadNormal = false;  // set when a filter function that reads Ng is installed
+  OpacityMapping opacity;
 };
+
+// At most this many glyphs are composited along one camera ray; what lies behind them is seen
+// through the remaining transmittance as background.
+inline constexpr int kMaxTransparentLayers = 64;
 
 class EmbreeScene {
  public:
   // `glyphs` must outlive the scene: callbacks read it by reference. `buildThreads` 0 = all.
   EmbreeScene(const scene::GlyphSet& glyphs, const GlyphGeometryParams& params,
-              int buildThreads = 0);
+              int buildThreads = 0, const OpacityMapping& opacity = {});
   ~EmbreeScene();
   EmbreeScene(const EmbreeScene&) = delete;
   EmbreeScene& operator=(const EmbreeScene&) = delete;
@@ -65,10 +85,18 @@ class EmbreeScene {
   // Nearest crossing in (tMin, tMax). `ignoreGlyph`: the glyph the ray starts on; a convex one
   // is skipped outright, a non-convex one (arrow) only within kSelfHitFraction of its size of
   // the origin, so its head can still shade its own shaft.
+  // `skip`: glyphs (up to kMaxTransparentLayers) already composited along this ray, whose
+  // crossings are passed over entirely.
   std::optional<TraceHit> intersect(const geometry::Ray& ray, float tMin, float tMax,
-                                    std::uint32_t ignoreGlyph = kNoGlyph) const;
+                                    std::uint32_t ignoreGlyph = kNoGlyph,
+                                    const std::uint32_t* skip = nullptr, int skipCount = 0) const;
+  // Partially opaque glyphs occlude stochastically: glyph g blocks the ray when
+  // hash(transmissionKey, g) < its opacity. The decision depends only on (key, glyph), never on
+  // traversal order, so the expected visibility is the product of (1 − opacity) along the ray
+  // and every result is reproducible.
   bool occluded(const geometry::Ray& ray, float tMin, float tMax,
-                std::uint32_t ignoreGlyph = kNoGlyph) const;
+                std::uint32_t ignoreGlyph = kNoGlyph, std::uint64_t transmissionKey = 0) const;
+  const OpacityMapping& opacity() const { return geometryData_->opacity; }
 
   const scene::GlyphSet& glyphs() const { return glyphs_; }
   const GlyphGeometryParams& params() const { return params_; }

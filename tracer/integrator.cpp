@@ -1,6 +1,7 @@
 #include "tracer/integrator.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -12,7 +13,12 @@
 namespace gt::tracer {
 namespace {
 constexpr float kInfinity = std::numeric_limits<float>::infinity();
-}
+// Below this transmittance the rest of a camera ray cannot change an 16-bit pixel.
+constexpr float kOpaqueEnough = 1.0f / 65536.0f;
+// Separate streams of transparency coins for AO and shadow rays of the same sample.
+constexpr std::uint64_t kAmbientOcclusionSalt = 0xa0a0a0a0a0a0a0a1ULL;
+constexpr std::uint64_t kShadowSalt = 0x5bd1e9955bd1e995ULL;
+}  // namespace
 
 glm::vec3 cosineHemisphere(const glm::vec2& u) {
   // Shirley–Chiu concentric map keeps the sampler's stratification intact on the disk.
@@ -55,7 +61,8 @@ float Integrator::ambientVisibility(const glm::vec3& point, const glm::vec3& nor
         frame.tangent * local.x + frame.bitangent * local.y + frame.axis * local.z;
     // The ray starts on the glyph itself: its own (convex) glyph is skipped, not offset around,
     // so touching neighbours still occlude.
-    if (!scene_.occluded({point, dir}, 0.0f, settings_.aoDistance, ignoreGlyph)) ++open;
+    const std::uint64_t key = transmissionKey(pixel, index, kAmbientOcclusionSalt);
+    if (!scene_.occluded({point, dir}, 0.0f, settings_.aoDistance, ignoreGlyph, key)) ++open;
   }
   return static_cast<float>(open) / static_cast<float>(samples);
 }
@@ -64,34 +71,27 @@ std::optional<TraceHit> Integrator::sceneHit(const geometry::Ray& ray) const {
   return scene_.intersect(ray, 0.0f, kInfinity);
 }
 
-ShadedSample Integrator::shade(const geometry::Ray& ray, std::uint64_t pixel,
-                               std::uint32_t sampleIndex) const {
-  const auto hit = scene_.intersect(ray, 0.0f, kInfinity);
-  if (!hit) {
-    const glm::vec4 bg =
-        settings_.transparent ? glm::vec4(0.0f) : glm::vec4(settings_.background, 1.0f);
-    return {bg, 1.0f, 1};
-  }
+Integrator::Surface Integrator::shadeSurface(const geometry::Ray& ray, const TraceHit& hit,
+                                             std::uint64_t pixel, std::uint32_t sampleIndex) const {
   const scene::GlyphSet& glyphs = scene_.glyphs();
-  const glm::vec3 p = ray.origin + hit->t * ray.direction;
-  glm::vec3 n = hit->normal;
+  const glm::vec3 p = ray.origin + hit.t * ray.direction;
+  glm::vec3 n = hit.normal;
   // Seen from inside a glyph (camera within it), light the side that faces the viewer; the
   // texture still follows the outward normal, so the poles stay where they are.
   if (glm::dot(n, ray.direction) > 0.0f) n = -n;
 
-  const glm::vec3 base = settings_.coloring(glyphs.magnitude[hit->glyph]);
-  const glm::vec3 dir = glyphs.directionOf(hit->glyph);
+  const glm::vec3 base = settings_.coloring(glyphs.magnitude[hit.glyph]);
+  const glm::vec3 dir = glyphs.directionOf(hit.glyph);
   // The cross texture's arms follow the same frame around the vector as the glyph geometry.
   const geometry::Frame frame =
       glm::dot(dir, dir) > 0.0f ? geometry::frameAround(dir) : geometry::Frame{};
-  const glm::vec3 textured =
-      materials::textureColor(settings_.texture, settings_.textures, hit->normal, dir,
-                              frame.tangent, frame.bitangent, base);
-  if (!materials::isLit(settings_.texture)) return {glm::vec4(textured, 1.0f), 1.0f, 1};
+  const glm::vec3 textured = materials::textureColor(
+      settings_.texture, settings_.textures, hit.normal, dir, frame.tangent, frame.bitangent, base);
+  if (!materials::isLit(settings_.texture)) return {textured, 1.0f, 0};
 
-  std::uint32_t rays = 1;
+  std::uint32_t rays = 0;
   const float visibility =
-      ambientVisibility(p, n, hit->glyph, pixel, sampleIndex, settings_.aoSamples);
+      ambientVisibility(p, n, hit.glyph, pixel, sampleIndex, settings_.aoSamples);
   rays += static_cast<std::uint32_t>(std::max(settings_.aoSamples, 0));
   const float ao = 1.0f - settings_.aoStrength * (1.0f - visibility);
 
@@ -99,11 +99,57 @@ ShadedSample Integrator::shade(const geometry::Ray& ray, std::uint64_t pixel,
   float shadow = 1.0f;
   if (settings_.shadows && nDotL > 0.0f) {
     ++rays;
-    if (scene_.occluded({p, settings_.lightDirection}, 0.0f, kInfinity, hit->glyph)) shadow = 0.0f;
+    const std::uint64_t key = transmissionKey(pixel, sampleIndex, kShadowSalt);
+    if (scene_.occluded({p, settings_.lightDirection}, 0.0f, kInfinity, hit.glyph, key)) {
+      shadow = 0.0f;
+    }
   }
   const glm::vec3 color =
       textured * (settings_.ambient * ao + settings_.lightIntensity * nDotL * shadow);
-  return {glm::vec4(color, 1.0f), visibility, rays};
+  return {color, visibility, rays};
+}
+
+ShadedSample Integrator::shade(const geometry::Ray& ray, std::uint64_t pixel,
+                               std::uint32_t sampleIndex) const {
+  const glm::vec4 background =
+      settings_.transparent ? glm::vec4(0.0f) : glm::vec4(settings_.background, 1.0f);
+  const OpacityMapping& opacity = scene_.opacity();
+  if (opacity.opaque()) {
+    const auto hit = scene_.intersect(ray, 0.0f, kInfinity);
+    if (!hit) return {background, 1.0f, 1};
+    const Surface s = shadeSurface(ray, *hit, pixel, sampleIndex);
+    return {glm::vec4(s.color, 1.0f), s.visibility, 1 + s.rays};
+  }
+
+  // Order-independent transparency: composite front to back, each glyph once (its nearest
+  // crossing), in the order the ray meets them; the result depends on the glyphs along the
+  // ray, not on the view's quadrant (thesis §5.6).
+  std::array<std::uint32_t, kMaxTransparentLayers> composited{};
+  int layers = 0;
+  glm::vec3 color(0.0f);
+  float transmittance = 1.0f;
+  float firstVisibility = 1.0f;
+  std::uint32_t rays = 0;
+  while (layers < kMaxTransparentLayers && transmittance > kOpaqueEnough) {
+    ++rays;
+    const auto hit = scene_.intersect(ray, 0.0f, kInfinity, kNoGlyph, composited.data(), layers);
+    if (!hit) break;
+    const float alpha = opacity(scene_.glyphs().magnitude[hit->glyph]);
+    const Surface s = shadeSurface(ray, *hit, pixel, sampleIndex);
+    if (layers == 0) firstVisibility = s.visibility;
+    rays += s.rays;
+    color += transmittance * alpha * s.color;
+    transmittance *= 1.0f - alpha;
+    composited[static_cast<std::size_t>(layers++)] = hit->glyph;
+  }
+  const glm::vec4 rgba(color + transmittance * glm::vec3(background),
+                       1.0f - transmittance * (1.0f - background.a));
+  return {rgba, firstVisibility, rays};
+}
+
+std::uint64_t Integrator::transmissionKey(std::uint64_t pixel, std::uint32_t index,
+                                          std::uint64_t salt) const {
+  return hashCombine(hashCombine(hashCombine(sampler_.seed(), pixel), index), salt);
 }
 
 }  // namespace gt::tracer

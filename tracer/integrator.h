@@ -64,12 +64,24 @@ class Integrator {
                           std::uint32_t ignoreGlyph, std::uint64_t pixel, std::uint32_t sampleIndex,
                           int samples) const;
 
+  // One surface's colour, AO visibility and the secondary rays it took.
+  struct Surface {
+    glm::vec3 color;
+    float visibility;
+    std::uint32_t rays;
+  };
+  Surface shadeSurface(const geometry::Ray& ray, const TraceHit& hit, std::uint64_t pixel,
+                       std::uint32_t sampleIndex) const;
+
   // The nearest glyph along a ray, for the AOVs.
   std::optional<TraceHit> sceneHit(const geometry::Ray& ray) const;
 
   const ShadingSettings& settings() const { return settings_; }
 
  private:
+  // The seed of the transparency coins of one secondary ray (tracer/embree_scene.h).
+  std::uint64_t transmissionKey(std::uint64_t pixel, std::uint32_t index, std::uint64_t salt) const;
+
   const EmbreeScene& scene_;
   ShadingSettings settings_;
   const Sampler& sampler_;

@@ -75,7 +75,8 @@ ShadingSettings shadingSettingsFor(const scene::Scene& resolved) {
 
 RenderResult renderFrame(const PreparedFrame& frame, const RenderControl& control) {
   const scene::Scene& s = frame.resolved;
-  const EmbreeScene embree(frame.glyphs, geometryParamsFor(s.glyphs), control.threads);
+  const EmbreeScene embree(frame.glyphs, geometryParamsFor(s.glyphs), control.threads,
+                           opacityMappingFor(s.glyphs));
   const Camera camera(s.camera, s.output.width, s.output.height);
   const Sampler sampler(s.seed);
   const Integrator integrator(embree, shadingSettingsFor(s), sampler);

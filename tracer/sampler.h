@@ -50,6 +50,7 @@ class Sampler {
   }
 
   SampleSequence sequence(std::uint64_t pixel, SampleDimension dimension) const;
+  std::uint64_t seed() const { return seed_; }
 
  private:
   std::uint64_t seed_;
