@@ -12,6 +12,8 @@ DipoleSettings defaultDipole(GlyphShape shape) {
     // and the arrow as elongated, so both take the ellipsoid's set.
     case GlyphShape::Comet:
     case GlyphShape::Arrow:
+    case GlyphShape::Triglyph:
+    case GlyphShape::Square:
       break;
   }
   return {.exponent = 100.0, .ka = 0.7, .kd = 0.4, .ks = 0.6};

@@ -82,7 +82,7 @@ struct DataSettings {
   bool operator==(const DataSettings&) const = default;
 };
 
-enum class GlyphShape { Sphere, Ellipsoid, Comet, Arrow };
+enum class GlyphShape { Sphere, Ellipsoid, Comet, Arrow, Triglyph, Square };
 enum class ArrowBase { Centred, AtCentre };
 enum class Texture { Flat, Diffuse, Dipole, Cross, Rings };
 enum class ScaleMapping { Linear, Log, Power, Exponential, Uniform };
@@ -132,6 +132,15 @@ struct ArrowSettings {
   bool operator==(const ArrowSettings&) const = default;
 };
 
+// Triglyph (§2.1.6): a triangular prism along the vector, 2 · size long, tapering to the head,
+// cel-shaded with dark edges (geometry/triglyph.h).
+struct TriglyphSettings {
+  double radiusRatio = 0.3;  // tail cap circumradius / size
+  double taper = 0.5;        // head cap / tail cap
+  double edgeWidth = 0.03;   // dark edge band, as a fraction of size (0: none)
+  bool operator==(const TriglyphSettings&) const = default;
+};
+
 struct GlyphSettings {
   GlyphShape shape = GlyphShape::Ellipsoid;
   Texture texture = Texture::Dipole;
@@ -153,6 +162,7 @@ struct GlyphSettings {
   ArrowSettings arrow;
   CrossSettings cross;
   RingSettings rings;
+  TriglyphSettings triglyph;
 
   bool operator==(const GlyphSettings&) const = default;
 };

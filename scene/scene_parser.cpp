@@ -74,6 +74,8 @@ constexpr std::array kShapeNames{
     EnumName<GlyphShape>{"ellipsoid", GlyphShape::Ellipsoid},
     EnumName<GlyphShape>{"comet", GlyphShape::Comet},
     EnumName<GlyphShape>{"arrow", GlyphShape::Arrow},
+    EnumName<GlyphShape>{"triglyph", GlyphShape::Triglyph},
+    EnumName<GlyphShape>{"square", GlyphShape::Square},
 };
 constexpr std::array kVisibilityTargetNames{
     EnumName<VisibilityTarget>{"scale", VisibilityTarget::Scale},
@@ -907,6 +909,14 @@ void readRings(TableReader r, RingSettings& s) {
   r.finish();
 }
 
+void readTriglyph(TableReader r, TriglyphSettings& t) {
+  t.radiusRatio = r.number("radius_ratio", openClosed(0.0, 1.0), t.radiusRatio);
+  // Above 1 the head is wider than the tail: allowed, it is still a convex prism.
+  t.taper = r.number("taper", openClosed(0.0, 4.0), t.taper);
+  t.edgeWidth = r.number("edge_width", closed(0.0, 1.0), t.edgeWidth);
+  r.finish();
+}
+
 void readComet(TableReader r, CometSettings& c) {
   // The head is at most the whole comet (2 · size long): beyond 1 the tail would vanish.
   c.headRatio = r.number("head_ratio", openClosed(0.0, 1.0), c.headRatio);
@@ -955,6 +965,7 @@ void readGlyphs(TableReader r, GlyphSettings& g) {
   g.dipole = defaultDipole(g.shape);
   readDipole(r.table("dipole"), g.dipole);
   readComet(r.table("comet"), g.comet);
+  readTriglyph(r.table("triglyph"), g.triglyph);
   readCross(r.table("cross"), g.cross);
   readRings(r.table("rings"), g.rings);
   readArrow(r.table("arrow"), g.arrow);
@@ -1135,6 +1146,9 @@ toml::table writeGlyphs(const GlyphSettings& g) {
                                            {"kd", g.dipole.kd},
                                            {"ks", g.dipole.ks}});
   t.insert_or_assign("comet", toml::table{{"head_ratio", g.comet.headRatio}});
+  t.insert_or_assign("triglyph", toml::table{{"radius_ratio", g.triglyph.radiusRatio},
+                                             {"taper", g.triglyph.taper},
+                                             {"edge_width", g.triglyph.edgeWidth}});
   t.insert_or_assign(
       "cross", toml::table{{"arm_angle", g.cross.armAngle}, {"spot_angle", g.cross.spotAngle}});
   toml::array intervals;

@@ -493,7 +493,8 @@ INSTANTIATE_TEST_SUITE_P(
         EnumCase{"output", "pixel_type", "\"auto\", \"uint8\", \"uint16\", \"half\", \"float\""},
         EnumCase{"camera", "projection", "\"perspective\", \"orthographic\""},
         EnumCase{"data", "source", "\"quake\""}, EnumCase{"data", "stf", "\"gaussian\", \"brune\""},
-        EnumCase{"glyphs", "shape", "\"sphere\", \"ellipsoid\", \"comet\", \"arrow\""},
+        EnumCase{"glyphs", "shape",
+                 "\"sphere\", \"ellipsoid\", \"comet\", \"arrow\", \"triglyph\", \"square\""},
         EnumCase{"glyphs", "texture", "\"flat\", \"diffuse\", \"dipole\", \"cross\", \"rings\""},
         EnumCase{"glyphs", "scale", "\"linear\", \"log\", \"power\", \"exponential\", \"uniform\""},
         EnumCase{"glyphs", "colormap",
@@ -869,7 +870,7 @@ class RandomScene {
 
     GlyphSettings& g = s.glyphs;
     g.shape = pick(std::array{GlyphShape::Sphere, GlyphShape::Ellipsoid, GlyphShape::Comet,
-                              GlyphShape::Arrow});
+                              GlyphShape::Arrow, GlyphShape::Triglyph, GlyphShape::Square});
     g.texture = pick(std::array{Texture::Flat, Texture::Diffuse, Texture::Dipole, Texture::Cross,
                                 Texture::Rings});
     if (coin()) g.size = real(1e-3, 1e3);
@@ -894,6 +895,8 @@ class RandomScene {
                 .ks = real(0.0, 4.0)};
     g.comet.headRatio = real(1e-3, 1.0);
     g.opacity = real(1e-3, 1.0);
+    g.triglyph = {
+        .radiusRatio = real(1e-3, 1.0), .taper = real(1e-3, 4.0), .edgeWidth = real(0.0, 1.0)};
     g.visibilityTo = pick(
         std::array{VisibilityTarget::Scale, VisibilityTarget::Opacity, VisibilityTarget::Both});
     g.cross.armAngle = real(1e-3, 45.0);

@@ -7,11 +7,14 @@
 
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>
+#include <glm/trigonometric.hpp>
 
 #include "geometry/arrow.h"
 #include "geometry/comet.h"
 #include "geometry/ellipsoid.h"
 #include "geometry/sphere.h"
+#include "geometry/square.h"
+#include "geometry/triglyph.h"
 #include "materials/colormap.h"
 #include "materials/textures.h"
 #include "tracer/camera.h"
@@ -307,6 +310,58 @@ TEST(EmbreeAdapter, ArrowRaysSkipTheirOwnSpawnPointOnly) {
   EXPECT_GT(reHits, 0) << "the head never shadowed the shaft: self-occlusion lost";
 }
 
+TEST(EmbreeAdapter, TriglyphsMatchBruteForce) {
+  compareWithBruteForce<geometry::Triglyph>(
+      scene::GlyphShape::Triglyph, [](const scene::GlyphSet& g, int i) {
+        const GlyphGeometryParams p;
+        return geometry::Triglyph(g.center[i], g.directionOf(i), g.size[i], p.triglyphRadiusRatio,
+                                  p.triglyphTaper);
+      });
+}
+
+TEST(EmbreeAdapter, SquaresMatchBruteForce) {
+  compareWithBruteForce<geometry::Square>(
+      scene::GlyphShape::Square, [](const scene::GlyphSet& g, int i) {
+        const GlyphGeometryParams p;  // eye at the origin, up +z
+        return geometry::Square(g.center[i], g.size[i],
+                                geometry::Square::facingFrom(g.center[i], p.eye), p.cameraUp);
+      });
+}
+
+// Squares face the camera with edges along its axes: each covers an axis-aligned square of
+// pixels, from a head-on and from an oblique view.
+TEST(EmbreeAdapter, SquaresFaceTheCamera) {
+  for (const glm::dvec3 eye : {glm::dvec3(0, -10, 0), glm::dvec3(6, -5, 7)}) {
+    scene::Scene s;
+    s.camera.position = eye;
+    s.camera.lookAt = glm::dvec3(0);
+    s.camera.fov = 20;
+    s.glyphs.shape = scene::GlyphShape::Square;
+    scene::GlyphSet g;
+    g.push(glm::vec3(0), glm::vec3(1, 0, 0), 1.0f, 1.0f);
+    const EmbreeScene embree(g, geometryParamsFor(s));
+    const int n = 101;
+    const Camera camera(s.camera, n, n);
+    int x0 = n, x1 = -1, y0 = n, y1 = -1, covered = 0;
+    for (int y = 0; y < n; ++y) {
+      for (int x = 0; x < n; ++x) {
+        if (!embree.intersect(camera.generateRay({x + 0.5f, y + 0.5f}), 0, 1e9f)) continue;
+        ++covered;
+        x0 = std::min(x0, x);
+        x1 = std::max(x1, x);
+        y0 = std::min(y0, y);
+        y1 = std::max(y1, y);
+      }
+    }
+    const int w = x1 - x0 + 1, h = y1 - y0 + 1;
+    EXPECT_NEAR(w, h, 1) << "not square on the image";
+    EXPECT_EQ(covered, w * h) << "not axis-aligned on the image";
+    // Side 2 at distance |eye| with a 20° field of view over 101 pixels.
+    const double expected = 2.0 / (glm::length(eye) * std::tan(glm::radians(10.0))) * n / 2.0;
+    EXPECT_NEAR(w, expected, 2.0);
+  }
+}
+
 TEST(EmbreeAdapter, CoincidentGlyphsResolveToTheLowerIndex) {
   scene::GlyphSet g;
   for (int i = 0; i < 8; ++i) g.push(glm::vec3(0), glm::vec3(0, 0, 1), 1, 1);
@@ -544,6 +599,56 @@ TEST(Transparency, HalfOpaqueGlyphBlendsWithWhatIsBehindFromEveryDirection) {
     EXPECT_NEAR(alone.rgba.a, 0.5f, 1e-6f);
     for (int c = 0; c < 3; ++c) EXPECT_NEAR(alone.rgba[c], 0.5f * cm(0.5f)[c], 1e-5f);
   }
+}
+
+// Triglyphs are cel-shaded with dark edges: with AO and ambient off, their lit pixels take only
+// the celBands + 1 levels of quantised n·l, and their face edges are black.
+TEST(Triglyph, CelShadedWithDarkEdges) {
+  scene::GlyphSet g;
+  g.push(glm::vec3(0), glm::normalize(glm::vec3(1, 0.3f, 0.4f)), 1.0f, 2.0f);
+  GlyphGeometryParams params;
+  params.shape = scene::GlyphShape::Triglyph;
+  params.triglyphRadiusRatio = 0.5f;
+  const EmbreeScene embree(g, params);
+  scene::CameraSettings c;
+  c.position = glm::dvec3(7, -5, 4);
+  c.lookAt = glm::dvec3(0);
+  c.fov = 35;
+  const int n = 120;
+  const Camera camera(c, n, n);
+  const Sampler sampler(0);
+  ShadingSettings s;
+  s.texture = materials::TextureKind::Diffuse;
+  s.coloring.constant = glm::vec3(1.0f);
+  s.ambient = 0.0f;
+  s.aoSamples = 0;
+  s.lightIntensity = 1.0f;
+  s.lightDirection = glm::normalize(glm::vec3(0.2f, -1.0f, 0.6f));
+  s.celBands = 3;
+  s.edgeWidth = 0.05f;
+  const Integrator integrator(embree, s, sampler);
+  std::set<float> levels;
+  int edges = 0, hits = 0;
+  for (int y = 0; y < n; ++y) {
+    for (int x = 0; x < n; ++x) {
+      const geometry::Ray ray = camera.generateRay({x + 0.5f, y + 0.5f});
+      const auto hit = embree.intersect(ray, 0, 1e9f);
+      if (!hit) continue;
+      ++hits;
+      const ShadedSample px = integrator.shade(ray, 0, 0);
+      if (embree.edgeDistance(0, ray.origin + hit->t * ray.direction) < s.edgeWidth) {
+        ++edges;
+        EXPECT_EQ(px.rgba.r, 0.0f);
+      } else {
+        levels.insert(px.rgba.r);
+      }
+    }
+  }
+  EXPECT_GT(hits, 500);
+  EXPECT_GT(edges, 20);
+  EXPECT_LE(levels.size(), 4u);
+  EXPECT_GE(levels.size(), 2u) << *levels.begin();
+  for (float l : levels) EXPECT_NEAR(l * 3.0f, std::round(l * 3.0f), 1e-5f) << l;
 }
 
 TEST(Robustness, ZeroDirectionGlyphsShadeFinite) {

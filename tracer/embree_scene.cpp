@@ -12,6 +12,8 @@
 #include "geometry/comet.h"
 #include "geometry/ellipsoid.h"
 #include "geometry/sphere.h"
+#include "geometry/square.h"
+#include "geometry/triglyph.h"
 #include "scene/filters.h"
 
 namespace gt::tracer {
@@ -89,6 +91,26 @@ struct ArrowTraits {
             p.arrowHeadLengthRatio,
             p.arrowHeadRadiusRatio,
             p.arrowBaseAtCentre ? geometry::ArrowBase::AtCentre : geometry::ArrowBase::Centred};
+  }
+};
+
+struct TriglyphTraits {
+  static constexpr bool kConvex = true;
+  static geometry::Triglyph make(const GeometryData& d, unsigned i) {
+    return {d.glyphs->center[i], d.glyphs->directionOf(i), d.glyphs->size[i],
+            d.params.triglyphRadiusRatio, d.params.triglyphTaper};
+  }
+};
+
+struct SquareTraits {
+  // Flat: a ray leaving it cannot meet it again.
+  static constexpr bool kConvex = true;
+  static geometry::Square make(const GeometryData& d, unsigned i) {
+    const glm::vec3& c = d.glyphs->center[i];
+    const glm::vec3 facing = d.params.squaresFaceDirection
+                                 ? d.params.towardsViewer
+                                 : geometry::Square::facingFrom(c, d.params.eye);
+    return {c, d.glyphs->size[i], facing, d.params.cameraUp};
   }
 };
 
@@ -222,7 +244,13 @@ RTCRay toEmbree(const geometry::Ray& ray, float tMin, float tMax) {
 
 }  // namespace
 
-GlyphGeometryParams geometryParamsFor(const scene::GlyphSettings& g) {
+float EmbreeScene::edgeDistance(std::uint32_t glyph, const glm::vec3& p) const {
+  if (params_.shape != scene::GlyphShape::Triglyph) return std::numeric_limits<float>::infinity();
+  return TriglyphTraits::make(*geometryData_, glyph).EdgeDistance(p);
+}
+
+GlyphGeometryParams geometryParamsFor(const scene::Scene& resolved) {
+  const scene::GlyphSettings& g = resolved.glyphs;
   GlyphGeometryParams p;
   p.shape = g.shape;
   p.ellipsoidRatio = static_cast<float>(g.ellipsoidRatio);
@@ -231,6 +259,15 @@ GlyphGeometryParams geometryParamsFor(const scene::GlyphSettings& g) {
   p.arrowHeadLengthRatio = static_cast<float>(g.arrow.headLengthRatio);
   p.arrowHeadRadiusRatio = static_cast<float>(g.arrow.headRadiusRatio);
   p.arrowBaseAtCentre = g.arrow.base == scene::ArrowBase::AtCentre;
+  p.triglyphRadiusRatio = static_cast<float>(g.triglyph.radiusRatio);
+  p.triglyphTaper = static_cast<float>(g.triglyph.taper);
+  const scene::CameraSettings& cam = resolved.camera;
+  if (cam.position && cam.lookAt) {
+    p.eye = glm::vec3(*cam.position);
+    p.towardsViewer = glm::normalize(glm::vec3(*cam.position - *cam.lookAt));
+    p.squaresFaceDirection = cam.projection == scene::Projection::Orthographic;
+  }
+  p.cameraUp = glm::vec3(cam.up);
   return p;
 }
 
@@ -302,6 +339,12 @@ EmbreeScene::EmbreeScene(const scene::GlyphSet& glyphs, const GlyphGeometryParam
         break;
       case scene::GlyphShape::Arrow:
         attach<ArrowTraits>(device_, scene_, data, count);
+        break;
+      case scene::GlyphShape::Triglyph:
+        attach<TriglyphTraits>(device_, scene_, data, count);
+        break;
+      case scene::GlyphShape::Square:
+        attach<SquareTraits>(device_, scene_, data, count);
         break;
     }
   }

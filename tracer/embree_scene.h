@@ -35,6 +35,14 @@ struct GlyphGeometryParams {
   float arrowHeadLengthRatio = 0.6f;
   float arrowHeadRadiusRatio = 0.3f;
   bool arrowBaseAtCentre = false;
+  float triglyphRadiusRatio = 0.3f;
+  float triglyphTaper = 0.5f;
+  // Squares face the camera: towards `eye` (perspective), or along `towardsViewer`
+  // (orthographic), with edges along the camera's up.
+  bool squaresFaceDirection = false;
+  glm::vec3 eye{0.0f};
+  glm::vec3 towardsViewer{0.0f, 0.0f, 1.0f};
+  glm::vec3 cameraUp{0.0f, 0.0f, 1.0f};
 };
 
 // A glyph's opacity (thesis §2.7): a constant, times the visibility of its magnitude when the
@@ -52,7 +60,7 @@ struct OpacityMapping {
 };
 
 // The geometry parameters and opacity of a resolved scene's glyphs.
-GlyphGeometryParams geometryParamsFor(const scene::GlyphSettings& glyphs);
+GlyphGeometryParams geometryParamsFor(const scene::Scene& resolved);
 OpacityMapping opacityMappingFor(const scene::GlyphSettings& glyphs);
 
 struct TraceHit {
@@ -97,6 +105,10 @@ class EmbreeScene {
   bool occluded(const geometry::Ray& ray, float tMin, float tMax,
                 std::uint32_t ignoreGlyph = kNoGlyph, std::uint64_t transmissionKey = 0) const;
   const OpacityMapping& opacity() const { return geometryData_->opacity; }
+
+  // Distance from a point on glyph `glyph` to the nearest edge of its face, as a fraction of
+  // its size, for shapes with edges (triglyphs); +inf for smooth shapes.
+  float edgeDistance(std::uint32_t glyph, const glm::vec3& p) const;
 
   const scene::GlyphSet& glyphs() const { return glyphs_; }
   const GlyphGeometryParams& params() const { return params_; }

@@ -81,6 +81,10 @@ Integrator::Surface Integrator::shadeSurface(const geometry::Ray& ray, const Tra
   if (glm::dot(n, ray.direction) > 0.0f) n = -n;
 
   const glm::vec3 base = settings_.coloring(glyphs.magnitude[hit.glyph]);
+  if (settings_.flatGlyphs) return {base, 1.0f, 0};
+  if (settings_.edgeWidth > 0.0f && scene_.edgeDistance(hit.glyph, p) < settings_.edgeWidth) {
+    return {glm::vec3(0.0f), 1.0f, 0};  // the cel-shaded outline: black, unlit
+  }
   const glm::vec3 dir = glyphs.directionOf(hit.glyph);
   // The cross texture's arms follow the same frame around the vector as the glyph geometry.
   const geometry::Frame frame =
@@ -95,7 +99,11 @@ Integrator::Surface Integrator::shadeSurface(const geometry::Ray& ray, const Tra
   rays += static_cast<std::uint32_t>(std::max(settings_.aoSamples, 0));
   const float ao = 1.0f - settings_.aoStrength * (1.0f - visibility);
 
-  const float nDotL = std::max(0.0f, glm::dot(n, settings_.lightDirection));
+  float nDotL = std::max(0.0f, glm::dot(n, settings_.lightDirection));
+  if (settings_.celBands > 0) {
+    const auto bands = static_cast<float>(settings_.celBands);
+    nDotL = std::floor(nDotL * bands) / bands;
+  }
   float shadow = 1.0f;
   if (settings_.shadows && nDotL > 0.0f) {
     ++rays;

@@ -42,6 +42,12 @@ struct ShadingSettings {
   float lightIntensity = 0.7f;
   bool shadows = false;
   glm::vec3 background{1.0f};  // linear RGB
+  // Squares (§2.1.1) are one flat colour, whatever the texture.
+  bool flatGlyphs = false;
+  // Triglyphs (§2.1.6) are cel-shaded: n·l in this many bands (0: smooth), with dark edges
+  // where the hit is within edgeWidth (a fraction of the glyph size) of a face's edge.
+  int celBands = 0;
+  float edgeWidth = 0.0f;
   bool transparent = false;
 };
 

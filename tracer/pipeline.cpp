@@ -28,6 +28,11 @@ PreparedFrame prepareFrame(const scene::Scene& scene) {
   return frame;
 }
 
+namespace {
+// Three tones (shadow, mid, lit), the usual cel look of the triglyphs in Figure 2.6.
+constexpr int kTriglyphCelBands = 3;
+}  // namespace
+
 ShadingSettings shadingSettingsFor(const scene::Scene& resolved) {
   const scene::Scene& s = resolved;
   ShadingSettings out;
@@ -61,6 +66,11 @@ ShadingSettings shadingSettingsFor(const scene::Scene& resolved) {
   }
   out.textures.rings.color = materials::srgbToLinear(glm::vec3(s.glyphs.rings.color));
   out.coloring = scene::colorMappingFor(s);
+  out.flatGlyphs = s.glyphs.shape == scene::GlyphShape::Square;
+  if (s.glyphs.shape == scene::GlyphShape::Triglyph) {
+    out.celBands = kTriglyphCelBands;
+    out.edgeWidth = static_cast<float>(s.glyphs.triglyph.edgeWidth);
+  }
   out.ambient = static_cast<float>(s.lighting.ambient);
   out.aoSamples = s.lighting.ao.samples;
   out.aoDistance = static_cast<float>(s.lighting.ao.distance.value_or(1.0));
@@ -75,7 +85,7 @@ ShadingSettings shadingSettingsFor(const scene::Scene& resolved) {
 
 RenderResult renderFrame(const PreparedFrame& frame, const RenderControl& control) {
   const scene::Scene& s = frame.resolved;
-  const EmbreeScene embree(frame.glyphs, geometryParamsFor(s.glyphs), control.threads,
+  const EmbreeScene embree(frame.glyphs, geometryParamsFor(s), control.threads,
                            opacityMappingFor(s.glyphs));
   const Camera camera(s.camera, s.output.width, s.output.height);
   const Sampler sampler(s.seed);
