@@ -104,6 +104,7 @@ void resolveDefaults(Scene& scene, const VectorField& field, const FieldStats& s
   if (!g.magnitudeMax) g.magnitudeMax = robustMax;
   // Magnitudes start at zero: so does the default colour scale.
   if (!g.colorRange) g.colorRange = glm::dvec2(0.0, robustMax);
+  if (!g.twig.lengthScale) g.twig.lengthScale = 2.0 * *g.size / *g.magnitudeMax;
   if (!scene.lighting.ao.distance) {
     scene.lighting.ao.distance = kDefaultAoDistancePerSize * *g.size;
   }

@@ -14,6 +14,7 @@ DipoleSettings defaultDipole(GlyphShape shape) {
     case GlyphShape::Arrow:
     case GlyphShape::Triglyph:
     case GlyphShape::Square:
+    case GlyphShape::Twig:
       break;
   }
   return {.exponent = 100.0, .ka = 0.7, .kd = 0.4, .ks = 0.6};

@@ -82,7 +82,7 @@ struct DataSettings {
   bool operator==(const DataSettings&) const = default;
 };
 
-enum class GlyphShape { Sphere, Ellipsoid, Comet, Arrow, Triglyph, Square };
+enum class GlyphShape { Sphere, Ellipsoid, Comet, Arrow, Triglyph, Square, Twig };
 enum class ArrowBase { Centred, AtCentre };
 enum class Texture { Flat, Diffuse, Dipole, Cross, Rings };
 enum class ScaleMapping { Linear, Log, Power, Exponential, Uniform };
@@ -141,6 +141,13 @@ struct TriglyphSettings {
   bool operator==(const TriglyphSettings&) const = default;
 };
 
+// Twig (§2.1.5, §5.3.5): a round tube from the data point to p0 + s·v (geometry/twig.h).
+struct TwigSettings {
+  std::optional<double> lengthScale;  // s; default 2 · size / magnitude_max
+  double radiusRatio = 0.05;
+  bool operator==(const TwigSettings&) const = default;
+};
+
 struct GlyphSettings {
   GlyphShape shape = GlyphShape::Ellipsoid;
   Texture texture = Texture::Dipole;
@@ -163,6 +170,7 @@ struct GlyphSettings {
   CrossSettings cross;
   RingSettings rings;
   TriglyphSettings triglyph;
+  TwigSettings twig;
 
   bool operator==(const GlyphSettings&) const = default;
 };

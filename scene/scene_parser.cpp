@@ -76,6 +76,7 @@ constexpr std::array kShapeNames{
     EnumName<GlyphShape>{"arrow", GlyphShape::Arrow},
     EnumName<GlyphShape>{"triglyph", GlyphShape::Triglyph},
     EnumName<GlyphShape>{"square", GlyphShape::Square},
+    EnumName<GlyphShape>{"twig", GlyphShape::Twig},
 };
 constexpr std::array kVisibilityTargetNames{
     EnumName<VisibilityTarget>{"scale", VisibilityTarget::Scale},
@@ -917,6 +918,12 @@ void readTriglyph(TableReader r, TriglyphSettings& t) {
   r.finish();
 }
 
+void readTwig(TableReader r, TwigSettings& t) {
+  t.lengthScale = r.optionalNumber("length_scale", kPositive);
+  t.radiusRatio = r.number("radius_ratio", openClosed(0.0, 1.0), t.radiusRatio);
+  r.finish();
+}
+
 void readComet(TableReader r, CometSettings& c) {
   // The head is at most the whole comet (2 · size long): beyond 1 the tail would vanish.
   c.headRatio = r.number("head_ratio", openClosed(0.0, 1.0), c.headRatio);
@@ -966,6 +973,7 @@ void readGlyphs(TableReader r, GlyphSettings& g) {
   readDipole(r.table("dipole"), g.dipole);
   readComet(r.table("comet"), g.comet);
   readTriglyph(r.table("triglyph"), g.triglyph);
+  readTwig(r.table("twig"), g.twig);
   readCross(r.table("cross"), g.cross);
   readRings(r.table("rings"), g.rings);
   readArrow(r.table("arrow"), g.arrow);
@@ -1146,6 +1154,9 @@ toml::table writeGlyphs(const GlyphSettings& g) {
                                            {"kd", g.dipole.kd},
                                            {"ks", g.dipole.ks}});
   t.insert_or_assign("comet", toml::table{{"head_ratio", g.comet.headRatio}});
+  toml::table twig{{"radius_ratio", g.twig.radiusRatio}};
+  setIf(twig, "length_scale", g.twig.lengthScale);
+  t.insert_or_assign("twig", twig);
   t.insert_or_assign("triglyph", toml::table{{"radius_ratio", g.triglyph.radiusRatio},
                                              {"taper", g.triglyph.taper},
                                              {"edge_width", g.triglyph.edgeWidth}});

@@ -861,6 +861,7 @@ TEST(ResolveDefaults, LeavesUserValuesUntouched) {
   scene.glyphs.magnitudeMax = 3.0;
   scene.glyphs.colorRange = glm::dvec2(0.1, 0.2);
   scene.lighting.ao.distance = 9.0;
+  scene.glyphs.twig.lengthScale = 5.0;
   scene.camera.position = glm::dvec3(10.0, 20.0, 30.0);
   scene.camera.lookAt = glm::dvec3(1.0, 2.0, 3.0);
   const Scene before = scene;
@@ -881,6 +882,8 @@ TEST(ResolveDefaults, LeavesUserValuesUntouched) {
   EXPECT_DOUBLE_EQ(*sizeOnly.glyphs.size, 0.7);
   EXPECT_DOUBLE_EQ(*sizeOnly.lighting.ao.distance, 4.0 * 0.7);
   EXPECT_DOUBLE_EQ(*sizeOnly.glyphs.magnitudeMax, robustMax(f));
+  // A twig of the largest (robust) magnitude is as long as the other shapes: 2 · size.
+  EXPECT_DOUBLE_EQ(*sizeOnly.glyphs.twig.lengthScale, 2.0 * 0.7 / robustMax(f));
 }
 
 struct Frame {

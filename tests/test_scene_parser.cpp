@@ -494,7 +494,8 @@ INSTANTIATE_TEST_SUITE_P(
         EnumCase{"camera", "projection", "\"perspective\", \"orthographic\""},
         EnumCase{"data", "source", "\"quake\""}, EnumCase{"data", "stf", "\"gaussian\", \"brune\""},
         EnumCase{"glyphs", "shape",
-                 "\"sphere\", \"ellipsoid\", \"comet\", \"arrow\", \"triglyph\", \"square\""},
+                 "\"sphere\", \"ellipsoid\", \"comet\", \"arrow\", \"triglyph\", \"square\", "
+                 "\"twig\""},
         EnumCase{"glyphs", "texture", "\"flat\", \"diffuse\", \"dipole\", \"cross\", \"rings\""},
         EnumCase{"glyphs", "scale", "\"linear\", \"log\", \"power\", \"exponential\", \"uniform\""},
         EnumCase{"glyphs", "colormap",
@@ -870,7 +871,8 @@ class RandomScene {
 
     GlyphSettings& g = s.glyphs;
     g.shape = pick(std::array{GlyphShape::Sphere, GlyphShape::Ellipsoid, GlyphShape::Comet,
-                              GlyphShape::Arrow, GlyphShape::Triglyph, GlyphShape::Square});
+                              GlyphShape::Arrow, GlyphShape::Triglyph, GlyphShape::Square,
+                              GlyphShape::Twig});
     g.texture = pick(std::array{Texture::Flat, Texture::Diffuse, Texture::Dipole, Texture::Cross,
                                 Texture::Rings});
     if (coin()) g.size = real(1e-3, 1e3);
@@ -895,6 +897,8 @@ class RandomScene {
                 .ks = real(0.0, 4.0)};
     g.comet.headRatio = real(1e-3, 1.0);
     g.opacity = real(1e-3, 1.0);
+    if (coin()) g.twig.lengthScale = real(1e-3, 1e3);
+    g.twig.radiusRatio = real(1e-3, 1.0);
     g.triglyph = {
         .radiusRatio = real(1e-3, 1.0), .taper = real(1e-3, 4.0), .edgeWidth = real(0.0, 1.0)};
     g.visibilityTo = pick(

@@ -362,6 +362,38 @@ TEST(EmbreeAdapter, SquaresFaceTheCamera) {
   }
 }
 
+// A twig is a round tube from the data point p0 to p0 + s·v: length s·|v|, sign kept.
+TEST(Twig, RunsFromTheDataPointForLengthScaleTimesMagnitude) {
+  const float s = 2.5f, magnitude = 1.6f, size = 1.0f;
+  GlyphGeometryParams params;
+  params.shape = scene::GlyphShape::Twig;
+  params.twigLengthScale = s;
+  params.twigRadiusRatio = 0.05f;
+  const float radius = size * params.twigRadiusRatio;
+  scene::GlyphSet g;
+  g.push(glm::vec3(1, 2, 3), glm::vec3(1, 0, 0), magnitude, size);
+  const EmbreeScene embree(g, params);
+  const float length = s * magnitude;  // 4
+  auto hitsAt = [&](float x) {
+    return embree.intersect({{1.0f + x, -10.0f, 3.0f}, {0, 1, 0}}, 0, 1e9f).has_value();
+  };
+  for (float x = 0.0f; x <= length; x += length / 40) EXPECT_TRUE(hitsAt(x)) << x;
+  EXPECT_FALSE(hitsAt(length + 2.0f * radius));
+  EXPECT_FALSE(hitsAt(-2.0f * radius)) << "the twig must start at the data point";
+  const auto hit = embree.intersect({{2.0f, -10.0f, 3.0f}, {0, 1, 0}}, 0, 1e9f);
+  ASSERT_TRUE(hit);
+  EXPECT_NEAR(glm::length(hit->normal), 1.0f, 1e-5f);
+  EXPECT_NEAR(hit->t, 12.0f - radius, 1e-3f);
+  EXPECT_LT(hit->normal.y, -0.99f);
+  // AO rays leaving the twig skip it, as for every convex glyph.
+  const glm::vec3 p(2.0f, 2.0f - radius, 3.0f);
+  const Sampler sampler(1);
+  ShadingSettings shading;
+  shading.aoDistance = 100.0f;
+  const Integrator integrator(embree, shading, sampler);
+  EXPECT_EQ(integrator.ambientVisibility(p, hit->normal, 0, 0, 0, 256), 1.0f);
+}
+
 TEST(EmbreeAdapter, CoincidentGlyphsResolveToTheLowerIndex) {
   scene::GlyphSet g;
   for (int i = 0; i < 8; ++i) g.push(glm::vec3(0), glm::vec3(0, 0, 1), 1, 1);

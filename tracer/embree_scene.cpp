@@ -14,6 +14,7 @@
 #include "geometry/sphere.h"
 #include "geometry/square.h"
 #include "geometry/triglyph.h"
+#include "geometry/twig.h"
 #include "scene/filters.h"
 
 namespace gt::tracer {
@@ -48,6 +49,10 @@ void transparencyFilter(const RTCFilterFunctionNArguments* args) {
   const auto* data = static_cast<const GeometryData*>(args->geometryUserPtr);
   const auto* ctx = reinterpret_cast<const GlyphQueryContext*>(args->context);
   const unsigned prim = RTCHitN_primID(args->hit, args->N, 0);
+  if (prim == ctx->ignoreGlyph) {  // twigs: Embree's own curves do not run our kernel
+    args->valid[0] = 0;
+    return;
+  }
   const float alpha = data->opacity(data->glyphs->magnitude[prim]);
   const std::uint64_t bits = mixBits(ctx->transmissionKey ^ mixBits(prim + 0x9e3779b97f4a7c15ULL));
   const double coin = static_cast<double>(bits >> 11) * 0x1p-53;
@@ -119,6 +124,48 @@ struct SquareTraits {
 // rounding of the spawn point, which can lie a few ulps inside the surface.
 constexpr float kSelfHitFraction = 1e-4f;
 constexpr float kSelfHitUlps = 64.0f * std::numeric_limits<float>::epsilon();
+
+// Twigs are Embree round linear curves, intersected by Embree itself; this filter gives them
+// the rules the glyph kernel applies to the other shapes: the ray's own (convex) glyph and the
+// glyphs already composited along it are passed over.
+void twigIntersectFilter(const RTCFilterFunctionNArguments* args) {
+  if (args->valid[0] == 0) return;
+  const auto* ctx = reinterpret_cast<const GlyphQueryContext*>(args->context);
+  const unsigned prim = RTCHitN_primID(args->hit, args->N, 0);
+  if (prim == ctx->ignoreGlyph || (ctx->skipCount > 0 && skipped(*ctx, prim))) {
+    args->valid[0] = 0;
+  }
+}
+
+void attachTwigs(RTCDevice device, RTCScene scene, GeometryData* data, unsigned count) {
+  RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_ROUND_LINEAR_CURVE);
+  auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
+      geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, 4 * sizeof(float), 2 * count));
+  auto* indices = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
+      geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT, sizeof(unsigned), count));
+  const scene::GlyphSet& g = *data->glyphs;
+  for (unsigned i = 0; i < count; ++i) {
+    const geometry::TwigSegment s = geometry::twigSegment(
+        g.center[i], g.directionOf(i), g.magnitude[i], data->params.twigLengthScale,
+        g.size[i] * data->params.twigRadiusRatio);
+    float* v = vertices + 8 * static_cast<std::size_t>(i);
+    v[0] = s.p0.x;
+    v[1] = s.p0.y;
+    v[2] = s.p0.z;
+    v[3] = s.radius;
+    v[4] = s.p1.x;
+    v[5] = s.p1.y;
+    v[6] = s.p1.z;
+    v[7] = s.radius;
+    indices[i] = 2 * i;
+  }
+  rtcSetGeometryUserData(geom, data);
+  rtcSetGeometryIntersectFilterFunction(geom, twigIntersectFilter);
+  rtcSetGeometryOccludedFilterFunction(geom, transparencyFilter);
+  rtcCommitGeometry(geom);
+  rtcAttachGeometry(scene, geom);
+  rtcReleaseGeometry(geom);
+}
 
 template <class Traits>
 void boundsCallback(const RTCBoundsFunctionArguments* args) {
@@ -261,6 +308,8 @@ GlyphGeometryParams geometryParamsFor(const scene::Scene& resolved) {
   p.arrowBaseAtCentre = g.arrow.base == scene::ArrowBase::AtCentre;
   p.triglyphRadiusRatio = static_cast<float>(g.triglyph.radiusRatio);
   p.triglyphTaper = static_cast<float>(g.triglyph.taper);
+  p.twigLengthScale = static_cast<float>(g.twig.lengthScale.value_or(1.0));
+  p.twigRadiusRatio = static_cast<float>(g.twig.radiusRatio);
   const scene::CameraSettings& cam = resolved.camera;
   if (cam.position && cam.lookAt) {
     p.eye = glm::vec3(*cam.position);
@@ -346,6 +395,9 @@ EmbreeScene::EmbreeScene(const scene::GlyphSet& glyphs, const GlyphGeometryParam
       case scene::GlyphShape::Square:
         attach<SquareTraits>(device_, scene_, data, count);
         break;
+      case scene::GlyphShape::Twig:
+        attachTwigs(device_, scene_, data, count);
+        break;
     }
   }
   rtcCommitScene(scene_);
@@ -372,8 +424,10 @@ std::optional<TraceHit> EmbreeScene::intersect(const geometry::Ray& ray, float t
   rayhit.hit.primID = RTC_INVALID_GEOMETRY_ID;
   rtcIntersect1(scene_, &ctx.embree, &rayhit);
   if (rayhit.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
-  return TraceHit{
-      rayhit.ray.tfar, {rayhit.hit.Ng_x, rayhit.hit.Ng_y, rayhit.hit.Ng_z}, rayhit.hit.primID};
+  // Embree's curves report an unnormalised geometric normal; the glyph kernels a unit one.
+  const glm::vec3 ng(rayhit.hit.Ng_x, rayhit.hit.Ng_y, rayhit.hit.Ng_z);
+  const glm::vec3 n = params_.shape == scene::GlyphShape::Twig ? glm::normalize(ng) : ng;
+  return TraceHit{rayhit.ray.tfar, n, rayhit.hit.primID};
 }
 
 bool EmbreeScene::occluded(const geometry::Ray& ray, float tMin, float tMax,

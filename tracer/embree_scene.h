@@ -36,6 +36,8 @@ struct GlyphGeometryParams {
   float arrowHeadRadiusRatio = 0.3f;
   bool arrowBaseAtCentre = false;
   float triglyphRadiusRatio = 0.3f;
+  float twigLengthScale = 1.0f;
+  float twigRadiusRatio = 0.05f;
   float triglyphTaper = 0.5f;
   // Squares face the camera: towards `eye` (perspective), or along `towardsViewer`
   // (orthographic), with edges along the camera's up.
