@@ -1,19 +1,25 @@
 // bench_glyphs: BVH build time, memory per glyph and ray throughput of the glyph path
-// (EmbreeScene: one RTC_GEOMETRY_TYPE_USER geometry) against Embree's built-in sphere primitive
-// (RTC_GEOMETRY_TYPE_SPHERE_POINT) on the same glyphs and the same rays; and, with --tachyon DIR,
+// (EmbreeScene: one RTC_GEOMETRY_TYPE_USER geometry) for every glyph shape the adapter builds;
+// spheres against Embree's built-in sphere primitive (RTC_GEOMETRY_TYPE_SPHERE_POINT) on the
+// same glyphs and the same rays, every other shape against the glyph path's spheres on the same
+// field (same centres, sizes and directions); and, with --tachyon DIR,
 // a full-Renderer image plus a Tachyon scene file of the same spheres, camera and AO settings
 // (bench/compare_tachyon.sh times both). docs/performance.md records the figures.
 //
 //   bench_glyphs [--glyphs N] [--width W] [--height H] [--ao-samples S] [--threads T]
-//                [--reps R] [--quick] [--no-builtin] [--shape sphere|ellipsoid|both]
+//                [--reps R] [--quick] [--no-builtin] [--shape all|both|NAME[,NAME...]]
 //   bench_glyphs --tachyon DIR [--glyphs N] [--width W] [--height H] [--ao-samples S]
 //                [--threads T] [--reps R] [--ao-distance D|inf] [--no-dat]
 //
 // Scene: N glyphs on the first N points of an n³ lattice (n = ceil(cbrt N), spacing 1), each
-// jittered by up to ±0.25 per axis, radius (major radius for ellipsoids) uniform in [0.25, 0.5]
+// jittered by up to ±0.25 per axis, glyph size (radius of a sphere, major radius of an
+// ellipsoid, half-length of comets, arrows and triglyphs, half-width of a square; a twig is
+// magnitude long, radius 0.05 size) uniform in [0.25, 0.5]
 // (glyph size 0.5 · spacing, scaled by a magnitude in [0.5, 1]), direction uniform on the sphere.
-// Neighbours touch or overlap, as in a dense glyph volume. Pinhole camera, 40° vertical field of
-// view, looking at the centre of the cube from outside a corner.
+// Every shape is built on these same glyphs with GlyphGeometryParams' defaults; squares face the
+// benchmark's eye with edges along its up vector, as geometryParamsFor sets them for a
+// perspective camera. Neighbours touch or overlap, as in a dense glyph volume. Pinhole camera,
+// 40° vertical field of view, looking at the centre of the cube from outside a corner.
 //
 // Ray test: one primary ray per pixel centre; for every hit of the glyph path, S AO rays
 // (cosine-weighted hemisphere around the normal, directions from the Sampler exactly as
@@ -22,6 +28,11 @@
 // very same rays. The glyph path skips its own glyph (ignoreGlyph, tnear 0); the built-in
 // spheres cannot skip a primitive without a filter callback, so their AO rays start at
 // tnear = 1e-3 (world units; radii are 0.25..0.5) instead.
+//
+// Shapes against spheres: every shape traces its own primary hits' AO rays; the glyph path's
+// spheres trace theirs (from the sphere primary hits of the same pixels), and the runs of the two
+// alternate. Their ray sets differ, so the ratio is one of rays per second, not of times. The
+// AO target is 0.6 × the spheres' rate.
 #include <embree3/rtcore.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -77,6 +88,33 @@ constexpr float kJitter = 0.25f * kSpacing;
 constexpr float kFovDegrees = 40.0f;
 constexpr float kBuiltinAoTnear = 1e-3f;
 constexpr std::uint64_t kSeed = 20240601;
+constexpr double kAoTargetVsSpheres = 0.6;
+
+struct ShapeInfo {
+  GlyphShape shape;
+  const char* name;
+};
+
+// Every shape EmbreeScene builds (the switch in tracer/embree_scene.cpp), in enum order. The
+// first is the reference the others are compared with.
+constexpr ShapeInfo kShapes[] = {
+    {GlyphShape::Sphere, "sphere"},     {GlyphShape::Ellipsoid, "ellipsoid"},
+    {GlyphShape::Comet, "comet"},       {GlyphShape::Arrow, "arrow"},
+    {GlyphShape::Triglyph, "triglyph"}, {GlyphShape::Square, "square"},
+    {GlyphShape::Twig, "twig"},
+};
+
+// Twigs are Embree round linear curves; every other shape is the one user geometry.
+std::string glyphLabel(const std::string& name) {
+  return name + (name == "twig" ? ", glyph (curve)" : ", glyph (user)");
+}
+
+const char* shapeName(GlyphShape shape) {
+  for (const ShapeInfo& s : kShapes) {
+    if (s.shape == shape) return s.name;
+  }
+  return "?";
+}
 
 struct Options {
   std::size_t glyphs = 1000000;
@@ -87,11 +125,10 @@ struct Options {
   int reps = 3;
   bool quick = false;
   bool builtin = true;
-  bool sphere = true;
-  bool ellipsoid = true;
-  std::string tachyonDir;    // non-empty: comparison mode
-  bool writeDat = true;      // --no-dat: keep DIR/scene.dat from an earlier run
-  float aoDistance = -1.0f;  // < 0: 4 · glyph size
+  std::vector<GlyphShape> shapes;  // in kShapes order; default: all of them
+  std::string tachyonDir;          // non-empty: comparison mode
+  bool writeDat = true;            // --no-dat: keep DIR/scene.dat from an earlier run
+  float aoDistance = -1.0f;        // < 0: 4 · glyph size
 };
 
 // Prints the usage (to stderr with `message` and exit status 2, or to stdout for --help).
@@ -108,9 +145,11 @@ struct Options {
                "                      --tachyon, as Tachyon's AO rays are unbounded)\n"
                "  --threads T         threads for builds and parallel passes (default: all)\n"
                "  --reps R            runs of every measurement (default 3)\n"
-               "  --shape sphere|ellipsoid|both   glyph shapes to test (default both)\n"
+               "  --shape all|both|NAME[,NAME...]  glyph shapes to test (default all; both:\n"
+               "                      sphere,ellipsoid; names: sphere ellipsoid comet arrow\n"
+               "                      triglyph square twig)\n"
                "  --no-builtin        skip Embree's built-in spheres\n"
-               "  --quick             CI size: 64000 glyphs, 320x180, 8 AO samples\n"
+               "  --quick             CI size: 64000 glyphs, 320x180, 4 AO samples, 2 reps\n"
                "  --no-dat            with --tachyon: keep DIR/scene.dat from an earlier run\n");
   std::exit(message != nullptr ? 2 : 0);
 }
@@ -146,10 +185,26 @@ Options parseOptions(int argc, char** argv) {
     } else if (a == "--no-builtin") {
       o.builtin = false;
     } else if (a == "--shape") {
-      const std::string s = next();
-      o.sphere = s == "sphere" || s == "both";
-      o.ellipsoid = s == "ellipsoid" || s == "both";
-      if (!o.sphere && !o.ellipsoid) usage("--shape takes sphere, ellipsoid or both");
+      const std::string list = next();
+      std::vector<bool> chosen(std::size(kShapes), false);
+      for (std::size_t begin = 0; begin <= list.size();) {
+        const std::size_t comma = std::min(list.find(',', begin), list.size());
+        const std::string name = list.substr(begin, comma - begin);
+        begin = comma + 1;
+        bool known = false;
+        for (std::size_t k = 0; k < std::size(kShapes); ++k) {
+          const bool pick = name == "all" || name == kShapes[k].name ||
+                            (name == "both" && (kShapes[k].shape == GlyphShape::Sphere ||
+                                                kShapes[k].shape == GlyphShape::Ellipsoid));
+          chosen[k] = chosen[k] || pick;
+          known = known || pick;
+        }
+        if (!known) usage(("--shape: unknown shape \"" + name + "\"").c_str());
+      }
+      o.shapes.clear();
+      for (std::size_t k = 0; k < std::size(kShapes); ++k) {
+        if (chosen[k]) o.shapes.push_back(kShapes[k].shape);
+      }
     } else if (a == "--tachyon") {
       o.tachyonDir = next();
     } else if (a == "--no-dat") {
@@ -163,14 +218,17 @@ Options parseOptions(int argc, char** argv) {
       usage(("unknown option " + a).c_str());
     }
   }
-  if (o.quick) {  // CI-sized: well under 10 s on 2 cores
+  if (o.shapes.empty()) {
+    for (const ShapeInfo& s : kShapes) o.shapes.push_back(s.shape);
+  }
+  if (o.quick) {  // CI-sized: 1-2 s on 2 cores for every shape
     if (!glyphsGiven) o.glyphs = 64000;
     if (!sizeGiven) {
       o.width = 320;
       o.height = 180;
     }
-    if (!aoGiven) o.aoSamples = 8;
-    if (!repsGiven) o.reps = 3;
+    if (!aoGiven) o.aoSamples = 4;
+    if (!repsGiven) o.reps = 2;  // two runs: enough to see a count change between runs
   }
   if (!o.tachyonDir.empty() && !sizeGiven && !o.quick) {
     o.width = 1920;
@@ -242,6 +300,19 @@ gt::tracer::Camera makeCamera(const View& v, int width, int height) {
   s.up = glm::dvec3(v.up);
   s.fov = kFovDegrees;
   return gt::tracer::Camera(s, width, height);
+}
+
+// The adapter's defaults for every shape parameter; only the camera-facing squares need the
+// view: they face the eye with edges along its up vector, as geometryParamsFor sets them for a
+// perspective camera.
+gt::tracer::GlyphGeometryParams paramsFor(GlyphShape shape, const View& v) {
+  gt::tracer::GlyphGeometryParams p;
+  p.shape = shape;
+  p.squaresFaceDirection = false;
+  p.eye = v.eye;
+  p.towardsViewer = glm::normalize(v.eye - v.lookAt);
+  p.cameraUp = v.up;
+  return p;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -456,21 +527,24 @@ std::vector<AoRay> aoRays(const std::vector<Ray>& primary,
   return out;
 }
 
-// The runs of one pass (say, AO rays on 2 threads) for the glyph path and for built-in spheres.
-// Runs alternate glyph, built-in, glyph, built-in, ... so that a burst of load from other
-// processes on a shared machine hits both about equally, and run r of one is compared with run
-// r of the other.
+// The runs of one pass (say, AO rays on 2 threads) for the glyph path of one shape and for its
+// peer: built-in spheres on the same rays (spheres), or the glyph path's spheres on their own
+// rays of the same kind (every other shape). Runs alternate glyph, peer, glyph, peer, ... so
+// that a burst of load from other processes on a shared machine hits both about equally, and run
+// r of one is compared with run r of the other.
 struct PairedPass {
-  std::uint64_t rays = 0;
+  std::uint64_t rays = 0, peerRays = 0;
   int threads = 1;
-  std::vector<Timing> glyph, builtin;
-  std::uint64_t glyphCount = 0, builtinCount = 0;  // hits or occluded rays (same every run)
+  std::vector<Timing> glyph, peer;
+  std::uint64_t glyphCount = 0, peerCount = 0;  // hits or occluded rays (same every run)
   bool countsChanged = false;
 };
 
-PairedPass runPaired(std::size_t n, int threads, int reps, const Body& glyph, const Body* builtin) {
+PairedPass runPaired(std::size_t n, std::size_t peerN, int threads, int reps, const Body& glyph,
+                     const Body* peer) {
   PairedPass p;
   p.rays = n;
+  p.peerRays = peerN;
   p.threads = threads;
   for (int r = 0; r < reps; ++r) {
     Timing t;
@@ -478,11 +552,11 @@ PairedPass runPaired(std::size_t n, int threads, int reps, const Body& glyph, co
     p.countsChanged |= r > 0 && g != p.glyphCount;
     p.glyphCount = g;
     p.glyph.push_back(t);
-    if (builtin != nullptr) {
-      const std::uint64_t b = runLoop(n, threads, *builtin, &t);
-      p.countsChanged |= r > 0 && b != p.builtinCount;
-      p.builtinCount = b;
-      p.builtin.push_back(t);
+    if (peer != nullptr) {
+      const std::uint64_t b = runLoop(peerN, threads, *peer, &t);
+      p.countsChanged |= r > 0 && b != p.peerCount;
+      p.peerCount = b;
+      p.peer.push_back(t);
     }
   }
   return p;
@@ -504,20 +578,22 @@ double cpuRate(const std::vector<Timing>& runs, std::uint64_t rays) {
   return static_cast<double>(rays) * 1e-6 / best;
 }
 
-// Throughput ratio glyph / built-in: {best vs best, median of the per-pair ratios}.
+// Throughput ratio glyph / peer in rays per second: {best vs best, median of the per-pair
+// ratios}. With the same rays (built-in spheres) it is the inverse ratio of the times.
 Stat ratio(const PairedPass& p) {
   std::vector<double> g, b, pairs;
+  const double k = static_cast<double>(p.rays) / static_cast<double>(p.peerRays);
   for (std::size_t r = 0; r < p.glyph.size(); ++r) {
     g.push_back(p.glyph[r].wall);
-    b.push_back(p.builtin[r].wall);
-    pairs.push_back(p.builtin[r].wall / p.glyph[r].wall);
+    b.push_back(p.peer[r].wall);
+    pairs.push_back(k * p.peer[r].wall / p.glyph[r].wall);
   }
   const Stat pr = summarise(pairs);
-  return {summarise(b).best / summarise(g).best, pr.median};
+  return {k * summarise(b).best / summarise(g).best, pr.median};
 }
 
 double cpuRatio(const PairedPass& p) {
-  return cpuRate(p.glyph, p.rays) / cpuRate(p.builtin, p.rays);
+  return cpuRate(p.glyph, p.rays) / cpuRate(p.peer, p.peerRays);
 }
 
 // Share of the threads' wall time that was CPU time (1.0: the pass had its cores to itself).
@@ -573,76 +649,128 @@ void printBuildTable(const std::vector<BuildRow>& rows, int threads, int reps) {
       "  total peak = data + Embree peak (target <= 128 B/glyph).\n");
 }
 
+// What a shape's passes alternate with: Embree's built-in spheres on the same rays (spheres), the
+// glyph path's spheres on their own rays (every other shape), or nothing.
+enum class Peer { None, Builtin, Spheres };
+
 struct ShapeResult {
   std::string name;
+  BuildRow build;
   PairedPass primary1, primaryN, ao1, aoN;
-  bool hasBuiltin = false;
-  std::uint64_t primaryMismatch = 0;  // pixels whose nearest glyph differs
-  std::uint64_t aoMismatch = 0;       // AO rays whose occluded bit differs
+  Peer peer = Peer::None;
+  std::uint64_t primaryMismatch = 0;  // built-in: pixels whose nearest glyph differs
+  std::uint64_t aoMismatch = 0;       // built-in: AO rays whose occluded bit differs
   std::uint64_t aoSelfHits = 0;       // ... because the built-in ray hit its own sphere
+  std::uint64_t referenceHits = 0;    // spheres: their primary hits when their AO rays were made
 };
+
+std::string peerLabel(const ShapeResult& r) {
+  return r.peer == Peer::Builtin ? r.name + ", built-in" : "  spheres, glyph (ref.)";
+}
 
 void printRayTable(const std::vector<ShapeResult>& rows, int threads, int reps) {
   std::printf(
-      "\nRay throughput, Mrays/s per thread, wall clock (best / median of %d; runs of the glyph\n"
-      "path and of built-in spheres alternate)\n",
+      "\nRay throughput, Mrays/s per thread, wall clock (best / median of %d; the runs of each\n"
+      "shape alternate with its peer's: built-in spheres for spheres, the glyph path's spheres\n"
+      "(ref.) for every other shape)\n",
       reps);
   const std::string nthr = std::to_string(threads) + " thr, per thr";
   std::printf("  %-24s %16s %17s %16s %17s\n", "geometry", "primary 1 thr", nthr.c_str(),
               "AO 1 thr", nthr.c_str());
-  const auto line = [](const char* name, Stat a, Stat b, Stat c, Stat d, const char* tail) {
-    std::printf("  %-24s %7.3f / %6.3f  %7.3f / %6.3f  %7.3f / %6.3f  %7.3f / %6.3f%s\n", name,
-                a.best, a.median, b.best, b.median, c.best, c.median, d.best, d.median, tail);
+  const auto line = [](const std::string& name, Stat a, Stat b, Stat c, Stat d, const char* tail) {
+    std::printf("  %-24s %7.3f / %6.3f  %7.3f / %6.3f  %7.3f / %6.3f  %7.3f / %6.3f%s\n",
+                name.c_str(), a.best, a.median, b.best, b.median, c.best, c.median, d.best,
+                d.median, tail);
   };
   for (const auto& r : rows) {
-    const std::string g = r.name + ", glyph (user)";
-    line(g.c_str(), rate(r.primary1.glyph, r.primary1.rays, 1),
+    line(glyphLabel(r.name), rate(r.primary1.glyph, r.primary1.rays, 1),
          rate(r.primaryN.glyph, r.primaryN.rays, threads), rate(r.ao1.glyph, r.ao1.rays, 1),
          rate(r.aoN.glyph, r.aoN.rays, threads), "");
-    if (!r.hasBuiltin) continue;
-    const std::string b = r.name + ", built-in";
-    line(b.c_str(), rate(r.primary1.builtin, r.primary1.rays, 1),
-         rate(r.primaryN.builtin, r.primaryN.rays, threads), rate(r.ao1.builtin, r.ao1.rays, 1),
-         rate(r.aoN.builtin, r.aoN.rays, threads), "");
-    line("ratio glyph / built-in", ratio(r.primary1), ratio(r.primaryN), ratio(r.ao1), ratio(r.aoN),
-         "  (target >= 0.9)");
+    if (r.peer == Peer::None) continue;
+    line(peerLabel(r), rate(r.primary1.peer, r.primary1.peerRays, 1),
+         rate(r.primaryN.peer, r.primaryN.peerRays, threads), rate(r.ao1.peer, r.ao1.peerRays, 1),
+         rate(r.aoN.peer, r.aoN.peerRays, threads), "");
+    const bool b = r.peer == Peer::Builtin;
+    line(b ? "ratio glyph / built-in" : "ratio " + r.name + " / spheres", ratio(r.primary1),
+         ratio(r.primaryN), ratio(r.ao1), ratio(r.aoN),
+         b ? "  (target >= 0.9)" : "  (AO target >= 0.6)");
   }
   std::printf(
-      "  ratio: best vs best / median of the per-pair ratios. Same rays, so the ratio of\n"
-      "  throughputs is the inverse ratio of times.\n");
+      "  ratio: of rays per second, best vs best / median of the per-pair ratios. Built-in\n"
+      "  spheres trace the glyph path's very rays; the spheres (ref.) trace the primary rays and\n"
+      "  the AO rays of their own hits, in runs alternating with the shape above them.\n");
 
   std::printf(
       "\nSingle thread, from thread CPU time (best of %d; not slowed by being descheduled)\n",
       reps);
   std::printf("  %-24s %12s %12s\n", "geometry", "primary", "AO");
   for (const auto& r : rows) {
-    const std::string g = r.name + ", glyph (user)";
+    const std::string g = glyphLabel(r.name);
     std::printf("  %-24s %12.3f %12.3f\n", g.c_str(), cpuRate(r.primary1.glyph, r.primary1.rays),
                 cpuRate(r.ao1.glyph, r.ao1.rays));
-    if (!r.hasBuiltin) continue;
-    const std::string b = r.name + ", built-in";
-    std::printf("  %-24s %12.3f %12.3f\n", b.c_str(), cpuRate(r.primary1.builtin, r.primary1.rays),
-                cpuRate(r.ao1.builtin, r.ao1.rays));
-    std::printf("  %-24s %12.3f %12.3f\n", "ratio glyph / built-in", cpuRatio(r.primary1),
-                cpuRatio(r.ao1));
+    if (r.peer == Peer::None) continue;
+    std::printf("  %-24s %12.3f %12.3f\n", peerLabel(r).c_str(),
+                cpuRate(r.primary1.peer, r.primary1.peerRays), cpuRate(r.ao1.peer, r.ao1.peerRays));
+    const std::string rn =
+        r.peer == Peer::Builtin ? "ratio glyph / built-in" : "ratio " + r.name + " / spheres";
+    std::printf("  %-24s %12.3f %12.3f\n", rn.c_str(), cpuRatio(r.primary1), cpuRatio(r.ao1));
   }
   std::printf(
       "\nCPU time / (wall time x %d threads) in the %d-thread passes, median (below 100%%:\n"
       "other processes took the cores, and per-thread figures above are low)\n",
       threads, threads);
   for (const auto& r : rows) {
-    std::printf("  %-24s primary %3.0f%%   AO %3.0f%%\n", (r.name + ", glyph (user)").c_str(),
+    std::printf("  %-24s primary %3.0f%%   AO %3.0f%%\n", (glyphLabel(r.name)).c_str(),
                 100.0 * utilisation(r.primaryN.glyph, threads),
                 100.0 * utilisation(r.aoN.glyph, threads));
-    if (!r.hasBuiltin) continue;
-    std::printf("  %-24s primary %3.0f%%   AO %3.0f%%\n", (r.name + ", built-in").c_str(),
-                100.0 * utilisation(r.primaryN.builtin, threads),
-                100.0 * utilisation(r.aoN.builtin, threads));
+    if (r.peer == Peer::None) continue;
+    std::printf("  %-24s primary %3.0f%%   AO %3.0f%%\n", peerLabel(r).c_str(),
+                100.0 * utilisation(r.primaryN.peer, threads),
+                100.0 * utilisation(r.aoN.peer, threads));
   }
 }
 
+// The one table per shape: build, memory, throughput, and AO against spheres on the same field.
+void printShapeTable(const std::vector<ShapeResult>& rows, int threads, int reps) {
+  std::printf(
+      "\nEvery shape on the same field (glyph path, GlyphGeometryParams defaults). build: best /\n"
+      "median of %d, %d build threads; B/gl: bytes per glyph, GlyphSet + Embree, at the build's\n"
+      "peak and after it; rays: Mrays/s per thread, best of %d (wall clock); AO / spheres: best "
+      "vs\n"
+      "best / median of the per-pair ratios, against the glyph path's spheres in alternating "
+      "runs\n",
+      reps, threads, reps);
+  const std::string pn = "prim " + std::to_string(threads) + "t";
+  const std::string an = "AO " + std::to_string(threads) + "t";
+  const std::string rn = "AO/sph " + std::to_string(threads) + " thr";
+  std::printf("  %-10s %15s %8s %8s %7s %7s %7s %7s %15s %15s  %s\n", "shape", "build s", "B/gl pk",
+              "B/gl res", "prim 1t", pn.c_str(), "AO 1t", an.c_str(), "AO/sph 1 thr", rn.c_str(),
+              "AO >= 0.6x spheres");
+  for (const auto& r : rows) {
+    std::printf("  %-10s %6.3f / %6.3f %8.1f %8.1f %7.3f %7.3f %7.3f %7.3f", r.name.c_str(),
+                r.build.seconds.best, r.build.seconds.median, r.build.dataBytes + r.build.peakBytes,
+                r.build.dataBytes + r.build.residentBytes,
+                rate(r.primary1.glyph, r.primary1.rays, 1).best,
+                rate(r.primaryN.glyph, r.primaryN.rays, threads).best,
+                rate(r.ao1.glyph, r.ao1.rays, 1).best, rate(r.aoN.glyph, r.aoN.rays, threads).best);
+    if (r.peer != Peer::Spheres) {
+      std::printf(" %15s %15s  %s\n", "1", "1", r.name == "sphere" ? "(reference)" : "-");
+      continue;
+    }
+    const Stat a1 = ratio(r.ao1), aN = ratio(r.aoN);
+    const bool met = std::min({a1.best, a1.median, aN.best, aN.median}) >= kAoTargetVsSpheres;
+    std::printf(" %6.3f / %6.3f %6.3f / %6.3f  %s\n", a1.best, a1.median, aN.best, aN.median,
+                met ? "met" : "MISSED");
+  }
+  std::printf(
+      "  met: all four AO ratios >= %.1f; the spheres row is the reference (against Embree's\n"
+      "  built-in spheres in the tables above).\n",
+      kAoTargetVsSpheres);
+}
+
 // Returns false when a count changed between runs, or the glyph path and the built-in spheres
-// disagree on more than 0.1 % of the primary rays or (own-sphere hits aside) of the AO rays.
+// disagree on more than 0.1 % of the primary rays or (own-sphere hits aside) of the AO rays, or
+// the reference spheres' hits differ from theirs when their AO rays were made.
 bool printSanity(const std::vector<ShapeResult>& rows) {
   bool ok = true;
   std::printf(
@@ -650,12 +778,11 @@ bool printSanity(const std::vector<ShapeResult>& rows) {
   for (const auto& r : rows) {
     const PairedPass& p = r.primary1;
     const PairedPass& a = r.ao1;
-    const bool changed = r.primary1.countsChanged || r.primaryN.countsChanged ||
-                         r.ao1.countsChanged || r.aoN.countsChanged ||
-                         r.primary1.glyphCount != r.primaryN.glyphCount ||
-                         r.ao1.glyphCount != r.aoN.glyphCount ||
-                         r.primary1.builtinCount != r.primaryN.builtinCount ||
-                         r.ao1.builtinCount != r.aoN.builtinCount;
+    const bool changed =
+        r.primary1.countsChanged || r.primaryN.countsChanged || r.ao1.countsChanged ||
+        r.aoN.countsChanged || r.primary1.glyphCount != r.primaryN.glyphCount ||
+        r.ao1.glyphCount != r.aoN.glyphCount || r.primary1.peerCount != r.primaryN.peerCount ||
+        r.ao1.peerCount != r.aoN.peerCount;
     std::printf(
         "  %-10s glyph path: %llu primary rays, %llu hits (%.1f%%); %llu AO rays, %llu occluded "
         "(%.2f%%)%s\n",
@@ -664,16 +791,25 @@ bool printSanity(const std::vector<ShapeResult>& rows) {
         static_cast<unsigned long long>(a.rays), static_cast<unsigned long long>(a.glyphCount),
         a.rays ? 100.0 * a.glyphCount / a.rays : 0.0, changed ? "  COUNTS CHANGED!" : "");
     ok &= !changed;
-    if (!r.hasBuiltin) continue;
+    if (r.peer == Peer::Spheres) {
+      const bool same = p.peerCount == r.referenceHits;
+      ok &= same;
+      std::printf("  %-10s spheres (ref.): %llu hits, %llu AO rays, %llu occluded%s\n", "",
+                  static_cast<unsigned long long>(p.peerCount),
+                  static_cast<unsigned long long>(a.peerRays),
+                  static_cast<unsigned long long>(a.peerCount),
+                  same ? "" : "  HITS DIFFER FROM THE REFERENCE'S!");
+    }
+    if (r.peer != Peer::Builtin) continue;
     ok &= r.primaryMismatch * 1000 <= p.rays && (r.aoMismatch - r.aoSelfHits) * 1000 <= a.rays;
     std::printf(
         "  %-10s built-in:   %llu hits (%+lld), %llu pixels with a different nearest glyph; "
         "%llu occluded (%+lld)\n",
-        "", static_cast<unsigned long long>(p.builtinCount),
-        static_cast<long long>(p.builtinCount) - static_cast<long long>(p.glyphCount),
+        "", static_cast<unsigned long long>(p.peerCount),
+        static_cast<long long>(p.peerCount) - static_cast<long long>(p.glyphCount),
         static_cast<unsigned long long>(r.primaryMismatch),
-        static_cast<unsigned long long>(a.builtinCount),
-        static_cast<long long>(a.builtinCount) - static_cast<long long>(a.glyphCount));
+        static_cast<unsigned long long>(a.peerCount),
+        static_cast<long long>(a.peerCount) - static_cast<long long>(a.glyphCount));
     std::printf(
         "  %-10s AO rays that disagree: %llu (%.4f%%), of which %llu are built-in hits on the "
         "ray's own sphere (built-in AO tnear %g)\n",
@@ -687,17 +823,44 @@ bool printSanity(const std::vector<ShapeResult>& rows) {
 // ---------------------------------------------------------------------------------------------
 // Benchmark mode
 
+// The glyph path's spheres as the reference of every other shape: their scene, and the AO rays
+// of their own primary hits.
+struct SphereReference {
+  const gt::tracer::EmbreeScene* scene = nullptr;
+  std::uint64_t hits = 0;
+  std::vector<AoRay> ao;
+};
+
+SphereReference makeReference(const gt::tracer::EmbreeScene& spheres,
+                              const std::vector<Ray>& primary, int samples) {
+  SphereReference ref;
+  ref.scene = &spheres;
+  std::vector<std::optional<gt::tracer::TraceHit>> hits(primary.size());
+  for (std::size_t i = 0; i < primary.size(); ++i) {
+    hits[i] = spheres.intersect(primary[i], 0.0f, std::numeric_limits<float>::infinity());
+    ref.hits += hits[i].has_value();
+  }
+  ref.ao = aoRays(primary, hits, samples);
+  return ref;
+}
+
+// The ray test of one shape against built-in spheres (same rays) or the reference spheres
+// (their own rays), or neither.
 ShapeResult rayTest(const Options& o, const std::string& name, const gt::tracer::EmbreeScene& scene,
-                    const BuiltinSpheres* builtin, const std::vector<Ray>& primary) {
+                    const BuiltinSpheres* builtin, const SphereReference* reference,
+                    const std::vector<Ray>& primary) {
   ShapeResult res;
   res.name = name;
-  res.hasBuiltin = builtin != nullptr;
+  res.peer =
+      builtin != nullptr ? Peer::Builtin : (reference != nullptr ? Peer::Spheres : Peer::None);
+  if (reference != nullptr) res.referenceHits = reference->hits;
   const std::size_t np = primary.size();
   const int T = o.threads;
   constexpr float kInf = std::numeric_limits<float>::infinity();
 
   std::vector<std::optional<gt::tracer::TraceHit>> hits(np);
-  std::vector<std::uint32_t> ids(np);
+  std::vector<std::optional<gt::tracer::TraceHit>> refHits(reference != nullptr ? np : 0);
+  std::vector<std::uint32_t> ids(builtin != nullptr ? np : 0);
   const Body glyphPrimary = [&](std::size_t b, std::size_t e) {
     std::uint64_t c = 0;
     for (std::size_t i = b; i < e; ++i) {
@@ -714,9 +877,19 @@ ShapeResult rayTest(const Options& o, const std::string& name, const gt::tracer:
     }
     return c;
   };
-  const Body* bp = builtin != nullptr ? &builtinPrimary : nullptr;
-  res.primary1 = runPaired(np, 1, o.reps, glyphPrimary, bp);
-  res.primaryN = runPaired(np, T, o.reps, glyphPrimary, bp);
+  const Body referencePrimary = [&](std::size_t b, std::size_t e) {
+    std::uint64_t c = 0;
+    for (std::size_t i = b; i < e; ++i) {
+      refHits[i] = reference->scene->intersect(primary[i], 0.0f, kInf);
+      c += refHits[i].has_value();
+    }
+    return c;
+  };
+  const Body* bp = builtin != nullptr     ? &builtinPrimary
+                   : reference != nullptr ? &referencePrimary
+                                          : nullptr;
+  res.primary1 = runPaired(np, np, 1, o.reps, glyphPrimary, bp);
+  res.primaryN = runPaired(np, np, T, o.reps, glyphPrimary, bp);
   if (builtin != nullptr) {
     for (std::size_t i = 0; i < np; ++i) {
       res.primaryMismatch += (hits[i] ? hits[i]->glyph : gt::tracer::kNoGlyph) != ids[i];
@@ -725,8 +898,10 @@ ShapeResult rayTest(const Options& o, const std::string& name, const gt::tracer:
 
   const std::vector<AoRay> ao = aoRays(primary, hits, o.aoSamples);
   const std::size_t na = ao.size();
+  const std::size_t nr = reference != nullptr ? reference->ao.size() : 0;
   const float aoDist = o.aoDistance;
-  std::vector<std::uint8_t> glyphOccluded(na), builtinOccluded(na);
+  std::vector<std::uint8_t> glyphOccluded(na), builtinOccluded(builtin != nullptr ? na : 0),
+      refOccluded(nr);
   const Body glyphAo = [&](std::size_t b, std::size_t e) {
     std::uint64_t c = 0;
     for (std::size_t i = b; i < e; ++i) {
@@ -743,9 +918,19 @@ ShapeResult rayTest(const Options& o, const std::string& name, const gt::tracer:
     }
     return c;
   };
-  const Body* ba = builtin != nullptr ? &builtinAo : nullptr;
-  res.ao1 = runPaired(na, 1, o.reps, glyphAo, ba);
-  res.aoN = runPaired(na, T, o.reps, glyphAo, ba);
+  const Body referenceAo = [&](std::size_t b, std::size_t e) {
+    std::uint64_t c = 0;
+    for (std::size_t i = b; i < e; ++i) {
+      const AoRay& r = reference->ao[i];
+      refOccluded[i] = reference->scene->occluded(r.ray, 0.0f, aoDist, r.glyph);
+      c += refOccluded[i];
+    }
+    return c;
+  };
+  const Body* ba = builtin != nullptr ? &builtinAo : reference != nullptr ? &referenceAo : nullptr;
+  const std::size_t peerAo = builtin != nullptr ? na : nr;
+  res.ao1 = runPaired(na, peerAo, 1, o.reps, glyphAo, ba);
+  res.aoN = runPaired(na, peerAo, T, o.reps, glyphAo, ba);
   if (builtin != nullptr) {
     // Where the two disagree, is the built-in ray hitting the sphere it starts on?
     for (std::size_t i = 0; i < na; ++i) {
@@ -763,10 +948,13 @@ int runBenchmark(const Options& o) {
   const auto programStart = Clock::now();
   printMachine();
   const int side = latticeSide(o.glyphs);
+  std::string shapeList;
+  for (const GlyphShape s : o.shapes)
+    shapeList += std::string(shapeList.empty() ? "" : ", ") + shapeName(s);
   std::printf(
-      "scene: %zu glyphs on a %d^3 lattice (spacing 1, jitter +-%.2f), radius %.2f..%.2f, random\n"
-      "       directions; ellipsoids: major radius as above, minor = 0.35 major\n",
-      o.glyphs, side, kJitter, 0.5f * kGlyphSize, kGlyphSize);
+      "scene: %zu glyphs on a %d^3 lattice (spacing 1, jitter +-%.2f), size %.2f..%.2f, random\n"
+      "       directions; shapes: %s (GlyphGeometryParams defaults; squares face the eye)\n",
+      o.glyphs, side, kJitter, 0.5f * kGlyphSize, kGlyphSize, shapeList.c_str());
   std::printf(
       "rays:  %dx%d pinhole (fov %.0f), 1 primary ray per pixel centre; %d AO rays per hit up to\n"
       "       %.2f; %d threads; %d runs of everything\n",
@@ -778,12 +966,16 @@ int runBenchmark(const Options& o) {
   const View view = makeView(o.glyphs);
   const gt::tracer::Camera camera = makeCamera(view, o.width, o.height);
   const std::vector<Ray> primary = primaryRays(camera, o.width, o.height);
+  const bool wantSphere =
+      std::find(o.shapes.begin(), o.shapes.end(), GlyphShape::Sphere) != o.shapes.end();
+  const bool wantOthers = std::any_of(o.shapes.begin(), o.shapes.end(),
+                                      [](GlyphShape s) { return s != GlyphShape::Sphere; });
 
   std::vector<BuildRow> buildRows;
   std::vector<ShapeResult> rayRows;
 
   std::unique_ptr<BuiltinSpheres> builtin;
-  if (o.sphere && o.builtin) {
+  if (wantSphere && o.builtin) {
     std::vector<double> times;
     for (int r = 0; r < o.reps; ++r) {
       builtin.reset();
@@ -794,28 +986,50 @@ int runBenchmark(const Options& o) {
                          builtin->peakBytes() / n, builtin->currentBytes() / n});
   }
 
-  for (const GlyphShape shape : {GlyphShape::Sphere, GlyphShape::Ellipsoid}) {
-    const bool isSphere = shape == GlyphShape::Sphere;
-    if (isSphere ? !o.sphere : !o.ellipsoid) continue;
-    gt::tracer::GlyphGeometryParams params;
-    params.shape = shape;
+  // Builds `reps` times, keeps the last scene.
+  const auto build = [&](GlyphShape shape, int reps, BuildRow* row) {
+    const gt::tracer::GlyphGeometryParams params = paramsFor(shape, view);
     std::unique_ptr<gt::tracer::EmbreeScene> scene;
     std::vector<double> times;
-    for (int r = 0; r < o.reps; ++r) {
+    for (int r = 0; r < reps; ++r) {
       scene.reset();
       scene = std::make_unique<gt::tracer::EmbreeScene>(glyphs, params, o.threads);
       times.push_back(scene->buildSeconds());
     }
-    const std::string name = isSphere ? "sphere" : "ellipsoid";
-    buildRows.push_back({name + ", glyph (user)", summarise(times), glyphs.bytes() / n,
-                         scene->peakEmbreeBytes() / n, scene->currentEmbreeBytes() / n});
-    std::printf("  ... %s built, tracing\n", name.c_str());
+    *row = {glyphLabel(shapeName(shape)), summarise(times), glyphs.bytes() / n,
+            scene->peakEmbreeBytes() / n, scene->currentEmbreeBytes() / n};
+    return scene;
+  };
+
+  // The glyph path's spheres: measured when asked for, and the reference of every other shape.
+  BuildRow sphereBuild;
+  const std::unique_ptr<gt::tracer::EmbreeScene> spheres =
+      build(GlyphShape::Sphere, wantSphere ? o.reps : 1, &sphereBuild);
+  if (wantSphere) {
+    buildRows.push_back(sphereBuild);
+    std::printf("  ... sphere built, tracing\n");
     std::fflush(stdout);
-    rayRows.push_back(rayTest(o, name, *scene, isSphere ? builtin.get() : nullptr, primary));
+    rayRows.push_back(rayTest(o, "sphere", *spheres, builtin.get(), nullptr, primary));
+    rayRows.back().build = sphereBuild;
+  }
+  builtin.reset();
+  SphereReference reference;
+  if (wantOthers) reference = makeReference(*spheres, primary, o.aoSamples);
+
+  for (const GlyphShape shape : o.shapes) {
+    if (shape == GlyphShape::Sphere) continue;
+    BuildRow row;
+    const std::unique_ptr<gt::tracer::EmbreeScene> scene = build(shape, o.reps, &row);
+    buildRows.push_back(row);
+    std::printf("  ... %s built, tracing\n", shapeName(shape));
+    std::fflush(stdout);
+    rayRows.push_back(rayTest(o, shapeName(shape), *scene, nullptr, &reference, primary));
+    rayRows.back().build = row;
   }
 
   printBuildTable(buildRows, o.threads, o.reps);
   printRayTable(rayRows, o.threads, o.reps);
+  printShapeTable(rayRows, o.threads, o.reps);
   const bool ok = printSanity(rayRows);
   std::printf("\ntotal wall time %.1f s; load average at the end %s\n", since(programStart),
               loadAverage().c_str());

@@ -148,6 +148,19 @@ struct TwigSettings {
   bool operator==(const TwigSettings&) const = default;
 };
 
+// Halos (§2.2.3): dark outlines as ray-traced silhouette shells.
+enum class HaloStyle { None, Hard, Soft };
+enum class HaloUnits { Size, Pixels };
+struct HaloSettings {
+  HaloStyle style = HaloStyle::None;
+  double width = 0.15;  // a fraction of the glyph size, or pixels at the output resolution
+  HaloUnits units = HaloUnits::Size;
+  glm::dvec3 color{0.0, 0.0, 0.0};  // sRGB
+  bool castsAo = false;
+  bool castsShadows = false;
+  bool operator==(const HaloSettings&) const = default;
+};
+
 struct GlyphSettings {
   GlyphShape shape = GlyphShape::Ellipsoid;
   Texture texture = Texture::Dipole;
@@ -171,6 +184,7 @@ struct GlyphSettings {
   RingSettings rings;
   TriglyphSettings triglyph;
   TwigSettings twig;
+  HaloSettings halo;
 
   bool operator==(const GlyphSettings&) const = default;
 };

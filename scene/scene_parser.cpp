@@ -83,6 +83,15 @@ constexpr std::array kVisibilityTargetNames{
     EnumName<VisibilityTarget>{"opacity", VisibilityTarget::Opacity},
     EnumName<VisibilityTarget>{"both", VisibilityTarget::Both},
 };
+constexpr std::array kHaloStyleNames{
+    EnumName<HaloStyle>{"none", HaloStyle::None},
+    EnumName<HaloStyle>{"hard", HaloStyle::Hard},
+    EnumName<HaloStyle>{"soft", HaloStyle::Soft},
+};
+constexpr std::array kHaloUnitNames{
+    EnumName<HaloUnits>{"size", HaloUnits::Size},
+    EnumName<HaloUnits>{"pixels", HaloUnits::Pixels},
+};
 constexpr std::array kArrowBaseNames{
     EnumName<ArrowBase>{"centred", ArrowBase::Centred},
     EnumName<ArrowBase>{"at_centre", ArrowBase::AtCentre},
@@ -924,6 +933,19 @@ void readTwig(TableReader r, TwigSettings& t) {
   r.finish();
 }
 
+// Widest halo: ten glyph sizes or a thousand pixels are already far past any useful outline.
+constexpr double kMaxHaloWidth = 1000.0;
+
+void readHalo(TableReader r, HaloSettings& h) {
+  h.style = r.choice("style", kHaloStyleNames, h.style);
+  h.width = r.number("width", openClosed(0.0, kMaxHaloWidth), h.width);
+  h.units = r.choice("units", kHaloUnitNames, h.units);
+  h.color = r.vec3("color", kUnitInterval, h.color);
+  h.castsAo = r.boolean("casts_ao", h.castsAo);
+  h.castsShadows = r.boolean("casts_shadows", h.castsShadows);
+  r.finish();
+}
+
 void readComet(TableReader r, CometSettings& c) {
   // The head is at most the whole comet (2 · size long): beyond 1 the tail would vanish.
   c.headRatio = r.number("head_ratio", openClosed(0.0, 1.0), c.headRatio);
@@ -974,6 +996,7 @@ void readGlyphs(TableReader r, GlyphSettings& g) {
   readComet(r.table("comet"), g.comet);
   readTriglyph(r.table("triglyph"), g.triglyph);
   readTwig(r.table("twig"), g.twig);
+  readHalo(r.table("halo"), g.halo);
   readCross(r.table("cross"), g.cross);
   readRings(r.table("rings"), g.rings);
   readArrow(r.table("arrow"), g.arrow);
@@ -1157,6 +1180,13 @@ toml::table writeGlyphs(const GlyphSettings& g) {
   toml::table twig{{"radius_ratio", g.twig.radiusRatio}};
   setIf(twig, "length_scale", g.twig.lengthScale);
   t.insert_or_assign("twig", twig);
+  t.insert_or_assign(
+      "halo", toml::table{{"style", nameOf(kHaloStyleNames, g.halo.style)},
+                          {"width", g.halo.width},
+                          {"units", nameOf(kHaloUnitNames, g.halo.units)},
+                          {"color", toml::array{g.halo.color.x, g.halo.color.y, g.halo.color.z}},
+                          {"casts_ao", g.halo.castsAo},
+                          {"casts_shadows", g.halo.castsShadows}});
   t.insert_or_assign("triglyph", toml::table{{"radius_ratio", g.triglyph.radiusRatio},
                                              {"taper", g.triglyph.taper},
                                              {"edge_width", g.triglyph.edgeWidth}});

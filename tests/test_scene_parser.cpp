@@ -899,6 +899,12 @@ class RandomScene {
     g.opacity = real(1e-3, 1.0);
     if (coin()) g.twig.lengthScale = real(1e-3, 1e3);
     g.twig.radiusRatio = real(1e-3, 1.0);
+    g.halo = {.style = pick(std::array{HaloStyle::None, HaloStyle::Hard, HaloStyle::Soft}),
+              .width = real(1e-3, 100.0),
+              .units = pick(std::array{HaloUnits::Size, HaloUnits::Pixels}),
+              .color = vec3(0.0, 1.0),
+              .castsAo = coin(),
+              .castsShadows = coin()};
     g.triglyph = {
         .radiusRatio = real(1e-3, 1.0), .taper = real(1e-3, 4.0), .edgeWidth = real(0.0, 1.0)};
     g.visibilityTo = pick(

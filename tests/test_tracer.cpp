@@ -394,6 +394,73 @@ TEST(Twig, RunsFromTheDataPointForLengthScaleTimesMagnitude) {
   EXPECT_EQ(integrator.ambientVisibility(p, hit->normal, 0, 0, 0, 256), 1.0f);
 }
 
+// Halos (§2.2.3) are silhouette shells: a ray passing within the halo width of a glyph's
+// silhouette meets the halo, one that meets the glyph sees the glyph, one farther out misses.
+TEST(Halo, IsABandAroundTheSilhouetteThatHidesWhatIsBehind) {
+  for (auto shape :
+       {scene::GlyphShape::Sphere, scene::GlyphShape::Ellipsoid, scene::GlyphShape::Comet}) {
+    GlyphGeometryParams params;
+    params.shape = shape;
+    params.ellipsoidRatio = 1.0f;  // a spheroid of ratio 1 is a sphere: the same band
+    params.halo = true;
+    params.haloWidth = 0.2f;  // of the size
+    scene::GlyphSet g;
+    g.push(glm::vec3(0), glm::vec3(0, 0, 1), 1.0f, 2.0f);
+    g.push(glm::vec3(0, 10, 0), glm::vec3(0, 0, 1), 1.0f, 5.0f);  // behind, seen through the band
+    const EmbreeScene embree(g, params);
+    auto at = [&](float x) { return embree.intersect({{x, -10.0f, 0.0f}, {0, 1, 0}}, 0, 1e9f); };
+    if (shape != scene::GlyphShape::Comet) {
+      const auto inside = at(1.9f);
+      ASSERT_TRUE(inside);
+      EXPECT_FALSE(inside->halo);
+      EXPECT_EQ(inside->glyph, 0u);
+      const auto band = at(2.3f);  // between 2 and 2 · 1.2
+      ASSERT_TRUE(band);
+      EXPECT_TRUE(band->halo) << static_cast<int>(shape);
+      EXPECT_EQ(band->glyph, 0u) << "the halo hides the glyph behind it";
+      const auto outside = at(2.5f);
+      ASSERT_TRUE(outside);
+      EXPECT_EQ(outside->glyph, 1u);
+      EXPECT_FALSE(outside->halo && outside->glyph == 0u);
+      // Soft halos: the depth grows from the silhouette to the outer edge.
+      const float d1 = embree.haloDepth(0, {{2.05f, -10.0f, 0.0f}, {0, 1, 0}});
+      const float d2 = embree.haloDepth(0, {{2.35f, -10.0f, 0.0f}, {0, 1, 0}});
+      EXPECT_NEAR(d1, 0.125f, 0.01f);
+      EXPECT_NEAR(d2, 0.875f, 0.01f);
+    }
+    // Halo rays are not occluders unless asked: AO and shadow rays pass through the band.
+    const geometry::Ray grazing{{2.2f, -10.0f, 0.0f}, {0, 1, 0}};
+    EXPECT_FALSE(embree.occluded(grazing, 0.0f, 12.0f, kNoGlyph, 0, false));
+    EXPECT_TRUE(embree.occluded(grazing, 0.0f, 12.0f, kNoGlyph, 0, true) ||
+                shape == scene::GlyphShape::Comet);
+  }
+}
+
+// Pixel-wide halos are as wide on the image wherever the glyph is.
+TEST(Halo, PixelWidthStaysTheSameAtAnyDistance) {
+  scene::Scene s;
+  s.output.width = s.output.height = 400;
+  s.camera.position = glm::dvec3(0, -20, 0);
+  s.camera.lookAt = glm::dvec3(0);
+  s.camera.fov = 30;
+  s.glyphs.shape = scene::GlyphShape::Sphere;
+  s.glyphs.halo.style = scene::HaloStyle::Hard;
+  s.glyphs.halo.units = scene::HaloUnits::Pixels;
+  s.glyphs.halo.width = 4.0;
+  const Camera camera(s.camera, 400, 400);
+  for (const float y : {0.0f, 40.0f}) {
+    scene::GlyphSet g;
+    g.push(glm::vec3(0, y, 0), glm::vec3(0, 0, 1), 1.0f, 1.0f);
+    const EmbreeScene embree(g, geometryParamsFor(s));
+    int halo = 0;
+    for (int x = 200; x < 400; ++x) {  // along the row through the centre
+      const auto hit = embree.intersect(camera.generateRay({x + 0.5f, 200.5f}), 0, 1e9f);
+      halo += hit && hit->halo;
+    }
+    EXPECT_NEAR(halo, 4, 1) << "glyph at distance " << 20 + y;
+  }
+}
+
 TEST(EmbreeAdapter, CoincidentGlyphsResolveToTheLowerIndex) {
   scene::GlyphSet g;
   for (int i = 0; i < 8; ++i) g.push(glm::vec3(0), glm::vec3(0, 0, 1), 1, 1);

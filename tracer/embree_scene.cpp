@@ -7,6 +7,7 @@
 #include <string>
 
 #include <glm/common.hpp>
+#include <glm/trigonometric.hpp>
 
 #include "geometry/arrow.h"
 #include "geometry/comet.h"
@@ -24,6 +25,7 @@ namespace {
 struct GlyphQueryContext {
   RTCIntersectContext embree;
   std::uint32_t ignoreGlyph;
+  bool includeHalos;
   const std::uint32_t* skip;
   int skipCount;
   std::uint64_t transmissionKey;
@@ -63,23 +65,23 @@ void transparencyFilter(const RTCFilterFunctionNArguments* args) {
 struct SphereTraits {
   // A ray that leaves a convex glyph's surface cannot meet that glyph again.
   static constexpr bool kConvex = true;
-  static geometry::Sphere make(const GeometryData& d, unsigned i) {
-    return {d.glyphs->center[i], d.glyphs->size[i]};
+  static geometry::Sphere make(const GeometryData& d, unsigned i, float scale = 1.0f) {
+    return {d.glyphs->center[i], scale * d.glyphs->size[i]};
   }
 };
 
 struct EllipsoidTraits {
   static constexpr bool kConvex = true;
-  static geometry::Ellipsoid make(const GeometryData& d, unsigned i) {
-    const float major = d.glyphs->size[i];
+  static geometry::Ellipsoid make(const GeometryData& d, unsigned i, float scale = 1.0f) {
+    const float major = scale * d.glyphs->size[i];
     return {d.glyphs->center[i], d.glyphs->directionOf(i), major, major * d.params.ellipsoidRatio};
   }
 };
 
 struct CometTraits {
   static constexpr bool kConvex = true;
-  static geometry::Comet make(const GeometryData& d, unsigned i) {
-    return {d.glyphs->center[i], d.glyphs->directionOf(i), d.glyphs->size[i],
+  static geometry::Comet make(const GeometryData& d, unsigned i, float scale = 1.0f) {
+    return {d.glyphs->center[i], d.glyphs->directionOf(i), scale * d.glyphs->size[i],
             d.params.cometHeadRatio};
   }
 };
@@ -87,11 +89,11 @@ struct CometTraits {
 struct ArrowTraits {
   // Shaft and head form a non-convex solid: a ray leaving the shaft can meet the head.
   static constexpr bool kConvex = false;
-  static geometry::Arrow make(const GeometryData& d, unsigned i) {
+  static geometry::Arrow make(const GeometryData& d, unsigned i, float scale = 1.0f) {
     const GlyphGeometryParams& p = d.params;
     return {d.glyphs->center[i],
             d.glyphs->directionOf(i),
-            d.glyphs->size[i],
+            scale * d.glyphs->size[i],
             p.arrowShaftRatio,
             p.arrowHeadLengthRatio,
             p.arrowHeadRadiusRatio,
@@ -101,8 +103,8 @@ struct ArrowTraits {
 
 struct TriglyphTraits {
   static constexpr bool kConvex = true;
-  static geometry::Triglyph make(const GeometryData& d, unsigned i) {
-    return {d.glyphs->center[i], d.glyphs->directionOf(i), d.glyphs->size[i],
+  static geometry::Triglyph make(const GeometryData& d, unsigned i, float scale = 1.0f) {
+    return {d.glyphs->center[i], d.glyphs->directionOf(i), scale * d.glyphs->size[i],
             d.params.triglyphRadiusRatio, d.params.triglyphTaper};
   }
 };
@@ -110,14 +112,62 @@ struct TriglyphTraits {
 struct SquareTraits {
   // Flat: a ray leaving it cannot meet it again.
   static constexpr bool kConvex = true;
-  static geometry::Square make(const GeometryData& d, unsigned i) {
+  static geometry::Square make(const GeometryData& d, unsigned i, float scale = 1.0f) {
     const glm::vec3& c = d.glyphs->center[i];
     const glm::vec3 facing = d.params.squaresFaceDirection
                                  ? d.params.towardsViewer
                                  : geometry::Square::facingFrom(c, d.params.eye);
-    return {c, d.glyphs->size[i], facing, d.params.cameraUp};
+    return {c, scale * d.glyphs->size[i], facing, d.params.cameraUp};
   }
 };
+
+// The scale that takes glyph i's shape out by the halo width.
+float haloScale(const GeometryData& d, unsigned i) {
+  const float size = d.glyphs->size[i];
+  if (!(size > 0.0f)) return 1.0f;
+  float width = d.params.haloWidth * size;
+  if (d.params.haloInPixels) {
+    const float distance =
+        d.params.orthographic ? 1.0f : glm::length(d.glyphs->center[i] - d.params.eye);
+    width = d.params.haloWidth * d.params.pixelFootprint * distance;
+  }
+  return 1.0f + width / size;
+}
+
+// The halo of a shape: the same shape scaled out by the halo width.
+template <class Base>
+struct HaloTraits {
+  static constexpr bool kConvex = Base::kConvex;
+  static constexpr bool kHalo = true;
+  static auto make(const GeometryData& d, unsigned i) { return Base::make(d, i, haloScale(d, i)); }
+  static auto glyph(const GeometryData& d, unsigned i) { return Base::make(d, i); }
+};
+
+template <class Traits>
+constexpr bool isHalo() {
+  if constexpr (requires { Traits::kHalo; }) {
+    return Traits::kHalo;
+  } else {
+    return false;
+  }
+}
+
+// Bisection on the scale between the glyph (0) and its halo (1): the smallest one the ray meets.
+template <class Base>
+float haloDepthOf(const GeometryData& d, unsigned i, const geometry::Ray& ray) {
+  constexpr int kBisections = 16;  // 1/65536 of the halo width: below any visible step
+  const float outer = haloScale(d, i);
+  float lo = 1.0f, hi = outer;
+  for (int k = 0; k < kBisections; ++k) {
+    const float mid = 0.5f * (lo + hi);
+    if (Base::make(d, i, mid).IntersectP(ray, 0.0f, std::numeric_limits<float>::infinity())) {
+      hi = mid;
+    } else {
+      lo = mid;
+    }
+  }
+  return outer > 1.0f ? std::clamp((hi - 1.0f) / (outer - 1.0f), 0.0f, 1.0f) : 1.0f;
+}
 
 // A ray spawned on a non-convex glyph ignores that glyph's crossings this close to its origin
 // (as a fraction of the glyph size, plus float resolution at the origin's magnitude): the
@@ -191,8 +241,15 @@ void kernel(const Args* args, RTCRay& ray, RTCHit* committed) {
   if (Traits::kConvex && prim == ctx->ignoreGlyph) return;
   if (ctx->skipCount > 0 && skipped(*ctx, prim)) return;
 
-  const auto shape = Traits::make(*data, prim);
   const geometry::Ray r{{ray.org_x, ray.org_y, ray.org_z}, {ray.dir_x, ray.dir_y, ray.dir_z}};
+  if constexpr (isHalo<Traits>()) {
+    if (!ctx->includeHalos) return;
+    // The halo is only the band around the silhouette: a ray that meets the glyph itself
+    // sees the glyph there, not its halo.
+    if (Traits::glyph(*data, prim).IntersectP(r, ray.tnear, std::numeric_limits<float>::infinity()))
+      return;
+  }
+  const auto shape = Traits::make(*data, prim);
   float tMin = ray.tnear;
   if (!Traits::kConvex && prim == ctx->ignoreGlyph) {
     const glm::vec3 o = glm::abs(r.origin);
@@ -317,6 +374,14 @@ GlyphGeometryParams geometryParamsFor(const scene::Scene& resolved) {
     p.squaresFaceDirection = cam.projection == scene::Projection::Orthographic;
   }
   p.cameraUp = glm::vec3(cam.up);
+  p.halo = g.halo.style != scene::HaloStyle::None && g.shape != scene::GlyphShape::Twig;
+  p.haloWidth = static_cast<float>(g.halo.width);
+  p.haloInPixels = g.halo.units == scene::HaloUnits::Pixels;
+  p.orthographic = cam.projection == scene::Projection::Orthographic;
+  const auto height = static_cast<float>(resolved.output.height);
+  p.pixelFootprint =
+      p.orthographic ? static_cast<float>(cam.viewHeight.value_or(1.0)) / height
+                     : 2.0f * std::tan(glm::radians(static_cast<float>(cam.fov)) * 0.5f) / height;
   return p;
 }
 
@@ -399,10 +464,46 @@ EmbreeScene::EmbreeScene(const scene::GlyphSet& glyphs, const GlyphGeometryParam
         attachTwigs(device_, scene_, data, count);
         break;
     }
+    if (params_.halo) attachHalos(data, count);
   }
   rtcCommitScene(scene_);
   throwOnEmbreeError(device_, "building the glyph BVH");
   buildSeconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+void EmbreeScene::attachHalos(GeometryData* data, unsigned count) {
+  // The halo geometry is attached second, so its id tells a halo hit from a glyph hit.
+  const auto attachHalo = [&]<class Base>() {
+    haloGeometry_ = count > 0 ? 1u : RTC_INVALID_GEOMETRY_ID;
+    attach<HaloTraits<Base>>(device_, scene_, data, count);
+    haloDepth_ = &haloDepthOf<Base>;
+  };
+  switch (params_.shape) {
+    case scene::GlyphShape::Sphere:
+      attachHalo.template operator()<SphereTraits>();
+      break;
+    case scene::GlyphShape::Ellipsoid:
+      attachHalo.template operator()<EllipsoidTraits>();
+      break;
+    case scene::GlyphShape::Comet:
+      attachHalo.template operator()<CometTraits>();
+      break;
+    case scene::GlyphShape::Arrow:
+      attachHalo.template operator()<ArrowTraits>();
+      break;
+    case scene::GlyphShape::Triglyph:
+      attachHalo.template operator()<TriglyphTraits>();
+      break;
+    case scene::GlyphShape::Square:
+      attachHalo.template operator()<SquareTraits>();
+      break;
+    case scene::GlyphShape::Twig:
+      break;  // twigs are lines: no silhouette shell
+  }
+}
+
+float EmbreeScene::haloDepth(std::uint32_t glyph, const geometry::Ray& ray) const {
+  return haloDepth_ != nullptr ? haloDepth_(*geometryData_, glyph, ray) : 1.0f;
 }
 
 EmbreeScene::~EmbreeScene() {
@@ -412,10 +513,11 @@ EmbreeScene::~EmbreeScene() {
 
 std::optional<TraceHit> EmbreeScene::intersect(const geometry::Ray& ray, float tMin, float tMax,
                                                std::uint32_t ignoreGlyph, const std::uint32_t* skip,
-                                               int skipCount) const {
+                                               int skipCount, bool includeHalos) const {
   GlyphQueryContext ctx{};
   rtcInitIntersectContext(&ctx.embree);
   ctx.ignoreGlyph = ignoreGlyph;
+  ctx.includeHalos = includeHalos;
   ctx.skip = skip;
   ctx.skipCount = skipCount;
   RTCRayHit rayhit{};
@@ -427,14 +529,16 @@ std::optional<TraceHit> EmbreeScene::intersect(const geometry::Ray& ray, float t
   // Embree's curves report an unnormalised geometric normal; the glyph kernels a unit one.
   const glm::vec3 ng(rayhit.hit.Ng_x, rayhit.hit.Ng_y, rayhit.hit.Ng_z);
   const glm::vec3 n = params_.shape == scene::GlyphShape::Twig ? glm::normalize(ng) : ng;
-  return TraceHit{rayhit.ray.tfar, n, rayhit.hit.primID};
+  return TraceHit{rayhit.ray.tfar, n, rayhit.hit.primID, rayhit.hit.geomID == haloGeometry_};
 }
 
 bool EmbreeScene::occluded(const geometry::Ray& ray, float tMin, float tMax,
-                           std::uint32_t ignoreGlyph, std::uint64_t transmissionKey) const {
+                           std::uint32_t ignoreGlyph, std::uint64_t transmissionKey,
+                           bool includeHalos) const {
   GlyphQueryContext ctx{};
   rtcInitIntersectContext(&ctx.embree);
   ctx.ignoreGlyph = ignoreGlyph;
+  ctx.includeHalos = includeHalos;
   ctx.transmissionKey = transmissionKey;
   RTCRay r = toEmbree(ray, tMin, tMax);
   rtcOccluded1(scene_, &ctx.embree, &r);

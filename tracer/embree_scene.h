@@ -45,6 +45,14 @@ struct GlyphGeometryParams {
   glm::vec3 eye{0.0f};
   glm::vec3 towardsViewer{0.0f, 0.0f, 1.0f};
   glm::vec3 cameraUp{0.0f, 0.0f, 1.0f};
+  // Halos (§2.2.3): a silhouette shell, the glyph scaled so that it reaches haloWidth further
+  // (world units, or pixels at the glyph's distance when haloInPixels), hit only by rays that
+  // miss the glyph itself: a band around the silhouette, exact at any resolution.
+  bool halo = false;
+  float haloWidth = 0.1f;
+  bool haloInPixels = false;
+  float pixelFootprint = 0.0f;  // world units per pixel: per unit distance (perspective) or flat
+  bool orthographic = false;
 };
 
 // A glyph's opacity (thesis §2.7): a constant, times the visibility of its magnitude when the
@@ -69,6 +77,7 @@ struct TraceHit {
   float t;
   glm::vec3 normal;  // outward unit normal of the glyph surface
   std::uint32_t glyph;
+  bool halo = false;  // the ray met the glyph's halo, not the glyph
 };
 
 // What the callbacks read: the glyphs and the shape parameters.
@@ -99,13 +108,19 @@ class EmbreeScene {
   // crossings are passed over entirely.
   std::optional<TraceHit> intersect(const geometry::Ray& ray, float tMin, float tMax,
                                     std::uint32_t ignoreGlyph = kNoGlyph,
-                                    const std::uint32_t* skip = nullptr, int skipCount = 0) const;
+                                    const std::uint32_t* skip = nullptr, int skipCount = 0,
+                                    bool includeHalos = true) const;
   // Partially opaque glyphs occlude stochastically: glyph g blocks the ray when
   // hash(transmissionKey, g) < its opacity. The decision depends only on (key, glyph), never on
   // traversal order, so the expected visibility is the product of (1 − opacity) along the ray
   // and every result is reproducible.
   bool occluded(const geometry::Ray& ray, float tMin, float tMax,
-                std::uint32_t ignoreGlyph = kNoGlyph, std::uint64_t transmissionKey = 0) const;
+                std::uint32_t ignoreGlyph = kNoGlyph, std::uint64_t transmissionKey = 0,
+                bool includeHalos = false) const;
+
+  // How far into its halo a ray passes glyph `glyph`: 0 at the silhouette, 1 at the halo's
+  // outer edge (for soft halos).
+  float haloDepth(std::uint32_t glyph, const geometry::Ray& ray) const;
   const OpacityMapping& opacity() const { return geometryData_->opacity; }
 
   // Distance from a point on glyph `glyph` to the nearest edge of its face, as a fraction of
@@ -123,10 +138,13 @@ class EmbreeScene {
 
  private:
   static bool memoryMonitor(void* self, ssize_t bytes, bool post);
+  void attachHalos(GeometryData* data, unsigned count);
 
   const scene::GlyphSet& glyphs_;
   GlyphGeometryParams params_;
   std::unique_ptr<GeometryData> geometryData_;
+  unsigned haloGeometry_ = RTC_INVALID_GEOMETRY_ID;
+  float (*haloDepth_)(const GeometryData&, unsigned, const geometry::Ray&) = nullptr;
   RTCDevice device_ = nullptr;
   RTCScene scene_ = nullptr;
   std::atomic<std::int64_t> currentBytes_{0};

@@ -62,7 +62,10 @@ float Integrator::ambientVisibility(const glm::vec3& point, const glm::vec3& nor
     // The ray starts on the glyph itself: its own (convex) glyph is skipped, not offset around,
     // so touching neighbours still occlude.
     const std::uint64_t key = transmissionKey(pixel, index, kAmbientOcclusionSalt);
-    if (!scene_.occluded({point, dir}, 0.0f, settings_.aoDistance, ignoreGlyph, key)) ++open;
+    if (!scene_.occluded({point, dir}, 0.0f, settings_.aoDistance, ignoreGlyph, key,
+                         settings_.haloCastsAo)) {
+      ++open;
+    }
   }
   return static_cast<float>(open) / static_cast<float>(samples);
 }
@@ -81,6 +84,12 @@ Integrator::Surface Integrator::shadeSurface(const geometry::Ray& ray, const Tra
   if (glm::dot(n, ray.direction) > 0.0f) n = -n;
 
   const glm::vec3 base = settings_.coloring(glyphs.magnitude[hit.glyph]);
+  if (hit.halo) {
+    if (!settings_.softHalo) return {settings_.haloColor, 1.0f, 0};
+    const float depth = scene_.haloDepth(hit.glyph, ray);
+    const float blend = depth * depth * (3.0f - 2.0f * depth);  // smoothstep
+    return {glm::mix(base, settings_.haloColor, blend), 1.0f, 0};
+  }
   if (settings_.flatGlyphs) return {base, 1.0f, 0};
   if (settings_.edgeWidth > 0.0f && scene_.edgeDistance(hit.glyph, p) < settings_.edgeWidth) {
     return {glm::vec3(0.0f), 1.0f, 0};  // the cel-shaded outline: black, unlit
@@ -108,7 +117,8 @@ Integrator::Surface Integrator::shadeSurface(const geometry::Ray& ray, const Tra
   if (settings_.shadows && nDotL > 0.0f) {
     ++rays;
     const std::uint64_t key = transmissionKey(pixel, sampleIndex, kShadowSalt);
-    if (scene_.occluded({p, settings_.lightDirection}, 0.0f, kInfinity, hit.glyph, key)) {
+    if (scene_.occluded({p, settings_.lightDirection}, 0.0f, kInfinity, hit.glyph, key,
+                        settings_.haloCastsShadows)) {
       shadow = 0.0f;
     }
   }

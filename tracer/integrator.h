@@ -47,6 +47,13 @@ struct ShadingSettings {
   // Triglyphs (§2.1.6) are cel-shaded: n·l in this many bands (0: smooth), with dark edges
   // where the hit is within edgeWidth (a fraction of the glyph size) of a face's edge.
   int celBands = 0;
+  // Halos (§2.2.3): hard = the halo colour, soft = a blend from the glyph's colour at the
+  // silhouette to the halo colour at the halo's outer edge. By default they hide what lies
+  // behind them but neither cast AO nor shadows.
+  bool softHalo = false;
+  glm::vec3 haloColor{0.0f};
+  bool haloCastsAo = false;
+  bool haloCastsShadows = false;
   float edgeWidth = 0.0f;
   bool transparent = false;
 };

@@ -67,6 +67,10 @@ ShadingSettings shadingSettingsFor(const scene::Scene& resolved) {
   out.textures.rings.color = materials::srgbToLinear(glm::vec3(s.glyphs.rings.color));
   out.coloring = scene::colorMappingFor(s);
   out.flatGlyphs = s.glyphs.shape == scene::GlyphShape::Square;
+  out.softHalo = s.glyphs.halo.style == scene::HaloStyle::Soft;
+  out.haloColor = materials::srgbToLinear(glm::vec3(s.glyphs.halo.color));
+  out.haloCastsAo = s.glyphs.halo.castsAo;
+  out.haloCastsShadows = s.glyphs.halo.castsShadows;
   if (s.glyphs.shape == scene::GlyphShape::Triglyph) {
     out.celBands = kTriglyphCelBands;
     out.edgeWidth = static_cast<float>(s.glyphs.triglyph.edgeWidth);
