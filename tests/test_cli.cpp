@@ -374,3 +374,51 @@ TEST(Cli, InterruptLeavesNoImage) {
 }
 
 }  // namespace
+
+namespace {
+
+// The gallery: 7 shapes (rows) × 5 textures (columns). Every cell shows glyphs, and differs from
+// its neighbours, except that squares are one flat colour by design (§2.1.1), so the square row
+// repeats along itself.
+TEST(Cli, GalleryCellsAreFilledAndDistinct) {
+  TempDir dir;
+  const fs::path png = dir / "gallery.png";
+  constexpr int kCell = 48, kCols = 5, kRows = 7, kSquareRow = 5;
+  const RunResult r = glyphtrace("gallery -o " + quote(png.string()) + " --cell " +
+                                 std::to_string(kCell) + " --samples 1 --ao-samples 2 --quiet");
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto in = openImage(png);
+  ASSERT_TRUE(in);
+  ASSERT_EQ(in->spec().width, kCols * kCell);
+  ASSERT_EQ(in->spec().height, kRows * kCell);
+  const std::vector<float> px = pixelsOf(*in);
+  const int w = kCols * kCell;
+  auto cellPixel = [&](int row, int col, int x, int y, int c) {
+    return px[(static_cast<std::size_t>(row * kCell + y) * w + col * kCell + x) * 3 + c];
+  };
+  auto difference = [&](int r0, int c0, int r1, int c1) {
+    double sum = 0.0;
+    for (int y = 0; y < kCell; ++y)
+      for (int x = 0; x < kCell; ++x)
+        for (int c = 0; c < 3; ++c)
+          sum += std::abs(cellPixel(r0, c0, x, y, c) - cellPixel(r1, c1, x, y, c));
+    return sum / (kCell * kCell * 3);
+  };
+  for (int row = 0; row < kRows; ++row) {
+    for (int col = 0; col < kCols; ++col) {
+      int covered = 0;
+      for (int y = 0; y < kCell; ++y)
+        for (int x = 0; x < kCell; ++x)
+          covered += cellPixel(row, col, x, y, 0) < 0.99f || cellPixel(row, col, x, y, 2) < 0.99f;
+      EXPECT_GT(covered, kCell * kCell / 200) << "empty cell " << row << "," << col;
+      if (col + 1 < kCols && row != kSquareRow) {
+        EXPECT_GT(difference(row, col, row, col + 1), 1e-3) << row << "," << col << " vs right";
+      }
+      if (row + 1 < kRows) {
+        EXPECT_GT(difference(row, col, row + 1, col), 1e-3) << row << "," << col << " vs below";
+      }
+    }
+  }
+}
+
+}  // namespace

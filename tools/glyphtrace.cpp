@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 
 #include "glyphtrace/version.h"
+#include "tools/gallery_command.h"
 #include "tools/render_command.h"
 
 int main(int argc, char** argv) {
@@ -12,6 +13,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   gt::tools::RenderOptions render;
   gt::tools::addRenderCommand(app, render);
+  gt::tools::GalleryOptions gallery;
+  gt::tools::addGalleryCommand(app, gallery);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -20,5 +23,6 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : 2;
   }
   if (app.got_subcommand("render")) return gt::tools::runRender(render);
+  if (app.got_subcommand("gallery")) return gt::tools::runGallery(gallery);
   return 2;
 }
