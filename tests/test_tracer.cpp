@@ -750,6 +750,84 @@ TEST(Triglyph, CelShadedWithDarkEdges) {
   for (float l : levels) EXPECT_NEAR(l * 3.0f, std::round(l * 3.0f), 1e-5f) << l;
 }
 
+// Every shape with volume carries the textures' defining properties, seen through the tracer
+// from an oblique view: the dipole's brightest pixel has its normal towards +v and its darkest
+// towards −v, the cross's arm colour appears only where the normal leans to +v, and on the
+// smooth shapes (sphere, ellipsoid) those pixels also lie on the +v / −v half of the glyph.
+// (The textures are functions of the normal, as in the thesis: on an arrow the annulus under
+// the head faces −v and so carries the dark spot, though it sits at the head end.)
+TEST(TexturesOnEveryShape, DipoleAndCrossFollowTheVector) {
+  const glm::vec3 v = glm::normalize(glm::vec3(1.0f, 0.2f, 0.1f));
+  const glm::vec3 side = glm::normalize(glm::cross(v, glm::vec3(0, 0, 1)));
+  // Arrows and triglyphs end in flat caps facing ±v, which no single view shows together.
+  for (auto shape :
+       {scene::GlyphShape::Sphere, scene::GlyphShape::Ellipsoid, scene::GlyphShape::Comet}) {
+    const bool smooth = shape == scene::GlyphShape::Sphere || shape == scene::GlyphShape::Ellipsoid;
+    GlyphGeometryParams params;
+    params.shape = shape;
+    params.triglyphRadiusRatio = 0.6f;
+    params.arrowShaftRatio = 0.3f;
+    params.arrowHeadRadiusRatio = 0.6f;
+    scene::GlyphSet g;
+    g.push(glm::vec3(0), v, 1.0f, 1.0f);
+    const EmbreeScene embree(g, params);
+    scene::CameraSettings c;
+    c.position = glm::dvec3(6.0f * glm::normalize(0.6f * v + side + glm::vec3(0, 0, 0.3f)));
+    c.lookAt = glm::dvec3(0);
+    c.fov = 30;
+    const int n = 96;
+    const Camera camera(c, n, n);
+    const Sampler sampler(0);
+    for (auto texture : {materials::TextureKind::Dipole, materials::TextureKind::Cross}) {
+      ShadingSettings s;
+      s.texture = texture;
+      s.coloring.constant = glm::vec3(0.4f, 0.3f, 0.5f);
+      s.aoSamples = 0;
+      s.ambient = 1.0f;
+      s.lightIntensity = 0.0f;  // the texture alone
+      const Integrator integrator(embree, s, sampler);
+      const glm::vec3 arm = glm::clamp(0.45f * s.coloring.constant + 0.65f, 0.0f, 1.0f);
+      float brightest = -1.0f, darkest = 2.0f;
+      float brightAxial = 0.0f, darkAxial = 0.0f, brightLean = 0.0f, darkLean = 0.0f;
+      int armPixels = 0, armPixelsLeaningBack = 0;
+      for (int y = 0; y < n; ++y) {
+        for (int x = 0; x < n; ++x) {
+          const geometry::Ray ray = camera.generateRay({x + 0.5f, y + 0.5f});
+          const auto hit = embree.intersect(ray, 0, 1e9f);
+          if (!hit) continue;
+          const float axial = glm::dot(ray.origin + hit->t * ray.direction, v);
+          const float lean = glm::dot(hit->normal, v);
+          const glm::vec3 col(integrator.shade(ray, 0, 0).rgba);
+          const float lum = col.r + col.g + col.b;
+          if (lum > brightest) brightest = lum, brightAxial = axial, brightLean = lean;
+          if (lum < darkest) darkest = lum, darkAxial = axial, darkLean = lean;
+          if (glm::length(col - arm) < 1e-4f) {
+            ++armPixels;
+            armPixelsLeaningBack += lean < 0.0f;
+          }
+        }
+      }
+      const int id = static_cast<int>(shape);
+      if (texture == materials::TextureKind::Dipole) {
+        EXPECT_GT(brightLean, 0.0f) << "shape " << id;
+        EXPECT_LT(darkLean, 0.0f) << "shape " << id;
+        if (smooth) {
+          EXPECT_GT(brightAxial, 0.0f) << "dipole bright end not at +v, shape " << id;
+          EXPECT_LT(darkAxial, 0.0f) << "dipole dark end not at -v, shape " << id;
+        }
+      } else {
+        EXPECT_GT(armPixels, 0) << "no cross arms, shape " << id;
+        EXPECT_EQ(armPixelsLeaningBack, 0)
+            << "cross arms where the normal leans back, shape " << id;
+        EXPECT_LT(darkLean, 0.0f) << "cross tail spot, shape " << id;
+        if (smooth) {
+          EXPECT_LT(darkAxial, 0.0f) << "cross tail spot not at -v, shape " << id;
+        }
+      }
+    }
+  }
+}
+
 TEST(Robustness, ZeroDirectionGlyphsShadeFinite) {
   scene::GlyphSet g;
   g.push(glm::vec3(0), glm::vec3(0), 0.0f, 8.0f);
