@@ -24,12 +24,12 @@
 #include "geometry/frame.h"
 #include "geometry/ray.h"
 #include "geometry/sphere.h"
+#include "geometry_test_support.h"
 
 namespace gt::geometry {
 namespace {
 
-using glm::dvec3;
-using Rng = std::mt19937;
+using namespace reference;  // tests/geometry_test_support.h
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
 constexpr double kFloatEps = std::numeric_limits<float>::epsilon();
@@ -53,38 +53,6 @@ constexpr double kMinRatio = 0.1;
 
 // ---------------------------------------------------------------------------------------------
 // Independent double-precision reference.
-
-dvec3 toDouble(const glm::vec3& v) {
-  return dvec3(v.x, v.y, v.z);
-}
-glm::vec3 toFloat(const dvec3& v) {
-  return glm::vec3(static_cast<float>(v.x), static_cast<float>(v.y), static_cast<float>(v.z));
-}
-
-double uniform(Rng& rng, double lo, double hi) {
-  return std::uniform_real_distribution<double>(lo, hi)(rng);
-}
-
-dvec3 randomUnit(Rng& rng) {
-  std::normal_distribution<double> normal;
-  for (;;) {
-    const dvec3 v(normal(rng), normal(rng), normal(rng));
-    const double length = glm::length(v);
-    if (length > 1e-6) return v / length;
-  }
-}
-
-dvec3 randomInBall(Rng& rng) {
-  return randomUnit(rng) * std::cbrt(uniform(rng, 0.0, 1.0));
-}
-
-// Two unit vectors completing `axis` to an orthonormal basis, by Gram-Schmidt in double (kept
-// separate from frameAround so a frame bug cannot hide a shape bug).
-std::array<dvec3, 2> perpendiculars(const dvec3& axis) {
-  const dvec3 seed = std::abs(axis.x) < 0.6 ? dvec3(1, 0, 0) : dvec3(0, 1, 0);
-  const dvec3 u = glm::normalize(seed - glm::dot(seed, axis) * axis);
-  return {u, glm::cross(axis, u)};
-}
 
 // The spheroid {p : |M(p − c)|² = 1}, M = a aᵀ/A + (I − a aᵀ)/B, for a unit axis a.
 struct RefSpheroid {
@@ -160,10 +128,6 @@ RefRoots referenceRoots(const RefSpheroid& s, const Ray& ray) {
   r.t[1] = (q != 0.0) ? c / q : 0.0;
   if (r.t[0] > r.t[1]) std::swap(r.t[0], r.t[1]);
   return r;
-}
-
-dvec3 pointAt(const Ray& ray, double t) {
-  return toDouble(ray.origin) + t * toDouble(ray.direction);
 }
 
 // Largest coordinate magnitude in play, in minor radii: float rounding of origin, centre and

@@ -21,12 +21,12 @@
 #include "geometry/ray.h"
 #include "geometry/square.h"
 #include "geometry/triglyph.h"
+#include "geometry_test_support.h"
 
 namespace gt::geometry {
 namespace {
 
-using glm::dvec3;
-using Rng = std::mt19937;
+using namespace reference;  // tests/geometry_test_support.h
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
 constexpr double kFloatEps = std::numeric_limits<float>::epsilon();
@@ -40,29 +40,6 @@ constexpr double kMaxOriginDistance = 20.0;
 constexpr double kAimRadius = 1.2;
 constexpr double kCentreSpread = 10.0;
 
-dvec3 toDouble(const glm::vec3& v) {
-  return dvec3(v.x, v.y, v.z);
-}
-glm::vec3 toFloat(const dvec3& v) {
-  return glm::vec3(static_cast<float>(v.x), static_cast<float>(v.y), static_cast<float>(v.z));
-}
-double uniform(Rng& rng, double lo, double hi) {
-  return std::uniform_real_distribution<double>(lo, hi)(rng);
-}
-dvec3 randomUnit(Rng& rng) {
-  std::normal_distribution<double> normal;
-  for (;;) {
-    const dvec3 v(normal(rng), normal(rng), normal(rng));
-    const double length = glm::length(v);
-    if (length > 1e-6) return v / length;
-  }
-}
-dvec3 randomInBall(Rng& rng) {
-  return randomUnit(rng) * std::cbrt(uniform(rng, 0.0, 1.0));
-}
-dvec3 pointAt(const Ray& ray, double t) {
-  return toDouble(ray.origin) + t * toDouble(ray.direction);
-}
 double angleBetween(const dvec3& a, const dvec3& b) {
   return std::atan2(glm::length(glm::cross(a, b)), glm::dot(a, b));
 }
