@@ -1,6 +1,21 @@
-add_library(gt_scene STATIC scene.cpp data_source.cpp scene_parser.cpp quake_source.cpp glyph_set.cpp filters.cpp)
+add_library(gt_scene STATIC
+  scene.cpp
+  scene_parser.cpp
+  data_source.cpp
+  file_series.cpp
+  time_series.cpp
+  filter_chain.cpp
+  raw_reader.cpp
+  npy_reader.cpp
+  vtk_reader.cpp
+  table_reader.cpp
+  quake_source.cpp
+  filters.cpp
+  visibility_functions.cpp
+  derived_fields.cpp
+  glyph_set.cpp)
 target_include_directories(gt_scene PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(gt_scene PUBLIC gt_materials glm::glm)
+target_link_libraries(gt_scene PUBLIC gt_materials glm::glm TBB::tbb)
 
 # toml++ is used header-only in the one file that includes it, so that floats are written with
 # std::to_chars (shortest round-trip form: 0.35, not 0.34999999999999998). Debian's compiled

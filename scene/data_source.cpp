@@ -1,17 +1,133 @@
 #include "scene/data_source.h"
 
+#include <cmath>
 #include <stdexcept>
+#include <string>
 
+#include "scene/field_reader.h"
+#include "scene/npy_reader.h"
 #include "scene/quake_source.h"
+#include "scene/raw_reader.h"
+#include "scene/table_reader.h"
+#include "scene/vtk_reader.h"
 
 namespace gt::scene {
+namespace {
+
+std::string formatTime(double t) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.9g", t);
+  return buf;
+}
+
+// A file reader's timesteps as a vector field: the glyphs need positions, so a grid's are
+// spelled out here, once per timestep (12 bytes a point, as many as the vectors).
+class FileSource final : public DataSource {
+ public:
+  FileSource(std::unique_ptr<FieldReader> reader, const DataSettings& settings)
+      : reader_(std::move(reader)), timeStart_(settings.timeStart), timeStep_(settings.timeStep) {}
+
+  std::optional<std::size_t> timestepCount() const override { return reader_->timestepCount(); }
+
+  VectorField timestep(std::int64_t k) const override {
+    if (k < 0 || static_cast<std::size_t>(k) >= reader_->timestepCount())
+      throw DataError("data: timestep " + std::to_string(k) + " does not exist; allowed: 0 to " +
+                      std::to_string(reader_->timestepCount() - 1));
+    FieldFrame frame = reader_->read(static_cast<std::size_t>(k));
+    if (frame.components != 3)
+      throw DataError(
+          "data: the file holds a scalar volume (1 component); glyphs need vectors "
+          "(components = 3)");
+    VectorField out;
+    const std::size_t n = frame.pointCount();
+    out.vectors.resize(n);
+    for (std::size_t i = 0; i < n; ++i)
+      out.vectors[i] =
+          glm::vec3(frame.values[3 * i], frame.values[3 * i + 1], frame.values[3 * i + 2]);
+    frame.values = {};  // release before the positions take their place
+    if (frame.grid) {
+      const GridGeometry& g = *frame.grid;
+      out.positions.resize(n);
+      for (std::size_t i = 0; i < n; ++i) {
+        const glm::ivec3 ijk = g.index(i);
+        out.positions[i] = glm::vec3(g.position(ijk.x, ijk.y, ijk.z));
+      }
+    } else {
+      out.positions = std::move(frame.positions);
+    }
+    out.grid = frame.grid;
+    out.scalars = std::move(frame.scalars);
+    out.time = timeStart_ + static_cast<double>(k) * timeStep_;
+    return out;
+  }
+
+  VectorField sample(double /*time*/) const override {
+    throw std::logic_error("a file source has only timesteps (resolveFrameTime picks one)");
+  }
+
+ private:
+  std::unique_ptr<FieldReader> reader_;
+  double timeStart_;
+  double timeStep_;
+};
+
+}  // namespace
+
+std::unique_ptr<FieldReader> makeFieldReader(const DataSettings& settings) {
+  switch (settings.source) {
+    case DataSourceKind::Raw:
+      return openRawReader(settings.raw);
+    case DataSourceKind::Npy:
+      return openNpyReader(settings.npy);
+    case DataSourceKind::Vtk:
+      return openVtkReader(settings.vtk);
+    case DataSourceKind::Table:
+      return openTableReader(settings.table);
+    case DataSourceKind::Quake:
+      break;
+  }
+  throw std::logic_error("makeFieldReader: not a file source");
+}
 
 std::unique_ptr<DataSource> makeDataSource(const DataSettings& settings) {
-  switch (settings.source) {
-    case DataSourceKind::Quake:
-      return std::make_unique<QuakeSource>(settings.quake);
+  if (settings.source == DataSourceKind::Quake)
+    return std::make_unique<QuakeSource>(settings.quake, settings.timeStart, settings.timeStep);
+  return std::make_unique<FileSource>(makeFieldReader(settings), settings);
+}
+
+FrameTime resolveFrameTime(const DataSettings& settings, const DataSource& source) {
+  const std::optional<std::size_t> count = source.timestepCount();
+  FrameTime frame;
+  if (!count) {
+    frame.timestep = settings.timestep;
+    frame.time = settings.timestep ? settings.timeStart +
+                                         static_cast<double>(*settings.timestep) * settings.timeStep
+                                   : settings.time;
+    return frame;
   }
-  throw std::logic_error("unknown data source kind");
+  const auto last = static_cast<std::int64_t>(*count) - 1;
+  const double lastTime = settings.timeStart + static_cast<double>(last) * settings.timeStep;
+  std::int64_t k = 0;
+  if (settings.timestep) {
+    k = *settings.timestep;
+    if (k > last)
+      throw DataError("data.timestep: " + std::to_string(k) +
+                      " is past the last timestep; "
+                      "allowed: 0 to " +
+                      std::to_string(last));
+  } else {
+    const double position = (settings.time - settings.timeStart) / settings.timeStep;
+    // Half a step of slack at either end: a time that rounds to the first or last timestep.
+    if (!(position >= -0.5 && position <= static_cast<double>(last) + 0.5))
+      throw DataError("data.time: " + formatTime(settings.time) +
+                      " is outside the series; allowed: " + formatTime(settings.timeStart) +
+                      " to " + formatTime(lastTime) + " (time_start + k * time_step, k = 0 to " +
+                      std::to_string(last) + ")");
+    k = static_cast<std::int64_t>(std::ceil(position - 0.5));
+  }
+  frame.timestep = k;
+  frame.time = settings.timeStart + static_cast<double>(k) * settings.timeStep;
+  return frame;
 }
 
 }  // namespace gt::scene

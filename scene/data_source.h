@@ -1,7 +1,10 @@
-// The data-source factory: one place that maps [data] source = "..." to a reader.
+// The data-source factory: one place that maps [data] source = "..." to a reader, and the
+// frame selection that turns [data] time / timestep into a timestep of the source.
 #pragma once
 
+#include <cstdint>
 #include <memory>
+#include <optional>
 
 #include "scene/scene.h"
 #include "scene/vector_field.h"
@@ -9,5 +12,16 @@
 namespace gt::scene {
 
 std::unique_ptr<DataSource> makeDataSource(const DataSettings& settings);
+
+// Which instant a frame shows. File sources always land on a timestep: `time` picks the
+// nearest one (ties to the earlier). The analytic quake takes `time` as it stands, or
+// time_start + timestep * time_step when a timestep is given.
+struct FrameTime {
+  std::optional<std::int64_t> timestep;  // set for file sources and whenever one was asked for
+  double time = 0.0;
+};
+
+// Throws DataError (scene/field_reader.h) for a timestep or time outside a file series.
+FrameTime resolveFrameTime(const DataSettings& settings, const DataSource& source);
 
 }  // namespace gt::scene

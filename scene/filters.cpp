@@ -3,12 +3,15 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include <glm/geometric.hpp>
 #include <glm/trigonometric.hpp>
 
 #include "materials/colormap.h"
+#include "scene/visibility_functions.h"
 
 namespace gt::scene {
 namespace {
@@ -84,7 +87,74 @@ FieldStats computeStats(const VectorField& field) {
   return s;
 }
 
+namespace {
+
+// The kRobustMagnitudeQuantile (and, for `low`, 1 − it) quantile of the finite values, or
+// nullopt when there are none. `absolute` takes |value| and leaves out zeros.
+std::optional<double> quantileOf(const std::vector<float>& values, bool absolute, bool low) {
+  std::vector<float> kept;
+  kept.reserve(values.size());
+  for (const float v : values) {
+    if (!std::isfinite(v)) continue;
+    if (absolute) {
+      if (v != 0.0f) kept.push_back(std::abs(v));
+    } else {
+      kept.push_back(v);
+    }
+  }
+  if (kept.empty()) return std::nullopt;
+  const double q = low ? 1.0 - kRobustMagnitudeQuantile : kRobustMagnitudeQuantile;
+  const auto k = static_cast<std::size_t>(std::floor(q * static_cast<double>(kept.size() - 1)));
+  std::nth_element(kept.begin(), kept.begin() + static_cast<std::ptrdiff_t>(k), kept.end());
+  return kept[k];
+}
+
+bool isBuiltInQuantity(const std::string& name) {
+  return name == "magnitude" || name == "x" || name == "y" || name == "z" || name == "divergence" ||
+         name == "curl" || name == "gradient";
+}
+
+}  // namespace
+
+void QuantityRanges::merge(const QuantityRanges& other) {
+  scaleMax = std::max(scaleMax, other.scaleMax);
+  color = {std::min(color.x, other.color.x), std::max(color.y, other.color.y)};
+}
+
+QuantityRanges rangesOf(const Scene& scene, const FilteredField& frame) {
+  QuantityRanges r;
+  r.scaleMax = quantileOf(frame.scaleInput, /*absolute=*/true, /*low=*/false).value_or(1.0);
+  const std::string& by = scene.glyphs.colorBy;
+  if (!isBuiltInQuantity(by)) {
+    const auto lo = quantileOf(frame.colorValue, false, true);
+    const auto hi = quantileOf(frame.colorValue, false, false);
+    r.color = lo && hi && *lo < *hi ? glm::dvec2(*lo, *hi)
+                                    : glm::dvec2(lo.value_or(0.0), lo.value_or(0.0) + 1.0);
+  } else {
+    const double top = quantileOf(frame.colorValue, true, false).value_or(1.0);
+    r.color = isSignedQuantity(by) ? glm::dvec2(-top, top) : glm::dvec2(0.0, top);
+  }
+  return r;
+}
+
+FilteredField magnitudesOf(const VectorField& field) {
+  FilteredField f;
+  f.field = field;
+  f.scaleInput.resize(field.vectors.size());
+  for (std::size_t i = 0; i < field.vectors.size(); ++i)
+    f.scaleInput[i] = static_cast<float>(magnitudeOf(field.vectors[i]));
+  f.colorValue = f.scaleInput;
+  return f;
+}
+
 void resolveDefaults(Scene& scene, const VectorField& field, const FieldStats& stats) {
+  const FilteredField frame = magnitudesOf(field);
+  resolveDefaults(scene, frame, stats, rangesOf(scene, frame));
+}
+
+void resolveDefaults(Scene& scene, const FilteredField& frame, const FieldStats& stats,
+                     const QuantityRanges& ranges) {
+  const VectorField& field = frame.field;
   GlyphSettings& g = scene.glyphs;
   if (!g.size) {
     double spacing = 1.0;
@@ -99,11 +169,8 @@ void resolveDefaults(Scene& scene, const VectorField& field, const FieldStats& s
     }
     g.size = kDefaultSizePerSpacing * spacing;
   }
-  const double robustMax =
-      stats.robustMaxMagnitude > 0.0f ? static_cast<double>(stats.robustMaxMagnitude) : 1.0;
-  if (!g.magnitudeMax) g.magnitudeMax = robustMax;
-  // Magnitudes start at zero: so does the default colour scale.
-  if (!g.colorRange) g.colorRange = glm::dvec2(0.0, robustMax);
+  if (!g.magnitudeMax) g.magnitudeMax = ranges.scaleMax > 0.0 ? ranges.scaleMax : 1.0;
+  if (!g.colorRange) g.colorRange = ranges.color;
   if (!g.twig.lengthScale) g.twig.lengthScale = 2.0 * *g.size / *g.magnitudeMax;
   if (!scene.lighting.ao.distance) {
     scene.lighting.ao.distance = kDefaultAoDistancePerSize * *g.size;
@@ -188,10 +255,38 @@ materials::ColorMapping colorMappingFor(const Scene& resolved) {
 
 GlyphSet buildGlyphs(const Scene& scene, const VectorField& field, GlyphBuildReport* report,
                      std::vector<std::uint32_t>* sourceIndex) {
+  return buildGlyphs(scene, magnitudesOf(field), report, sourceIndex);
+}
+
+GlyphSet buildGlyphs(const Scene& scene, const FilteredField& frame, GlyphBuildReport* report,
+                     std::vector<std::uint32_t>* sourceIndex) {
+  const VectorField& field = frame.field;
   const GlyphSettings& g = scene.glyphs;
   const float baseSize = static_cast<float>(g.size.value_or(1.0));
-  const float magMax = static_cast<float>(g.magnitudeMax.value_or(1.0));
+  const double magMax = g.magnitudeMax.value_or(1.0);
   const bool jitter = g.jitter > 0.0 && field.grid.has_value();
+  const bool colorJitter = g.colorJitter.amount > 0.0;
+  const materials::ColorMapping coloring = colorMappingFor(scene);
+  const bool opacityFromVisibility = g.visibilityTo != VisibilityTarget::Scale;
+  const float constantOpacity = static_cast<float>(g.opacity);
+
+  // The visibility of point i in [0, 1] (§2.5), from the function the scene names.
+  const auto visibilityAt = [&](std::size_t i) -> float {
+    const double x = static_cast<double>(frame.scaleInput[i]) / magMax;
+    switch (g.scale) {
+      case ScaleMapping::Bezier:
+        return bezierVisibility(std::abs(x), g.bezier);
+      case ScaleMapping::LinearHistory:
+        return linearHistoryVisibility(static_cast<double>(frame.twoBack[i]) / magMax,
+                                       static_cast<double>(frame.oneBack[i]) / magMax, x,
+                                       g.history);
+      case ScaleMapping::OrientationDifference:
+        return frame.history[i];
+      default:
+        return visibility(g.scale, static_cast<float>(g.scaleFactor),
+                          static_cast<float>(std::abs(x)));
+    }
+  };
 
   GlyphBuildReport local;
   GlyphSet set;
@@ -204,7 +299,14 @@ GlyphSet buildGlyphs(const Scene& scene, const VectorField& field, GlyphBuildRep
       ++local.skippedNonFinite;
       continue;
     }
+    if (!std::isfinite(frame.scaleInput[i]) || !std::isfinite(frame.colorValue[i])) {
+      ++local.skippedNonFiniteQuantity;
+      continue;
+    }
     if (jitter) p += jitterOffset(i, scene.seed, field.grid->spacing, g.jitter);
+    const float brightness =
+        colorJitter ? colorJitterFactor(i, scene.seed, g.colorJitter.amount) : 1.0f;
+    const glm::vec3 colour = coloring(frame.colorValue[i]) * brightness;
     const double norm = magnitudeOf(v);
     const float magnitude = static_cast<float>(norm);
     if (norm == 0.0) {
@@ -212,18 +314,22 @@ GlyphSet buildGlyphs(const Scene& scene, const VectorField& field, GlyphBuildRep
         ++local.hiddenZero;
         continue;
       }
-      set.push(p, glm::vec3(0.0f), 0.0f, baseSize * kZeroDotScale);
+      // No direction, so no visibility either: a dot at the constant opacity.
+      set.push(p, glm::vec3(0.0f), 0.0f, baseSize * kZeroDotScale,
+               packColor(coloring(0.0f) * brightness, constantOpacity));
       if (sourceIndex) sourceIndex->push_back(static_cast<std::uint32_t>(i));
       continue;
     }
-    const float vis = visibility(g.scale, static_cast<float>(g.scaleFactor), magnitude / magMax);
-    if (vis <= 0.0f || vis < static_cast<float>(g.minScale)) {
+    const float vis = visibilityAt(i);
+    if (!(vis > 0.0f) || vis < static_cast<float>(g.minScale)) {
       ++local.culledSmall;
       continue;
     }
     // With visibility driving opacity only, every drawn glyph keeps the full size.
     const float scale = g.visibilityTo == VisibilityTarget::Opacity ? 1.0f : vis;
-    set.push(p, glm::vec3(glm::dvec3(v) / norm), magnitude, baseSize * scale);
+    const float opacity = opacityFromVisibility ? constantOpacity * vis : constantOpacity;
+    set.push(p, glm::vec3(glm::dvec3(v) / norm), magnitude, baseSize * scale,
+             packColor(colour, opacity));
     if (sourceIndex) sourceIndex->push_back(static_cast<std::uint32_t>(i));
   }
   if (report) *report = local;

@@ -1,11 +1,13 @@
 // Filters: the stages between a data source and the glyph set (thesis §5.2's filter chain).
 //
-// For this release: orientation from the vector itself; glyph scale from a visibility function
-// of the magnitude (§2.5.1, §2.6); colour from the magnitude through a colormap; and position
-// jitter (§2.3). Defaults that depend on the data (glyph size, magnitude range, colour range,
-// AO distance, camera framing) are resolved here: magnitude_max defaults to the 99.5th
-// percentile of |v| and color_range to [0, that], so the resolved scene written into each image
-// reproduces it exactly.
+// The last stages of the chain (scene/filter_chain.h runs the earlier ones): glyph scale and
+// opacity from a visibility function (§2.5, §2.6, §2.7) of the scale_by quantity, colour from
+// the color_by quantity through a colormap times the colour jitter (§3.4), and position jitter
+// (§2.3). Defaults that depend on the data (glyph size, magnitude_max, colour range, AO distance,
+// camera framing) are resolved here: magnitude_max defaults to the 99.5th percentile of
+// |scale_by| and color_range to [0, the 99.5th percentile of color_by] (symmetric about 0 for
+// signed quantities), over the frame or, with auto_range = "series", over every timestep; the
+// resolved scene written into each image reproduces it exactly.
 //
 // Visibility of a vector v, with x = |v| / magnitude_max and s = scale_factor:
 // | scale        | value (clamped to [0, 1])            | note                                 |
@@ -29,6 +31,7 @@
 #include <glm/vec3.hpp>
 
 #include "materials/colormap.h"
+#include "scene/filter_chain.h"
 #include "scene/glyph_set.h"
 #include "scene/scene.h"
 #include "scene/vector_field.h"
@@ -61,8 +64,23 @@ struct FieldStats {
 
 FieldStats computeStats(const VectorField& field);
 
+// The data-dependent ranges of one frame (or, merged, of a series): the top of the visibility
+// function's input (scale_by) and the colour range of color_by.
+struct QuantityRanges {
+  double scaleMax = 1.0;       // the robust quantile of |scale_by|; 1 when all are zero
+  glm::dvec2 color{0.0, 1.0};  // unsigned: [0, robust max]; signed: ±robust max of |value|;
+                               // a named scalar: its robust [low, high] quantiles
+  void merge(const QuantityRanges& other);  // the union (series ranges)
+};
+QuantityRanges rangesOf(const Scene& scene, const FilteredField& frame);
+
 // Fills every data-dependent default of `scene` (those left unset in the file).
+void resolveDefaults(Scene& scene, const FilteredField& frame, const FieldStats& stats,
+                     const QuantityRanges& ranges);
+// Same, for a bare field: scale_by and color_by are both its magnitude.
 void resolveDefaults(Scene& scene, const VectorField& field, const FieldStats& stats);
+// A bare field as the filter chain would pass it on with every quantity the magnitude.
+FilteredField magnitudesOf(const VectorField& field);
 
 float visibility(ScaleMapping mapping, float scaleFactor, float normalizedMagnitude);
 
@@ -77,11 +95,16 @@ struct GlyphBuildReport {
   std::size_t skippedNonFinite = 0;
   std::size_t hiddenZero = 0;
   std::size_t culledSmall = 0;
+  std::size_t skippedNonFiniteQuantity = 0;  // finite vector, but NaN scale or colour input
 };
 
 // `scene` must be resolved (resolveDefaults).
 // `sourceIndex`, when given, receives the data-point index of each glyph (for picking and
 // tests; the glyph set itself does not carry it).
+GlyphSet buildGlyphs(const Scene& scene, const FilteredField& frame,
+                     GlyphBuildReport* report = nullptr,
+                     std::vector<std::uint32_t>* sourceIndex = nullptr);
+// Same, for a bare field (magnitudesOf).
 GlyphSet buildGlyphs(const Scene& scene, const VectorField& field,
                      GlyphBuildReport* report = nullptr,
                      std::vector<std::uint32_t>* sourceIndex = nullptr);

@@ -1,10 +1,12 @@
 // The glyph set: one record per drawn glyph, structure-of-arrays, built from a vector field by
 // the filters in scene/filters.h. The tracer and the GL preview both consume it.
 //
-// 24 bytes per glyph: centre (3 floats), direction (octahedral, 2 × 16 bits), size and
-// magnitude. Colour is not stored: it is the colour mapping (materials/colormap.h) applied to
-// the magnitude at shading time, which keeps a million glyphs plus their BVH within 128 bytes
-// per glyph at peak (docs/performance.md) and lets the preview upload the same 24 bytes.
+// 28 bytes per glyph: centre (3 floats), direction (octahedral, 2 × 16 bits), size, magnitude
+// and colour. The colour is the filters' final word on the glyph's look: the colormap of its
+// color_by quantity, times its colour jitter (§3.4), as 8-bit sRGB, plus its opacity (§2.7) as
+// 8 bits, so the tracer and the GL preview need no colormap, range or visibility function of
+// their own, and the preview uploads the same 28 bytes. 8-bit sRGB steps are below what the eye
+// tells apart on one glyph, and the colormaps themselves are 256-entry tables.
 #pragma once
 
 #include <algorithm>
@@ -16,6 +18,7 @@
 #include <glm/geometric.hpp>
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
 
 namespace gt::scene {
 
@@ -41,18 +44,34 @@ inline glm::vec3 decodeDirection(std::uint32_t code) {
   return glm::normalize(v);
 }
 
+// Colour and opacity in one word: sRGB-encoded R, G, B in bits 0-7, 8-15, 16-23 and opacity in
+// 24-31. `linear` is linear RGB in [0, 1] (clamped), opacity in [0, 1].
+std::uint32_t packColor(const glm::vec3& linear, float opacity);
+// Linear RGB and opacity back (an exact table lookup per channel).
+glm::vec4 unpackColor(std::uint32_t packed);
+inline float opacityOf(std::uint32_t packed) {
+  constexpr float kInv255 = 1.0f / 255.0f;
+  return static_cast<float>(packed >> 24) * kInv255;
+}
+inline constexpr std::uint32_t kOpaqueWhite = 0xffffffffu;
+
 struct GlyphSet {
   std::vector<glm::vec3> center;
   std::vector<std::uint32_t> direction;  // encodeDirection(); kZeroDirection for zero vectors
   std::vector<float> size;               // major radius, world units
-  std::vector<float> magnitude;          // |v|: what the colour mapping reads
+  std::vector<float> magnitude;          // |v| of the glyph's vector (a twig's length: s·|v|)
+  std::vector<std::uint32_t> color;      // packColor(): colour and opacity
 
   std::size_t count() const { return center.size(); }
   glm::vec3 directionOf(std::size_t i) const { return decodeDirection(direction[i]); }
 
   void reserve(std::size_t n);
-  // `dir` is unit length, or zero for an isotropic glyph.
-  void push(const glm::vec3& c, const glm::vec3& dir, float mag, float sz);
+  // `dir` is unit length, or zero for an isotropic glyph; `rgba` from packColor().
+  void push(const glm::vec3& c, const glm::vec3& dir, float mag, float sz, std::uint32_t rgba);
+  // TRANSITIONAL (removed when the tracer reads `color`): opaque white.
+  void push(const glm::vec3& c, const glm::vec3& dir, float mag, float sz) {
+    push(c, dir, mag, sz, kOpaqueWhite);
+  }
   std::size_t bytes() const;
 };
 

@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <numbers>
 
+#include <tbb/parallel_for.h>
 #include <glm/geometric.hpp>
 #include <glm/matrix.hpp>
 
@@ -79,6 +80,7 @@ SourceTimeFunction1D::Values<Real> SourceTimeFunction1D::evaluate(Real t) const 
     const Real tailK = 0.5 * h * h * ((2.0 * u * u + 1.0) * 0.25 * ec - 0.5 * au * g * kInvSqrtPi);
     v.rate = g * kInvSqrtPi / h;
     v.rateDerivative = -2.0 * u * g * kInvSqrtPi / (h * h);
+    v.rateSecondDerivative = (4.0 * u * u - 2.0) * g * kInvSqrtPi / (h * h * h);
     if (v.late) {
       v.moment = 1.0 - tailS;
       v.integral = ramp + tailF;
@@ -99,6 +101,7 @@ SourceTimeFunction1D::Values<Real> SourceTimeFunction1D::evaluate(Real t) const 
   const Real e = std::exp(-x);
   v.rate = x * e / h;
   v.rateDerivative = (1.0 - x) * e / (h * h);
+  v.rateSecondDerivative = (x - 2.0) * e / (h * h * h);
   if (x < kBruneSeriesBelow) {
     // S = sum_{k>=2} (-1)^k (k-1) x^k/k!, F/tau = sum_{k>=3} (-1)^(k+1) (k-2) x^k/k!,
     // K/tau^2 = sum_{k>=4} (-1)^k (k-3) x^k/k!  (expand e^-x in the closed forms below).
@@ -138,6 +141,9 @@ double SourceTimeFunction1D::rate(double t) const {
 double SourceTimeFunction1D::rateDerivative(double t) const {
   return evaluate<double>(t).rateDerivative;
 }
+double SourceTimeFunction1D::rateSecondDerivative(double t) const {
+  return evaluate<double>(t).rateSecondDerivative;
+}
 double SourceTimeFunction1D::integral(double t) const {
   return evaluate<double>(t).integral;
 }
@@ -148,8 +154,11 @@ double SourceTimeFunction1D::onset() const {
   return onset_;
 }
 
-QuakeSource::QuakeSource(const QuakeSettings& settings)
-    : settings_(settings), stf_(settings.stf, settings.duration) {
+QuakeSource::QuakeSource(const QuakeSettings& settings, double timeStart, double timeStep)
+    : settings_(settings),
+      stf_(settings.stf, settings.duration),
+      timeStart_(timeStart),
+      timeStep_(timeStep) {
   const double strike = settings.strike * kRadiansPerDegree;
   const double dip = settings.dip * kRadiansPerDegree;
   const double rake = settings.rake * kRadiansPerDegree;
@@ -181,7 +190,7 @@ GridGeometry QuakeSource::grid() const {
 // (6 g_n g_p g_q - g_n d_pq - g_p d_nq - g_q d_np) m_pq = (6c - tr) gamma_n - 2 w_n.
 template <int Derivative, class Real>
 glm::vec<3, Real> QuakeSource::fieldIn(const glm::dvec3& x, double time) const {
-  static_assert(Derivative == 0 || Derivative == 1);
+  static_assert(Derivative >= 0 && Derivative <= 2);
   using Vec = glm::vec<3, Real>;
   const glm::dvec3 d = x - source_;
   // Normalise through the largest component so that even a denormal offset yields a unit
@@ -225,13 +234,21 @@ glm::vec<3, Real> QuakeSource::fieldIn(const glm::dvec3& x, double time) const {
     interS = s.moment;
     farP = p.rate;
     farS = s.rate;
-  } else {
+  } else if constexpr (Derivative == 1) {
     nearHistory = late ? (a * p.tailMoment - b * s.tailMoment) + (p.tailIntegral - s.tailIntegral)
                        : a * p.moment - b * s.moment + (p.integral - s.integral);
     interP = p.rate;
     interS = s.rate;
     farP = p.rateDerivative;
     farS = s.rateDerivative;
+  } else {
+    // Once more: F becomes S and S becomes its rate; late, S = 1 + tail and the ones cancel.
+    nearHistory =
+        a * p.rate - b * s.rate + (late ? p.tailMoment - s.tailMoment : p.moment - s.moment);
+    interP = p.rateDerivative;
+    interS = s.rateDerivative;
+    farP = p.rateSecondDerivative;
+    farS = s.rateSecondDerivative;
   }
 
   const Real r2 = r * r;
@@ -259,23 +276,35 @@ glm::dvec3 QuakeSource::velocity(const glm::dvec3& x, double time) const {
   return field<1>(x, time);
 }
 
+glm::dvec3 QuakeSource::acceleration(const glm::dvec3& x, double time) const {
+  return field<2>(x, time);
+}
+
 VectorField QuakeSource::sample(double time) const {
   const GridGeometry g = grid();
   VectorField out;
-  out.positions.reserve(g.pointCount());
-  out.vectors.reserve(g.pointCount());
-  for (int k = 0; k < g.dims.z; ++k) {
+  out.positions.resize(g.pointCount());
+  out.vectors.resize(g.pointCount());
+  // Each point is independent and written to its own slot: the result does not depend on how
+  // the planes are split among threads.
+  tbb::parallel_for(0, g.dims.z, [&](int k) {
+    std::size_t index = static_cast<std::size_t>(k) * static_cast<std::size_t>(g.dims.x) *
+                        static_cast<std::size_t>(g.dims.y);
     for (int j = 0; j < g.dims.y; ++j) {
-      for (int i = 0; i < g.dims.x; ++i) {
+      for (int i = 0; i < g.dims.x; ++i, ++index) {
         const glm::dvec3 x = g.position(i, j, k);
-        out.positions.emplace_back(x);
-        out.vectors.emplace_back(field<1>(x, time));
+        out.positions[index] = glm::vec3(x);
+        out.vectors[index] = glm::vec3(field<1>(x, time));
       }
     }
-  }
+  });
   out.grid = g;
   out.time = time;
   return out;
+}
+
+VectorField QuakeSource::timestep(std::int64_t k) const {
+  return sample(timeStart_ + static_cast<double>(k) * timeStep_);
 }
 
 }  // namespace gt::scene

@@ -40,11 +40,12 @@ namespace gt::scene {
 class SourceTimeFunction1D {
  public:
   SourceTimeFunction1D(SourceTimeFunction kind, double duration);
-  double moment(double t) const;          // S(t), rises from 0 to 1
-  double rate(double t) const;            // dS/dt
-  double rateDerivative(double t) const;  // d²S/dt²
-  double integral(double t) const;        // F(t) with F' = S
-  double integral2(double t) const;       // K(t) with K' = F
+  double moment(double t) const;                // S(t), rises from 0 to 1
+  double rate(double t) const;                  // dS/dt
+  double rateDerivative(double t) const;        // d²S/dt²
+  double rateSecondDerivative(double t) const;  // d³S/dt³
+  double integral(double t) const;              // F(t) with F' = S
+  double integral2(double t) const;             // K(t) with K' = F
   double onset() const;  // Gaussian: centre of the moment-rate pulse; Brune: 0, where it starts
  private:
   friend class QuakeSource;
@@ -56,7 +57,8 @@ class SourceTimeFunction1D {
   // Real is double, or long double where double overflows (QuakeSource::field).
   template <class Real>
   struct Values {
-    Real moment = 0, rate = 0, rateDerivative = 0, integral = 0, integral2 = 0;
+    Real moment = 0, rate = 0, rateDerivative = 0, rateSecondDerivative = 0, integral = 0,
+         integral2 = 0;
     bool late = false;
     Real tailMoment = 0, tailIntegral = 0;
     Real tailIntegral2 = 0;  // up to a constant, which cancels in the field's differences
@@ -72,13 +74,18 @@ class SourceTimeFunction1D {
 
 class QuakeSource final : public DataSource {
  public:
-  explicit QuakeSource(const QuakeSettings& settings);
+  // Timestep k is at time timeStart + k * timeStep (data.time_start, data.time_step).
+  explicit QuakeSource(const QuakeSettings& settings, double timeStart = 0.0,
+                       double timeStep = kQuakeTimeStep);
 
-  VectorField sample(double time) const override;
+  std::optional<std::size_t> timestepCount() const override { return std::nullopt; }
+  VectorField timestep(std::int64_t k) const override;
+  VectorField sample(double time) const override;  // the velocity field
 
   // The field at one point; x in metres.
   glm::dvec3 displacement(const glm::dvec3& x, double time) const;
   glm::dvec3 velocity(const glm::dvec3& x, double time) const;
+  glm::dvec3 acceleration(const glm::dvec3& x, double time) const;
 
   // Unit moment tensor (M / M0) in scene coordinates.
   const glm::dmat3& momentTensor() const { return unitMoment_; }
@@ -102,6 +109,8 @@ class QuakeSource final : public DataSource {
   glm::dmat3 unitMoment_{0.0};
   glm::dvec3 source_{0.0};
   double rMin_ = 0.0;
+  double timeStart_ = 0.0;
+  double timeStep_ = kQuakeTimeStep;
 };
 
 }  // namespace gt::scene

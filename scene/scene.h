@@ -15,6 +15,8 @@
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
+#include "scene/visibility_functions.h"
+
 namespace gt::scene {
 
 inline constexpr int kSceneFormatVersion = 1;
@@ -72,12 +74,89 @@ struct QuakeSettings {
   bool operator==(const QuakeSettings&) const = default;
 };
 
-enum class DataSourceKind { Quake };
+enum class DataSourceKind { Quake, Raw, Npy, Vtk, Table };
+// The analytic quake's default time between timesteps (animation frames and the temporal
+// filters' differences): a fifth of the default Gaussian half-width, so a pulse spans ~10 steps.
+inline constexpr double kQuakeTimeStep = 0.01;
+inline constexpr double kFileTimeStep = 1.0;  // files: time counts timesteps unless told
+enum class SampleType { Float32, Float64 };
+enum class ByteOrder { Little, Big };
+
+// One file, or a numbered series of them (scene/file_series.h). `pattern` holds at most one
+// printf integer conversion (%d, %i, %u, %05d, ...); timestep k reads the file numbered
+// first + k * stride. Without `count`, the series runs to the highest number present, and a
+// number missing in between is an error.
+struct FileSeriesSettings {
+  std::filesystem::path pattern;  // relative paths resolve against the scene file
+  std::int64_t first = 0;
+  std::int64_t stride = 1;
+  std::optional<std::int64_t> count;
+
+  bool operator==(const FileSeriesSettings&) const = default;
+};
+
+// Raw binary grids (scene/raw_reader.h), the AWP-ODC / SORD habit: one file with the
+// components interleaved (x y z x y z ...), or one file per component; each file holds one
+// timestep (series) or `timesteps` of them back to back.
+struct RawSettings {
+  std::vector<FileSeriesSettings> files;  // 1: interleaved; == components: one per component
+  int components = 3;                     // 3: vectors; 1: a scalar volume
+  SampleType type = SampleType::Float32;
+  ByteOrder byteOrder = ByteOrder::Little;
+  glm::ivec3 dims{0};
+  glm::dvec3 spacing{1.0};
+  glm::dvec3 origin{0.0};
+  std::optional<std::int64_t> timesteps;  // per file; default: file size / one timestep's bytes
+  std::uint64_t headerBytes = 0;          // skipped at the start of each file
+
+  bool operator==(const RawSettings&) const = default;
+};
+
+// NumPy .npy (scene/npy_reader.h): (nz, ny, nx, 3), (nt, nz, ny, nx, 3) or (N, 6) point tables
+// (x, y, z, vx, vy, vz); with components = 1, (nz, ny, nx) or (nt, nz, ny, nx).
+struct NpySettings {
+  FileSeriesSettings file;
+  int components = 3;
+  glm::dvec3 spacing{1.0};  // grids only: the file has no geometry
+  glm::dvec3 origin{0.0};
+
+  bool operator==(const NpySettings&) const = default;
+};
+
+// VTK legacy files (scene/vtk_reader.h): STRUCTURED_POINTS, POLYDATA or UNSTRUCTURED_GRID.
+struct VtkSettings {
+  FileSeriesSettings file;
+  std::string vectors;  // name of the VECTORS array (or SCALARS with components = 1); "" = first
+  int components = 3;
+
+  bool operator==(const VtkSettings&) const = default;
+};
+
+// CSV or whitespace-separated point tables (scene/table_reader.h), the thesis's "Galaxy".
+struct TableSettings {
+  FileSeriesSettings file;
+  // Column names in file order when the file has no header line; empty: the header names them.
+  std::vector<std::string> columns;
+  // Which columns are the position and the vector (for components = 1, vx is the scalar).
+  std::string x = "x", y = "y", z = "z", vx = "vx", vy = "vy", vz = "vz";
+  int components = 3;
+
+  bool operator==(const TableSettings&) const = default;
+};
 
 struct DataSettings {
   DataSourceKind source = DataSourceKind::Quake;
-  double time = 0.35;  // seconds
+  double time = 0.35;                    // seconds; file sources: the nearest timestep's time
+  std::optional<std::int64_t> timestep;  // file sources: selects timestep k instead of time
+  // File sources: the time of timestep 0 and the time between timesteps.
+  // Defaults: 0 and, for the analytic quake, kQuakeTimeStep seconds; for files, 1.
+  double timeStart = 0.0;
+  double timeStep = kQuakeTimeStep;
   QuakeSettings quake;
+  RawSettings raw;
+  NpySettings npy;
+  VtkSettings vtk;
+  TableSettings table;
 
   bool operator==(const DataSettings&) const = default;
 };
@@ -85,7 +164,24 @@ struct DataSettings {
 enum class GlyphShape { Sphere, Ellipsoid, Comet, Arrow, Triglyph, Square, Twig };
 enum class ArrowBase { Centred, AtCentre };
 enum class Texture { Flat, Diffuse, Dipole, Cross, Rings };
-enum class ScaleMapping { Linear, Log, Power, Exponential, Uniform };
+// The visibility function of §2.5: the smooth operators of §2.5.1 of a quantity (scale_by),
+// the Bézier curve of §2.5.2, and the temporal ones of §2.5.3 and §2.5.4.
+enum class ScaleMapping {
+  Linear,
+  Log,
+  Power,
+  Exponential,
+  Uniform,
+  Bezier,
+  LinearHistory,
+  OrientationDifference
+};
+// The filter that gives each glyph its vector (§5.2 OrientationF4D; §1.2 for the derivatives):
+// the data as read (velocity, for seismic output), its time derivative or integral, or a
+// derived field of §1.2.4 (of the data's vectors).
+enum class OrientationSource { Velocity, Acceleration, Displacement, Curl, MagnitudeGradient };
+// Where data-dependent ranges (magnitude_max, color_range) come from when they are not given.
+enum class AutoRange { Frame, Series };
 enum class ZeroVectorLook { Hide, Dot };
 // What the visibility value of §2.5 drives: glyph scale (§2.6), opacity (§2.7) or both.
 enum class VisibilityTarget { Scale, Opacity, Both };
@@ -176,6 +272,15 @@ struct GlyphSettings {
   double jitter = 0.0;  // §2.3: maximum offset as a fraction of the cell, in [0, 0.5]
   ZeroVectorLook zeroVectors = ZeroVectorLook::Hide;
   double opacity = 1.0;  // constant opacity, multiplied by visibility when visibility_to has it
+  // The quantity the visibility function reads (scene/quantities.h): "magnitude" of the glyph's
+  // vector, a component, a derived field or a named scalar of the file.
+  std::string scaleBy = "magnitude";
+  BezierParams bezier;                                // scale = "bezier" (§2.5.2)
+  LinearHistoryParams history;                        // scale = "linear_history" (§2.5.3)
+  OrientationDifferenceParams orientationDifference;  // scale = "orientation_difference"
+  std::string colorBy = "magnitude";                  // the quantity the colormap reads
+  AutoRange autoRange = AutoRange::Frame;
+  ColorJitterParams colorJitter;  // §3.4
   VisibilityTarget visibilityTo = VisibilityTarget::Scale;
   DipoleSettings dipole;  // resolved per shape when not given
   CometSettings comet;
@@ -187,6 +292,14 @@ struct GlyphSettings {
   HaloSettings halo;
 
   bool operator==(const GlyphSettings&) const = default;
+};
+
+// [filters]: the stages between the data and the glyphs (thesis §5.2).
+struct FilterSettings {
+  OrientationSource orientation = OrientationSource::Velocity;
+  double displace = 0.0;  // §2.4: positions move by displace × displacement (0: off)
+
+  bool operator==(const FilterSettings&) const = default;
 };
 
 struct AmbientOcclusionSettings {
@@ -219,6 +332,7 @@ struct Scene {
   OutputSettings output;
   CameraSettings camera;
   DataSettings data;
+  FilterSettings filters;
   GlyphSettings glyphs;
   LightingSettings lighting;
 

@@ -30,6 +30,7 @@
 #include <glm/geometric.hpp>
 
 #include "materials/colormap.h"
+#include "scene/filter_chain.h"
 
 namespace gt::scene {
 namespace {
@@ -69,6 +70,14 @@ constexpr std::array kStfNames{
     EnumName<SourceTimeFunction>{"gaussian", SourceTimeFunction::Gaussian},
     EnumName<SourceTimeFunction>{"brune", SourceTimeFunction::Brune},
 };
+constexpr std::array kSampleTypeNames{
+    EnumName<SampleType>{"float32", SampleType::Float32},
+    EnumName<SampleType>{"float64", SampleType::Float64},
+};
+constexpr std::array kByteOrderNames{
+    EnumName<ByteOrder>{"little", ByteOrder::Little},
+    EnumName<ByteOrder>{"big", ByteOrder::Big},
+};
 constexpr std::array kShapeNames{
     EnumName<GlyphShape>{"sphere", GlyphShape::Sphere},
     EnumName<GlyphShape>{"ellipsoid", GlyphShape::Ellipsoid},
@@ -107,6 +116,24 @@ constexpr std::array kScaleNames{
     EnumName<ScaleMapping>{"power", ScaleMapping::Power},
     EnumName<ScaleMapping>{"exponential", ScaleMapping::Exponential},
     EnumName<ScaleMapping>{"uniform", ScaleMapping::Uniform},
+    EnumName<ScaleMapping>{"bezier", ScaleMapping::Bezier},
+    EnumName<ScaleMapping>{"linear_history", ScaleMapping::LinearHistory},
+    EnumName<ScaleMapping>{"orientation_difference", ScaleMapping::OrientationDifference},
+};
+constexpr std::array kOrientationNames{
+    EnumName<OrientationSource>{"velocity", OrientationSource::Velocity},
+    EnumName<OrientationSource>{"acceleration", OrientationSource::Acceleration},
+    EnumName<OrientationSource>{"displacement", OrientationSource::Displacement},
+    EnumName<OrientationSource>{"curl", OrientationSource::Curl},
+    EnumName<OrientationSource>{"magnitude_gradient", OrientationSource::MagnitudeGradient},
+};
+constexpr std::array kAutoRangeNames{
+    EnumName<AutoRange>{"frame", AutoRange::Frame},
+    EnumName<AutoRange>{"series", AutoRange::Series},
+};
+constexpr std::array kOrientationMetricNames{
+    EnumName<OrientationMetric>{"spherical", OrientationMetric::Spherical},
+    EnumName<OrientationMetric>{"angle", OrientationMetric::Angle},
 };
 constexpr std::array kZeroVectorNames{
     EnumName<ZeroVectorLook>{"hide", ZeroVectorLook::Hide},
@@ -452,6 +479,32 @@ class TableReader {
     fail(n, fullKey(key), "expected a string, found " + describeFound(*n), allowed(allowedText));
   }
 
+  // An array of strings (each non-empty), at most maxCount of them.
+  std::optional<std::vector<std::string>> strings(std::string_view key, std::size_t maxCount,
+                                                  std::string_view allowedText) {
+    const toml::node* n = take(key);
+    if (n == nullptr) return std::nullopt;
+    const std::string full = fullKey(key);
+    const toml::array* a = n->as_array();
+    if (a == nullptr || a->empty() || a->size() > maxCount)
+      fail(n, full,
+           "expected an array of 1 to " + std::to_string(maxCount) + " strings, found " +
+               describeFound(*n),
+           allowed(allowedText));
+    std::vector<std::string> out;
+    for (std::size_t i = 0; i < a->size(); ++i) {
+      const toml::node& element = *a->get(i);
+      const auto* str = element.as_string();
+      if (str == nullptr || str->get().empty())
+        fail(&element, elementKey(full, i),
+             str == nullptr ? "expected a string, found " + describeFound(element)
+                            : std::string("the string is empty"),
+             allowed(allowedText));
+      out.push_back(str->get());
+    }
+    return out;
+  }
+
   // One of a fixed set of names; `names` holds entries with .name and .value.
   template <class Names, class E>
   E choice(std::string_view key, const Names& names, E fallback) {
@@ -515,6 +568,27 @@ class TableReader {
         fail(&pair, element, "[" + formatNumber(lo) + ", " + formatNumber(hi) + "] is not valid",
              allowed(what));
       out.emplace_back(lo, hi);
+    }
+    return out;
+  }
+
+  // An array of [x, y] points of finite numbers, minCount to maxCount of them.
+  std::optional<std::vector<glm::dvec2>> points(std::string_view key, std::size_t minCount,
+                                                std::size_t maxCount) {
+    const toml::node* n = take(key);
+    if (n == nullptr) return std::nullopt;
+    const std::string full = fullKey(key);
+    const std::string what = std::to_string(minCount) + " to " + std::to_string(maxCount) +
+                             " points [x, y] of finite numbers";
+    const toml::array* outer = n->as_array();
+    if (outer == nullptr || outer->size() < minCount || outer->size() > maxCount)
+      fail(n, full, "expected an array of points, found " + describeFound(*n), allowed(what));
+    std::vector<glm::dvec2> out;
+    for (std::size_t i = 0; i < outer->size(); ++i) {
+      const std::string element = elementKey(full, i);
+      const toml::array& pair = arrayOf(*outer->get(i), element, 2, "numbers", allowed(what));
+      out.emplace_back(toNumber(*pair.get(0), element + "[0]", kAnyFinite),
+                       toNumber(*pair.get(1), element + "[1]", kAnyFinite));
     }
     return out;
   }
@@ -782,7 +856,7 @@ void readCamera(TableReader r, CameraSettings& cam) {
   r.finish();
 }
 
-void readQuake(TableReader& r, DataSettings& data) {
+void readQuake(TableReader& r, DataSettings& data, const fs::path& /*baseDir*/) {
   QuakeSettings& q = data.quake;
   q.dims = r.ivec3("dims", kGridDim, q.dims);
   const std::int64_t points = std::int64_t{q.dims.x} * q.dims.y * q.dims.z;
@@ -812,6 +886,133 @@ void readQuake(TableReader& r, DataSettings& data) {
   q.dip = r.number("dip", closed(0.0, kRightAngle), q.dip);
   q.rake = r.number("rake", closed(-kHalfTurn, kHalfTurn), q.rake);
   q.sourcePosition = r.optionalVec3("source_position", kAnyFinite);
+}
+
+constexpr IntRange kComponentCounts{1, 3};
+constexpr std::string_view kComponentsAllowed = "1 (a scalar volume) or 3 (vectors)";
+// One file per component at most, and a table's columns: generous, but a typo stays a typo.
+constexpr std::size_t kMaxTableColumns = 4096;
+
+int readComponents(TableReader& r, int fallback) {
+  const int c = r.integer("components", kComponentCounts, fallback);
+  if (c == 2)
+    r.fail(r.node("components"), r.fullKey("components"), "2 components are not a field",
+           allowed(kComponentsAllowed));
+  return c;
+}
+
+fs::path resolvedPath(const std::string& file, const fs::path& baseDir) {
+  fs::path path = file;
+  if (path.is_relative() && !baseDir.empty()) path = baseDir / path;
+  return path.lexically_normal();
+}
+
+// `file` with the series keys first, stride and count. Required only when the table exists: the
+// other-source probe in readData runs every reader on no table at all.
+FileSeriesSettings readSeries(TableReader& r, const std::string& file, const fs::path& baseDir) {
+  FileSeriesSettings f;
+  f.pattern = resolvedPath(file, baseDir);
+  f.first = r.integer("first", IntRange{0, kInt64Max}, f.first);
+  f.stride = r.integer("stride", IntRange{1, kInt64Max}, f.stride);
+  if (const toml::node* n = r.node("count"); n != nullptr)
+    f.count = r.integer("count", IntRange{1, kInt64Max}, std::int64_t{1});
+  else
+    r.integer("count", IntRange{1, kInt64Max}, std::int64_t{1});  // known, even when absent
+  return f;
+}
+
+std::string requiredFile(TableReader& r, std::string_view what) {
+  const std::string file = r.string("file", "", what);
+  if (file.empty() && r.raw() != nullptr)
+    r.fail(
+        r.node("file") != nullptr ? r.node("file") : r.raw(), r.fullKey("file"),
+        r.node("file") == nullptr ? "missing: the data file is required" : "the file name is empty",
+        allowed(what));
+  return file;
+}
+
+constexpr std::string_view kPatternAllowed =
+    "a file name, or a printf pattern such as \"v_%04d.npy\" for one file per timestep";
+
+void readGridPlacement(TableReader& r, glm::dvec3& spacing, glm::dvec3& origin) {
+  spacing = r.vec3("spacing", kPositive, spacing);
+  origin = r.vec3("origin", kAnyFinite, origin);
+}
+
+void readRaw(TableReader& r, DataSettings& data, const fs::path& baseDir) {
+  RawSettings& raw = data.raw;
+  raw.components = readComponents(r, raw.components);
+  const std::string one = r.string("file", "", kPatternAllowed);
+  const auto many = r.strings("files", kComponentCounts.hi, "one file (or pattern) per component");
+  if (r.raw() != nullptr) {
+    if (!one.empty() && many)
+      r.fail(r.node("files"), r.fullKey("files"), "both file and files are given",
+             allowed("file (components interleaved) or files (one per component)"));
+    if (one.empty() && !many)
+      r.fail(r.raw(), r.fullKey("file"), "missing: the data file is required",
+             allowed("file (components interleaved) or files (one per component)"));
+    if (many && many->size() != static_cast<std::size_t>(raw.components))
+      r.fail(r.node("files"), r.fullKey("files"),
+             std::to_string(many->size()) + " files for " + std::to_string(raw.components) +
+                 " components",
+             allowed("one file per component, or file for interleaved components"));
+  }
+  const std::vector<std::string> names = many ? *many : std::vector<std::string>{one};
+  raw.files.clear();
+  for (const std::string& name : names) raw.files.push_back(readSeries(r, name, baseDir));
+  if (names.empty()) readSeries(r, "", baseDir);
+  raw.type = r.choice("type", kSampleTypeNames, raw.type);
+  raw.byteOrder = r.choice("byte_order", kByteOrderNames, raw.byteOrder);
+  raw.dims = r.ivec3("dims", kGridDim, raw.dims);
+  if (r.raw() != nullptr && r.node("dims") == nullptr)
+    r.fail(r.raw(), r.fullKey("dims"), "missing: raw files carry no grid size",
+           allowed("3 integers [nx, ny, nz], x fastest in the file"));
+  readGridPlacement(r, raw.spacing, raw.origin);
+  if (r.node("timesteps") != nullptr)
+    raw.timesteps = r.integer("timesteps", IntRange{1, kInt64Max}, std::int64_t{1});
+  else
+    r.integer("timesteps", IntRange{1, kInt64Max}, std::int64_t{1});
+  raw.headerBytes = static_cast<std::uint64_t>(r.integer(
+      "header_bytes", IntRange{0, kInt64Max}, static_cast<std::int64_t>(raw.headerBytes)));
+}
+
+void readNpy(TableReader& r, DataSettings& data, const fs::path& baseDir) {
+  NpySettings& npy = data.npy;
+  npy.components = readComponents(r, npy.components);
+  npy.file = readSeries(r, requiredFile(r, kPatternAllowed), baseDir);
+  readGridPlacement(r, npy.spacing, npy.origin);
+}
+
+void readVtk(TableReader& r, DataSettings& data, const fs::path& baseDir) {
+  VtkSettings& vtk = data.vtk;
+  vtk.components = readComponents(r, vtk.components);
+  vtk.file = readSeries(r, requiredFile(r, kPatternAllowed), baseDir);
+  vtk.vectors = r.string("vectors", vtk.vectors, "the name of a VECTORS (or SCALARS) array");
+}
+
+void readTable(TableReader& r, DataSettings& data, const fs::path& baseDir) {
+  TableSettings& t = data.table;
+  t.components = readComponents(r, t.components);
+  t.file = readSeries(r, requiredFile(r, kPatternAllowed), baseDir);
+  t.columns = r.strings("columns", kMaxTableColumns, "the column names in file order")
+                  .value_or(std::vector<std::string>{});
+  constexpr std::string_view kColumn = "a column name";
+  t.x = r.string("x", t.x, kColumn);
+  t.y = r.string("y", t.y, kColumn);
+  t.z = r.string("z", t.z, kColumn);
+  t.vx = r.string("vx", t.vx, kColumn);
+  t.vy = r.string("vy", t.vy, kColumn);
+  t.vz = r.string("vz", t.vz, kColumn);
+  if (!t.columns.empty()) {
+    const std::vector<std::string> needed = t.components == 3
+                                                ? std::vector{t.x, t.y, t.z, t.vx, t.vy, t.vz}
+                                                : std::vector{t.x, t.y, t.z, t.vx};
+    for (const std::string& name : needed)
+      if (std::ranges::find(t.columns, name) == t.columns.end())
+        r.fail(r.node("columns"), r.fullKey("columns"),
+               "no column named " + quote(name) + " among " + quoteNames(t.columns),
+               allowed("columns that include x, y, z, vx, vy, vz (or the names those keys give)"));
+  }
 }
 
 // Writing helpers, up here because each data source's writer sits beside its reader.
@@ -853,16 +1054,82 @@ void writeQuake(const DataSettings& data, toml::table& t) {
   setIf(t, "source_position", q.sourcePosition);
 }
 
+void writeSeries(const FileSeriesSettings& f, toml::table& t) {
+  t.insert_or_assign("first", f.first);
+  t.insert_or_assign("stride", f.stride);
+  if (f.count) t.insert_or_assign("count", *f.count);
+}
+
+toml::array toStrings(const std::vector<std::string>& names) {
+  toml::array a;
+  for (const std::string& name : names) a.push_back(name);
+  return a;
+}
+
+void writeRaw(const DataSettings& data, toml::table& t) {
+  const RawSettings& raw = data.raw;
+  t.insert_or_assign("components", raw.components);
+  if (raw.files.size() == 1) {
+    t.insert_or_assign("file", raw.files.front().pattern.string());
+  } else {
+    toml::array files;
+    for (const FileSeriesSettings& f : raw.files) files.push_back(f.pattern.string());
+    t.insert_or_assign("files", files);
+  }
+  if (!raw.files.empty()) writeSeries(raw.files.front(), t);
+  t.insert_or_assign("type", nameOf(kSampleTypeNames, raw.type));
+  t.insert_or_assign("byte_order", nameOf(kByteOrderNames, raw.byteOrder));
+  t.insert_or_assign("dims", toml::array{raw.dims.x, raw.dims.y, raw.dims.z});
+  t.insert_or_assign("spacing", toArray(raw.spacing));
+  t.insert_or_assign("origin", toArray(raw.origin));
+  if (raw.timesteps) t.insert_or_assign("timesteps", *raw.timesteps);
+  t.insert_or_assign("header_bytes", static_cast<std::int64_t>(raw.headerBytes));
+}
+
+void writeNpy(const DataSettings& data, toml::table& t) {
+  t.insert_or_assign("components", data.npy.components);
+  t.insert_or_assign("file", data.npy.file.pattern.string());
+  writeSeries(data.npy.file, t);
+  t.insert_or_assign("spacing", toArray(data.npy.spacing));
+  t.insert_or_assign("origin", toArray(data.npy.origin));
+}
+
+void writeVtk(const DataSettings& data, toml::table& t) {
+  t.insert_or_assign("components", data.vtk.components);
+  t.insert_or_assign("file", data.vtk.file.pattern.string());
+  writeSeries(data.vtk.file, t);
+  t.insert_or_assign("vectors", data.vtk.vectors);
+}
+
+void writeTable(const DataSettings& data, toml::table& t) {
+  const TableSettings& table = data.table;
+  t.insert_or_assign("components", table.components);
+  t.insert_or_assign("file", table.file.pattern.string());
+  writeSeries(table.file, t);
+  if (!table.columns.empty()) t.insert_or_assign("columns", toStrings(table.columns));
+  t.insert_or_assign("x", table.x);
+  t.insert_or_assign("y", table.y);
+  t.insert_or_assign("z", table.z);
+  t.insert_or_assign("vx", table.vx);
+  t.insert_or_assign("vy", table.vy);
+  t.insert_or_assign("vz", table.vz);
+}
+
 // Each data source reads and writes its own keys of [data]; a key is allowed only with its
 // source.
 struct DataSource {
   std::string_view name;
   DataSourceKind value;
-  void (*read)(TableReader&, DataSettings&);
+  void (*read)(TableReader&, DataSettings&, const fs::path&);
   void (*write)(const DataSettings&, toml::table&);
 };
 constexpr std::array kDataSources{
-    DataSource{"quake", DataSourceKind::Quake, &readQuake, &writeQuake}};
+    DataSource{"quake", DataSourceKind::Quake, &readQuake, &writeQuake},
+    DataSource{"raw", DataSourceKind::Raw, &readRaw, &writeRaw},
+    DataSource{"npy", DataSourceKind::Npy, &readNpy, &writeNpy},
+    DataSource{"vtk", DataSourceKind::Vtk, &readVtk, &writeVtk},
+    DataSource{"table", DataSourceKind::Table, &readTable, &writeTable},
+};
 
 const DataSource& dataSource(DataSourceKind kind) {
   const auto source = std::ranges::find(kDataSources, kind, &DataSource::value);
@@ -871,11 +1138,28 @@ const DataSource& dataSource(DataSourceKind kind) {
   return *source;
 }
 
-void readData(TableReader r, DataSettings& data) {
+void readData(TableReader r, DataSettings& data, const fs::path& baseDir) {
   data.source = r.choice("source", kDataSources, data.source);
+  const bool analytic = data.source == DataSourceKind::Quake;
   data.time = r.number("time", kAnyFinite, data.time);
+  if (r.node("timestep") != nullptr) {
+    data.timestep = r.integer("timestep", IntRange{0, kInt64Max}, std::int64_t{0});
+    // Both in the file is a contradiction; a --set of one of them simply wins over the file.
+    const toml::node* time = r.node("time");
+    if (time != nullptr && !r.origins().fromOverride(*time) &&
+        !r.origins().fromOverride(*r.node("timestep")))
+      r.fail(r.node("timestep"), r.fullKey("timestep"), "both time and timestep are given",
+             allowed("one of them: time (seconds) or timestep (an index)"));
+    if (time != nullptr && r.origins().fromOverride(*time)) data.timestep.reset();
+  } else {
+    r.integer("timestep", IntRange{0, kInt64Max}, std::int64_t{0});
+    // A file's frame is a timestep; without time or timestep it is the first one.
+    if (!analytic && r.node("time") == nullptr) data.timestep = 0;
+  }
+  data.timeStart = r.number("time_start", kAnyFinite, data.timeStart);
+  data.timeStep = r.number("time_step", kPositive, analytic ? kQuakeTimeStep : kFileTimeStep);
   const DataSource& source = dataSource(data.source);
-  source.read(r, data);
+  source.read(r, data, baseDir);
   r.setTitle("[data] with source = " + quote(source.name));
 
   if (r.raw() != nullptr) {
@@ -884,7 +1168,7 @@ void readData(TableReader r, DataSettings& data) {
       // Run the other source's reader on nothing just to learn which keys it takes.
       TableReader probe(r.origins(), nullptr, r.path());
       DataSettings scratch;
-      other.read(probe, scratch);
+      other.read(probe, scratch, baseDir);
       for (auto&& [key, value] : *r.raw())
         if (!r.knows(key.str()) && probe.knows(key.str()))
           r.fail(&value, r.fullKey(key.str()),
@@ -990,6 +1274,34 @@ void readGlyphs(TableReader r, GlyphSettings& g) {
   g.zeroVectors = r.choice("zero_vectors", kZeroVectorNames, g.zeroVectors);
   g.opacity = r.number("opacity", openClosed(0.0, 1.0), g.opacity);
   g.visibilityTo = r.choice("visibility_to", kVisibilityTargetNames, g.visibilityTo);
+  g.scaleBy = r.string("scale_by", g.scaleBy, kQuantityNames);
+  if (g.scaleBy.empty())
+    r.fail(r.node("scale_by"), r.fullKey("scale_by"), "the name is empty", allowed(kQuantityNames));
+  if (const auto points = r.points("bezier", kBezierMinPoints, kBezierMaxPoints)) {
+    g.bezier.points = *points;
+    if (const std::string why = validateBezier(g.bezier); !why.empty())
+      r.fail(r.node("bezier"), r.fullKey("bezier"), why,
+             allowed(std::to_string(kBezierMinPoints) + " to " + std::to_string(kBezierMaxPoints) +
+                     " points in [0, 1]^2, the first at x = 0, the last at x = 1, x never "
+                     "decreasing"));
+  }
+  {
+    TableReader h = r.table("history");
+    g.history.p = h.number("p", kPositive, g.history.p);
+    g.history.s = h.number("s", atLeast(0.0), g.history.s);
+    g.history.c = h.number("c", kAnyFinite, g.history.c);
+    h.finish();
+    TableReader o = r.table("orientation_difference");
+    g.orientationDifference.metric =
+        o.choice("metric", kOrientationMetricNames, g.orientationDifference.metric);
+    o.finish();
+  }
+  g.colorBy = r.string("color_by", g.colorBy, kQuantityNames);
+  if (g.colorBy.empty())
+    r.fail(r.node("color_by"), r.fullKey("color_by"), "the name is empty", allowed(kQuantityNames));
+  g.autoRange = r.choice("auto_range", kAutoRangeNames, g.autoRange);
+  g.colorJitter.amount =
+      r.number("color_jitter", closed(0.0, kColorJitterMaxAmount), g.colorJitter.amount);
   // The defaults depend on the shape, which an override may have changed: resolve only now.
   g.dipole = defaultDipole(g.shape);
   readDipole(r.table("dipole"), g.dipole);
@@ -1000,6 +1312,12 @@ void readGlyphs(TableReader r, GlyphSettings& g) {
   readCross(r.table("cross"), g.cross);
   readRings(r.table("rings"), g.rings);
   readArrow(r.table("arrow"), g.arrow);
+  r.finish();
+}
+
+void readFilters(TableReader r, FilterSettings& f) {
+  f.orientation = r.choice("orientation", kOrientationNames, f.orientation);
+  f.displace = r.number("displace", atLeast(0.0), f.displace);
   r.finish();
 }
 
@@ -1029,8 +1347,15 @@ Scene readScene(TableReader r, const fs::path& baseDir) {
   s.seed = r.integer("seed", IntRange{0, kInt64Max}, s.seed);
   readOutput(r.table("output"), s.output, baseDir);
   readCamera(r.table("camera"), s.camera);
-  readData(r.table("data"), s.data);
+  readData(r.table("data"), s.data, baseDir);
+  readFilters(r.table("filters"), s.filters);
   readGlyphs(r.table("glyphs"), s.glyphs);
+  if (s.glyphs.autoRange == AutoRange::Series && s.data.source == DataSourceKind::Quake) {
+    TableReader g = r.table("glyphs");
+    g.fail(g.node("auto_range"), g.fullKey("auto_range"),
+           "the analytic quake has no end, so no series to take ranges over",
+           allowed("\"frame\"; or give magnitude_max and color_range for a steady scale"));
+  }
   readLighting(r.table("lighting"), s.lighting);
   r.finish();
   return s;
@@ -1150,9 +1475,19 @@ toml::table writeCamera(const CameraSettings& cam) {
 toml::table writeData(const DataSettings& data) {
   toml::table t;
   t.insert_or_assign("source", nameOf(kDataSources, data.source));
-  t.insert_or_assign("time", data.time);
+  if (data.timestep)
+    t.insert_or_assign("timestep", *data.timestep);
+  else
+    t.insert_or_assign("time", data.time);
+  t.insert_or_assign("time_start", data.timeStart);
+  t.insert_or_assign("time_step", data.timeStep);
   dataSource(data.source).write(data, t);
   return t;
+}
+
+toml::table writeFilters(const FilterSettings& f) {
+  return toml::table{{"orientation", nameOf(kOrientationNames, f.orientation)},
+                     {"displace", f.displace}};
 }
 
 toml::table writeGlyphs(const GlyphSettings& g) {
@@ -1172,6 +1507,18 @@ toml::table writeGlyphs(const GlyphSettings& g) {
   t.insert_or_assign("zero_vectors", nameOf(kZeroVectorNames, g.zeroVectors));
   t.insert_or_assign("opacity", g.opacity);
   t.insert_or_assign("visibility_to", nameOf(kVisibilityTargetNames, g.visibilityTo));
+  t.insert_or_assign("scale_by", g.scaleBy);
+  toml::array bezier;
+  for (const glm::dvec2& point : g.bezier.points) bezier.push_back(toArray(point));
+  t.insert_or_assign("bezier", bezier);
+  t.insert_or_assign("history",
+                     toml::table{{"p", g.history.p}, {"s", g.history.s}, {"c", g.history.c}});
+  t.insert_or_assign(
+      "orientation_difference",
+      toml::table{{"metric", nameOf(kOrientationMetricNames, g.orientationDifference.metric)}});
+  t.insert_or_assign("color_by", g.colorBy);
+  t.insert_or_assign("auto_range", nameOf(kAutoRangeNames, g.autoRange));
+  t.insert_or_assign("color_jitter", g.colorJitter.amount);
   t.insert_or_assign("dipole", toml::table{{"exponent", g.dipole.exponent},
                                            {"ka", g.dipole.ka},
                                            {"kd", g.dipole.kd},
@@ -1278,6 +1625,7 @@ std::string toToml(const Scene& scene) {
                    {"output", writeOutput(scene.output)},
                    {"camera", writeCamera(scene.camera)},
                    {"data", writeData(scene.data)},
+                   {"filters", writeFilters(scene.filters)},
                    {"glyphs", writeGlyphs(scene.glyphs)},
                    {"lighting", writeLighting(scene.lighting)}};
   // Basic strings only: toml++ 3.3 writes literal and multi-line strings that do not read back

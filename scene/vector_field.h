@@ -2,7 +2,9 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include <glm/vec3.hpp>
@@ -28,17 +30,33 @@ struct GridGeometry {
   }
 };
 
+// A named per-point scalar that comes with the data: a VTK SCALARS array, a table column.
+struct NamedScalar {
+  std::string name;
+  std::vector<float> values;  // one per point
+
+  bool operator==(const NamedScalar&) const = default;
+};
+
 struct VectorField {
   std::vector<glm::vec3> positions;  // one per sample point
   std::vector<glm::vec3> vectors;    // same length; may hold NaN, Inf or zero
   std::optional<GridGeometry> grid;  // set for regular grids (jitter needs the cell size)
+  std::vector<NamedScalar> scalars;  // extra per-point scalars from the file, same length
   double time = 0.0;
 };
 
-// The source of a time-dependent vector field.
+// The source of a time-dependent vector field. Time runs on the axis
+// time(k) = data.time_start + k * data.time_step: a file source holds timesteps 0 .. count-1
+// of it; an analytic source is defined at every time and has no count.
 class DataSource {
  public:
   virtual ~DataSource() = default;
+  // Number of timesteps; nullopt for an analytic source.
+  virtual std::optional<std::size_t> timestepCount() const = 0;
+  // Timestep k: for a file source k < timestepCount(), for an analytic one any k.
+  virtual VectorField timestep(std::int64_t k) const = 0;
+  // The field at any time: analytic sources only (file sources throw std::logic_error).
   virtual VectorField sample(double time) const = 0;
 };
 

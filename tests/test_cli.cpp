@@ -13,6 +13,7 @@
 #include <sstream>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
@@ -319,6 +320,99 @@ TEST(Cli, SameImageForAnyThreadCountAndTileSize) {
   EXPECT_EQ(readFile(out), first) << "file bytes differ between thread counts / tile sizes";
   ASSERT_EQ(glyphtrace(base + " --threads 2 --tile-size 64").code, 0);
   EXPECT_EQ(readFile(out), first);
+}
+
+TEST(Cli, EachFrameOfASequenceIsTheStillOfItsTimestep) {
+  TempDir dir;
+  // Displacement and acceleration exercise the filter chain's caches, which a sequence reuses
+  // from frame to frame and a still builds from nothing.
+  const std::string filters =
+      " --set filters.orientation=acceleration --set filters.displace=2e6 --set "
+      "data.time_step=0.02 ";
+  const std::string pattern = (dir / "f_%04d.png").string();
+  const RunResult seq = glyphtrace("render " + quote(kExample) + " -o " + quote(pattern) +
+                                   " --frames 30:34:2 --width 96 --height 54 --samples 2 "
+                                   "--set lighting.ao.samples=2" +
+                                   filters);
+  ASSERT_EQ(seq.code, 0) << seq.err;
+  EXPECT_NE(seq.err.find("frame 2 of 3: timestep 32"), std::string::npos) << seq.err;
+  for (const char* name : {"f_0030.png", "f_0032.png", "f_0034.png"})
+    EXPECT_TRUE(fs::exists(dir / name)) << name;
+  EXPECT_FALSE(fs::exists(dir / "f_0031.png"));
+  // The still goes to the frame's own path: the output file is part of the provenance.
+  const std::string frame32 = readFile(dir / "f_0032.png");
+  const fs::path still = dir / "f_0032.png";
+  const RunResult one = glyphtrace("render " + quote(kExample) + " -o " + quote(still.string()) +
+                                   " --width 96 --height 54 --samples 2 --quiet --set "
+                                   "lighting.ao.samples=2 --set data.timestep=32" +
+                                   filters);
+  ASSERT_EQ(one.code, 0) << one.err;
+  EXPECT_EQ(readFile(still), frame32)
+      << "frame 32 of the sequence differs from the still at timestep 32";
+  EXPECT_NE(readFile(dir / "f_0030.png"), readFile(dir / "f_0032.png"));
+}
+
+TEST(Cli, FrameRangesAndPatternsAreChecked) {
+  TempDir dir;
+  const std::string out = quote((dir / "out.png").string());
+  expectFailure(dir, "render " + quote(kExample) + " -o " + out + " --frames 0:3 --quiet",
+                "has no frame number", "out_%04d.png");
+  expectFailure(dir, "render " + quote(kExample) + " -o " + out + " --frames 5:2 --quiet",
+                "--frames", "A <= B");
+  expectFailure(dir, "render " + quote(kExample) + " -o " + out + " --frames 1:x --quiet",
+                "--frames", "whole numbers");
+}
+
+TEST(Cli, RawFileSeriesRendersAndReportsBadData) {
+  TempDir dir;
+  // A 6 x 4 x 3 grid, 5 timesteps back to back, float32 little-endian, components interleaved:
+  // v = (1 + t) * (i - 2.5, j - 1.5, 1), with one NaN point.
+  constexpr int nx = 6, ny = 4, nz = 3, nt = 5;
+  std::vector<float> values;
+  for (int t = 0; t < nt; ++t)
+    for (int k = 0; k < nz; ++k)
+      for (int j = 0; j < ny; ++j)
+        for (int i = 0; i < nx; ++i) {
+          const float f = 1.0f + static_cast<float>(t);
+          values.push_back(f * (static_cast<float>(i) - 2.5f));
+          values.push_back(f * (static_cast<float>(j) - 1.5f));
+          values.push_back(i == 0 && j == 0 && k == 0 ? NAN : f);
+        }
+  {
+    std::ofstream bin(dir / "v.bin", std::ios::binary);
+    bin.write(reinterpret_cast<const char*>(values.data()),
+              static_cast<std::streamsize>(values.size() * sizeof(float)));
+  }
+  writeFile(dir / "raw.toml",
+            "[output]\nwidth = 64\nheight = 48\nsamples = 1\n[data]\nsource = \"raw\"\n"
+            "file = \"v.bin\"\ndims = [6, 4, 3]\n[glyphs]\nshape = \"arrow\"\nauto_range = "
+            "\"series\"\n[lighting.ao]\nsamples = 2\n");
+  const std::string scene = quote((dir / "raw.toml").string());
+  const RunResult seq = glyphtrace("render " + scene + " -o " +
+                                   quote((dir / "r_%02d.png").string()) + " --frames 0:4");
+  ASSERT_EQ(seq.code, 0) << seq.err;
+  EXPECT_NE(seq.err.find("skipped 1 data points with NaN or Inf values"), std::string::npos)
+      << seq.err;
+  const std::string frame3 = readFile(dir / "r_03.png");
+  const RunResult still =
+      glyphtrace("render " + scene + " -o " + quote((dir / "r_03.png").string()) +
+                 " --quiet --set data.timestep=3");
+  ASSERT_EQ(still.code, 0) << still.err;
+  EXPECT_EQ(readFile(dir / "r_03.png"), frame3);
+  // Past the end of the series: named, and nothing written.
+  expectFailure(dir,
+                "render " + scene + " -o " + quote((dir / "out.png").string()) +
+                    " --quiet --set data.timestep=5",
+                "data.timestep: 5 is past the last timestep; allowed: 0 to 4");
+  // A file one value short is named with its size.
+  values.pop_back();
+  {
+    std::ofstream bin(dir / "v.bin", std::ios::binary | std::ios::trunc);
+    bin.write(reinterpret_cast<const char*>(values.data()),
+              static_cast<std::streamsize>(values.size() * sizeof(float)));
+  }
+  expectFailure(dir, "render " + scene + " -o " + quote((dir / "out.png").string()) + " --quiet",
+                "v.bin");
 }
 
 TEST(Cli, PlainProgressLinesWhenNotATerminal) {

@@ -49,6 +49,8 @@ std::string name(ScaleMapping m) {
       return "log";
     case ScaleMapping::Uniform:
       return "uniform";
+    default:  // the curve and temporal functions are tested in test_visibility_functions
+      break;
   }
   return "?";
 }
@@ -77,6 +79,8 @@ double expectedVisibility(ScaleMapping m, double s, double x) {
     }
     case ScaleMapping::Log:
       v = std::log(s * x + 1.0) / std::log(s + 1.0);
+      break;
+    default:
       break;
     case ScaleMapping::Uniform:
       v = 1.0;
@@ -1044,12 +1048,33 @@ TEST(GlyphSetDirections, ZeroIsReservedAndNeverProduced) {
   EXPECT_LT(glm::length(decodeDirection(code) - nearlyDown), 1e-3f);
 }
 
-TEST(GlyphSetDirections, TwentyFourBytesPerGlyph) {
+TEST(GlyphSetDirections, TwentyEightBytesPerGlyph) {
   GlyphSet set;
   set.reserve(1000);
   for (int i = 0; i < 1000; ++i)
-    set.push(glm::vec3(static_cast<float>(i)), glm::vec3(1, 0, 0), 1.0f, 1.0f);
-  EXPECT_EQ(set.bytes(), 1000u * 24u);
+    set.push(glm::vec3(static_cast<float>(i)), glm::vec3(1, 0, 0), 1.0f, 1.0f, kOpaqueWhite);
+  EXPECT_EQ(set.bytes(), 1000u * 28u);
+}
+
+TEST(GlyphSetColors, PackedColourRoundTripsWithinOneSrgbStep) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+  for (int i = 0; i < 2000; ++i) {
+    const glm::vec3 linear(unit(rng), unit(rng), unit(rng));
+    const float opacity = unit(rng);
+    const glm::vec4 back = unpackColor(packColor(linear, opacity));
+    for (int c = 0; c < 3; ++c) {
+      // Rounding to 8 bits moves the sRGB-encoded value by at most half a step.
+      const float srgb = materials::linearToSrgb(linear[c]);
+      EXPECT_NEAR(materials::linearToSrgb(back[c]), srgb, 0.5f / 255.0f + 1e-6f);
+    }
+    EXPECT_NEAR(back.a, opacity, 0.5f / 255.0f + 1e-6f);
+  }
+  // The ends are exact, and out-of-range input is clamped, never wrapped.
+  EXPECT_EQ(unpackColor(packColor(glm::vec3(0.0f), 0.0f)), glm::vec4(0.0f));
+  EXPECT_EQ(unpackColor(packColor(glm::vec3(1.0f), 1.0f)), glm::vec4(1.0f));
+  EXPECT_EQ(unpackColor(packColor(glm::vec3(-3.0f, 7.0f, NAN), 2.0f)),
+            glm::vec4(0.0f, 1.0f, 0.0f, 1.0f));
 }
 
 }  // namespace

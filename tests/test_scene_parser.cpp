@@ -247,19 +247,21 @@ TEST(SceneErrors, UnknownKeysInNestedTables) {
   EXPECT_TRUE(contains(errorOf("[lighting.ao]\nsample = 4\n"),
                        "t.toml:2:1: lighting.ao.sample: unknown key (did you mean 'samples'?); "
                        "[lighting.ao] takes: samples, distance, strength"));
-  EXPECT_TRUE(contains(errorOf("[data]\ngrid = 3\n"),
-                       "data.grid: unknown key; [data] with source = \"quake\" takes: source, "
-                       "time, dims, spacing, origin, vp, vs, density, moment, stf, duration, "
-                       "strike, dip, rake, source_position"));
+  EXPECT_TRUE(
+      contains(errorOf("[data]\ngrid = 3\n"),
+               "data.grid: unknown key; [data] with source = \"quake\" takes: source, "
+               "time, timestep, time_start, time_step, dims, spacing, origin, vp, vs, density, "
+               "moment, stf, duration, "
+               "strike, dip, rake, source_position"));
   EXPECT_TRUE(contains(errorOf("top = 1\n"),
                        "t.toml:1:1: top: unknown key; the top level takes: format, seed, "
-                       "[output], [camera], [data], [glyphs], [lighting]"));
+                       "[output], [camera], [data], [filters], [glyphs], [lighting]"));
 }
 
 TEST(SceneErrors, UnknownTables) {
   EXPECT_EQ(errorOf("[outptu]\nwidth = 3\n"),
             "t.toml:1:2: outptu: unknown table (did you mean 'output'?); the top level takes: "
-            "format, seed, [output], [camera], [data], [glyphs], [lighting]");
+            "format, seed, [output], [camera], [data], [filters], [glyphs], [lighting]");
   EXPECT_TRUE(contains(errorOf("[glyphs]\nshape = \"sphere\"\n[glyphs.dipol]\nka = 1\n"),
                        "t.toml:3:9: glyphs.dipol: unknown table (did you mean 'dipole'?); "
                        "[glyphs] takes: shape,"));
@@ -480,9 +482,10 @@ class BadEnum : public ::testing::TestWithParam<EnumCase> {};
 
 TEST_P(BadEnum, ListsTheChoices) {
   const EnumCase& c = GetParam();
-  EXPECT_EQ(errorOf(sceneWith(c.table, c.key, "\"nope\"")),
+  // "nonsense" is more than two edits from every choice, so no suggestion is made.
+  EXPECT_EQ(errorOf(sceneWith(c.table, c.key, "\"nonsense\"")),
             "t.toml:2:" + std::to_string(c.key.size() + 4) + ": " + c.table + "." + c.key +
-                ": \"nope\" is not one of the choices; allowed: " + c.allowed);
+                ": \"nonsense\" is not one of the choices; allowed: " + c.allowed);
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -492,12 +495,19 @@ INSTANTIATE_TEST_SUITE_P(
                  "\"box\", \"tent\", \"gaussian\", \"mitchell\", \"blackman-harris\""},
         EnumCase{"output", "pixel_type", "\"auto\", \"uint8\", \"uint16\", \"half\", \"float\""},
         EnumCase{"camera", "projection", "\"perspective\", \"orthographic\""},
-        EnumCase{"data", "source", "\"quake\""}, EnumCase{"data", "stf", "\"gaussian\", \"brune\""},
+        EnumCase{"data", "source", "\"quake\", \"raw\", \"npy\", \"vtk\", \"table\""},
+        EnumCase{"data", "stf", "\"gaussian\", \"brune\""},
         EnumCase{"glyphs", "shape",
                  "\"sphere\", \"ellipsoid\", \"comet\", \"arrow\", \"triglyph\", \"square\", "
                  "\"twig\""},
         EnumCase{"glyphs", "texture", "\"flat\", \"diffuse\", \"dipole\", \"cross\", \"rings\""},
-        EnumCase{"glyphs", "scale", "\"linear\", \"log\", \"power\", \"exponential\", \"uniform\""},
+        EnumCase{"glyphs", "scale",
+                 "\"linear\", \"log\", \"power\", \"exponential\", \"uniform\", \"bezier\", "
+                 "\"linear_history\", \"orientation_difference\""},
+        EnumCase{"filters", "orientation",
+                 "\"velocity\", \"acceleration\", \"displacement\", \"curl\", "
+                 "\"magnitude_gradient\""},
+        EnumCase{"glyphs", "auto_range", "\"frame\", \"series\""},
         EnumCase{"glyphs", "colormap",
                  "\"viridis\", \"magma\", \"inferno\", \"plasma\", \"cividis\", \"coolwarm\""},
         EnumCase{"glyphs", "zero_vectors", "\"hide\", \"dot\""}));
@@ -868,6 +878,60 @@ class RandomScene {
     q.dip = real(0.0, 90.0);
     q.rake = real(-180.0, 180.0);
     if (coin()) q.sourcePosition = vec3(-1e5, 1e5);
+    d.timeStart = real(-10.0, 10.0);
+    d.timeStep = real(1e-6, 10.0);
+    if (coin()) d.timestep = integer(0, 100000);
+    d.source = pick(std::array{DataSourceKind::Quake, DataSourceKind::Raw, DataSourceKind::Npy,
+                               DataSourceKind::Vtk, DataSourceKind::Table});
+    const auto series = [&](const std::string& name) {
+      FileSeriesSettings f;
+      f.pattern = "/data/" + name + (coin() ? "_%04d.bin" : ".bin");
+      f.first = integer(0, 100);
+      f.stride = integer(1, 10);
+      if (coin()) f.count = integer(1, 1000);
+      return f;
+    };
+    // Files have timesteps: the parser gives them timestep 0 when no time is named.
+    if (d.source != DataSourceKind::Quake && !d.timestep) d.timestep = 0;
+    if (d.timestep) d.time = DataSettings{}.time;                // not written when a timestep is
+    if (d.source != DataSourceKind::Quake) q = QuakeSettings{};  // only the source's own keys
+    switch (d.source) {
+      case DataSourceKind::Quake:
+        break;
+      case DataSourceKind::Raw: {
+        RawSettings& r = d.raw;
+        r.components = coin() ? 3 : 1;
+        const FileSeriesSettings f = series("v");
+        r.files.assign(coin() ? static_cast<std::size_t>(r.components) : 1u, f);
+        for (std::size_t i = 0; i < r.files.size(); ++i)
+          r.files[i].pattern = "/data/v" + std::to_string(i) + "_%03d.bin";
+        r.type = pick(std::array{SampleType::Float32, SampleType::Float64});
+        r.byteOrder = pick(std::array{ByteOrder::Little, ByteOrder::Big});
+        r.dims = {integer(1, 1000), integer(1, 1000), integer(1, 1000)};
+        r.spacing = vec3(1e-3, 1e3);
+        r.origin = vec3(-1e6, 1e6);
+        if (coin()) r.timesteps = integer(1, 1000);
+        r.headerBytes = static_cast<std::uint64_t>(integer(0, 4096));
+        break;
+      }
+      case DataSourceKind::Npy:
+        d.npy = {series("v"), coin() ? 3 : 1, vec3(1e-3, 1e3), vec3(-1e6, 1e6)};
+        break;
+      case DataSourceKind::Vtk:
+        d.vtk = {series("v"), coin() ? "velocity" : "", coin() ? 3 : 1};
+        break;
+      case DataSourceKind::Table:
+        d.table.file = series("galaxy");
+        d.table.components = 3;
+        d.table.vx = "u";
+        if (coin()) d.table.columns = {"x", "y", "z", "u", "vy", "vz", "mass"};
+        break;
+    }
+    s.filters.orientation =
+        pick(std::array{OrientationSource::Velocity, OrientationSource::Acceleration,
+                        OrientationSource::Displacement, OrientationSource::Curl,
+                        OrientationSource::MagnitudeGradient});
+    s.filters.displace = coin() ? 0.0 : real(0.0, 100.0);
 
     GlyphSettings& g = s.glyphs;
     g.shape = pick(std::array{GlyphShape::Sphere, GlyphShape::Ellipsoid, GlyphShape::Comet,
@@ -877,8 +941,23 @@ class RandomScene {
                                 Texture::Rings});
     if (coin()) g.size = real(1e-3, 1e3);
     g.ellipsoidRatio = real(1e-6, 1.0);
-    g.scale = pick(std::array{ScaleMapping::Linear, ScaleMapping::Log, ScaleMapping::Power,
-                              ScaleMapping::Exponential, ScaleMapping::Uniform});
+    g.scale =
+        pick(std::array{ScaleMapping::Linear, ScaleMapping::Log, ScaleMapping::Power,
+                        ScaleMapping::Exponential, ScaleMapping::Uniform, ScaleMapping::Bezier,
+                        ScaleMapping::LinearHistory, ScaleMapping::OrientationDifference});
+    g.scaleBy = pick(std::array<std::string, 3>{"magnitude", "curl", "pressure"});
+    g.colorBy = pick(std::array<std::string, 3>{"magnitude", "x", "density"});
+    g.bezier.points = {{0.0, real(0.0, 1.0)},
+                       {real(0.0, 0.5), real(0.0, 1.0)},
+                       {real(0.5, 1.0), real(0.0, 1.0)},
+                       {1.0, real(0.0, 1.0)}};
+    g.history = {.p = real(0.1, 4.0), .s = real(0.0, 100.0), .c = real(-1.0, 1.0)};
+    g.orientationDifference.metric =
+        pick(std::array{OrientationMetric::Spherical, OrientationMetric::Angle});
+    g.autoRange = d.source == DataSourceKind::Quake
+                      ? AutoRange::Frame
+                      : pick(std::array{AutoRange::Frame, AutoRange::Series});
+    g.colorJitter.amount = coin() ? 0.0 : real(0.0, 1.0);
     g.scaleFactor = real(1e-3, 1e3);
     if (coin()) g.magnitudeMax = real(1e-9, 1.0);
     g.minScale = real(0.0, 0.999);
@@ -961,6 +1040,101 @@ TEST(SceneRoundTrip, RandomScenes) {
     }
     if (HasFailure()) break;
   }
+}
+
+TEST(DataFiles, RawKeysParseAndPathsResolveAgainstTheSceneFolder) {
+  const Scene s = parseScene(
+      "[data]\nsource = \"raw\"\nfiles = [\"vx_%04d.bin\", \"vy_%04d.bin\", \"/abs/vz_%04d.bin\"]\n"
+      "type = \"float64\"\nbyte_order = \"big\"\ndims = [750, 375, 100]\nspacing = [200, 200, "
+      "200]\n"
+      "first = 10\nstride = 5\ncount = 20\ntime_step = 0.1\ntime = 1.5\n",
+      "t.toml", {}, "/sims/terashake");
+  const RawSettings& r = s.data.raw;
+  ASSERT_EQ(r.files.size(), 3u);
+  EXPECT_EQ(r.files[0].pattern, "/sims/terashake/vx_%04d.bin");
+  EXPECT_EQ(r.files[2].pattern, "/abs/vz_%04d.bin");
+  EXPECT_EQ(r.files[1].first, 10);
+  EXPECT_EQ(r.files[1].stride, 5);
+  EXPECT_EQ(r.files[1].count, 20);
+  EXPECT_EQ(r.type, SampleType::Float64);
+  EXPECT_EQ(r.byteOrder, ByteOrder::Big);
+  EXPECT_EQ(r.dims, glm::ivec3(750, 375, 100));
+  EXPECT_FALSE(s.data.timestep);
+  EXPECT_EQ(s.data.time, 1.5);
+  EXPECT_EQ(s.data.timeStep, 0.1);
+}
+
+TEST(DataFiles, FileSourcesDefaultToTheirFirstTimestepAndUnitSteps) {
+  const Scene s = parseScene("[data]\nsource = \"npy\"\nfile = \"v.npy\"\n", "t.toml");
+  EXPECT_EQ(s.data.timestep, 0);
+  EXPECT_EQ(s.data.timeStep, kFileTimeStep);
+  const Scene q = parseScene("", "t.toml");
+  EXPECT_FALSE(q.data.timestep);
+  EXPECT_EQ(q.data.timeStep, kQuakeTimeStep);
+}
+
+TEST(DataFiles, MistakesAreNamed) {
+  EXPECT_EQ(errorOf("[data]\nsource = \"npy\"\n"),
+            "t.toml:1:1: data.file: missing: the data file is required; allowed: a file name, or "
+            "a printf pattern such as \"v_%04d.npy\" for one file per timestep");
+  EXPECT_TRUE(contains(errorOf("[data]\nsource = \"raw\"\nfile = \"v.bin\"\n"),
+                       "data.dims: missing: raw files carry no grid size"));
+  EXPECT_TRUE(
+      contains(errorOf("[data]\nsource = \"raw\"\nfiles = [\"a\", \"b\"]\ndims = [2, 2, 2]\n"),
+               "data.files: 2 files for 3 components"));
+  EXPECT_TRUE(contains(errorOf("[data]\nsource = \"raw\"\nfile = \"a\"\nfiles = [\"a\", \"b\", "
+                               "\"c\"]\ndims = [2, 2, 2]\n"),
+                       "data.files: both file and files are given"));
+  EXPECT_TRUE(contains(errorOf("[data]\nsource = \"vtk\"\nfile = \"a.vtk\"\ncomponents = 2\n"),
+                       "data.components: 2 components are not a field"));
+  EXPECT_TRUE(contains(errorOf("[data]\nsource = \"table\"\nfile = \"g.csv\"\ncolumns = [\"x\", "
+                               "\"y\", \"z\", \"u\", \"v\", \"w\"]\n"),
+                       "data.columns: no column named \"vx\""));
+  EXPECT_TRUE(contains(errorOf("[data]\nfile = \"v.bin\"\n"),
+                       "data.file: only allowed with data.source = \"raw\""));
+  EXPECT_TRUE(
+      contains(errorOf("[data]\nsource = \"npy\"\nfile = \"v.npy\"\ntime = 2\ntimestep = 3\n"),
+               "data.timestep: both time and timestep are given"));
+}
+
+TEST(DataFiles, ATimeOrTimestepOnTheCommandLineWinsOverTheFile) {
+  const std::string text = "[data]\nsource = \"npy\"\nfile = \"v.npy\"\ntime = 2\n";
+  const Scene a = parseScene(text, "t.toml", {{"data.timestep", "7"}});
+  EXPECT_EQ(a.data.timestep, 7);
+  const Scene b = parseScene("[data]\nsource = \"npy\"\nfile = \"v.npy\"\ntimestep = 3\n", "t.toml",
+                             {{"data.time", "4.5"}});
+  EXPECT_FALSE(b.data.timestep);
+  EXPECT_EQ(b.data.time, 4.5);
+}
+
+TEST(FiltersAndVisibility, KeysParseAndValidate) {
+  const Scene s = parseScene(
+      "[filters]\norientation = \"displacement\"\ndisplace = 20\n"
+      "[glyphs]\nscale = \"bezier\"\nbezier = [[0, 0], [0.4, 0.05], [0.7, 0.9], [1, 1]]\n"
+      "scale_by = \"curl\"\ncolor_by = \"divergence\"\ncolor_jitter = 0.1\n"
+      "history = { p = 2, s = 8, c = -0.1 }\norientation_difference = { metric = \"angle\" }\n",
+      "t.toml");
+  EXPECT_EQ(s.filters.orientation, OrientationSource::Displacement);
+  EXPECT_EQ(s.filters.displace, 20.0);
+  EXPECT_EQ(s.glyphs.scale, ScaleMapping::Bezier);
+  EXPECT_EQ(s.glyphs.bezier.points.size(), 4u);
+  EXPECT_EQ(s.glyphs.scaleBy, "curl");
+  EXPECT_EQ(s.glyphs.colorBy, "divergence");
+  EXPECT_EQ(s.glyphs.colorJitter.amount, 0.1);
+  EXPECT_EQ(s.glyphs.history, (LinearHistoryParams{2.0, 8.0, -0.1}));
+  EXPECT_EQ(s.glyphs.orientationDifference.metric, OrientationMetric::Angle);
+
+  EXPECT_TRUE(contains(errorOf("[glyphs]\nbezier = [[0, 0], [0.8, 1], [0.5, 0.5], [1, 1]]\n"),
+                       "t.toml:2:10: glyphs.bezier: "));
+  EXPECT_TRUE(contains(errorOf("[glyphs]\nbezier = [[0, 0]]\n"),
+                       "glyphs.bezier: expected an array of points, found array of 1 element; "
+                       "allowed: 2 to 8 points"));
+  EXPECT_TRUE(
+      contains(errorOf("[glyphs.history]\np = 0\n"), "glyphs.history.p: 0 is out of range"));
+  EXPECT_TRUE(contains(errorOf("[glyphs]\nauto_range = \"series\"\n"),
+                       "glyphs.auto_range: the analytic quake has no end"));
+  EXPECT_TRUE(contains(errorOf("[glyphs]\ncolor_jitter = 1.5\n"),
+                       "glyphs.color_jitter: 1.5 is out of range"));
 }
 
 }  // namespace

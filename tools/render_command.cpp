@@ -1,11 +1,14 @@
 #include "tools/render_command.h"
 
 #include <atomic>
+#include <charconv>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <stdexcept>
 
+#include "scene/field_reader.h"
+#include "scene/file_series.h"
 #include "scene/scene_parser.h"
 #include "tools/progress.h"
 #include "tracer/image_output.h"
@@ -42,7 +45,55 @@ glm::ivec2 parsePixel(const std::string& text) {
   return {x, y};
 }
 
+// The frame number that a parse of "A:B:STEP" part gives, or a validation error.
+std::int64_t frameNumber(const std::string& text, const std::string& whole) {
+  std::int64_t value = 0;
+  const char* end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), end, value);
+  if (text.empty() || ec != std::errc() || ptr != end)
+    throw CLI::ValidationError("--frames",
+                               "expected A:B or A:B:STEP with whole numbers, got '" + whole + "'");
+  return value;
+}
+
 }  // namespace
+
+FrameRange parseFrameRange(const std::string& text) {
+  std::vector<std::string> parts;
+  std::size_t begin = 0;
+  while (true) {
+    const std::size_t colon = text.find(':', begin);
+    parts.push_back(text.substr(begin, colon - begin));
+    if (colon == std::string::npos) break;
+    begin = colon + 1;
+  }
+  if (parts.size() != 2 && parts.size() != 3)
+    throw CLI::ValidationError(
+        "--frames", "expected A:B or A:B:STEP (timesteps, B included), got '" + text + "'");
+  FrameRange r;
+  r.first = frameNumber(parts[0], text);
+  r.last = frameNumber(parts[1], text);
+  if (parts.size() == 3) r.step = frameNumber(parts[2], text);
+  if (r.first < 0 || r.last < r.first || r.step < 1)
+    throw CLI::ValidationError("--frames", "'" + text +
+                                               "': allowed: 0 <= A <= B and STEP >= 1 (timesteps "
+                                               "A, A + STEP, ... up to B)");
+  return r;
+}
+
+std::string frameFileName(const std::string& pattern, std::int64_t timestep) {
+  scene::SeriesPattern parsed;
+  try {
+    parsed = scene::SeriesPattern::parse(pattern);
+  } catch (const scene::DataError& e) {
+    throw std::invalid_argument(std::string("--frames output ") + e.what());
+  }
+  if (!parsed.hasConversion)
+    throw std::invalid_argument("--frames: the output " + pattern +
+                                " has no frame number; allowed: a printf pattern such as "
+                                "out_%04d.png (the number is the timestep)");
+  return parsed.format(timestep);
+}
 
 void addRenderCommand(CLI::App& app, RenderOptions& o) {
   CLI::App* render = app.add_subcommand("render", "Ray-trace a scene file to an image");
@@ -63,6 +114,11 @@ void addRenderCommand(CLI::App& app, RenderOptions& o) {
       ->check(CLI::Range(1, 4096));
   render->add_option("--set", o.sets, "Override a scene key: --set camera.fov=30 (repeatable)")
       ->type_name("KEY=VALUE");
+  render
+      ->add_option("--frames", o.frames,
+                   "Render timesteps A to B (every STEP-th) to -o out_%04d.png; each frame is "
+                   "the still of its timestep")
+      ->type_name("A:B[:STEP]");
   render->add_flag("-q,--quiet", o.quiet, "No progress output");
   render->add_option("--pixel", o.pixel, "Debug: render only pixel X,Y (others stay empty)")
       ->type_name("X,Y");
@@ -100,33 +156,62 @@ int runRender(const RenderOptions& o) {
       control.onlySample = *o.sample;
     }
 
-    const tracer::PreparedFrame frame = tracer::prepareFrame(scene);
-    if (!o.quiet) {
-      std::fprintf(stderr, "glyphtrace: %zu glyphs from %zu data points at t = %g s\n",
-                   frame.glyphs.count(), frame.stats.count, frame.resolved.data.time);
-    }
-    if (frame.report.skippedNonFinite > 0) {
-      std::fprintf(stderr, "glyphtrace: warning: skipped %zu vectors with NaN or Inf values\n",
-                   frame.report.skippedNonFinite);
+    std::optional<FrameRange> frames;
+    if (!o.frames.empty()) {
+      frames = parseFrameRange(o.frames);
+      frameFileName(outputPath.string(), frames->first);  // checks the pattern up front
+      if (control.onlyPixel) throw std::invalid_argument("--pixel renders one still, not --frames");
     }
 
     std::signal(SIGINT, onSignal);
     std::signal(SIGTERM, onSignal);
-    ProgressReporter reporter(o.quiet, stderr);
-    control.progress = [&](const tracer::RenderProgress& p) { reporter.update(p); };
-    control.cancel = &gCancel;
-    const tracer::RenderResult result = tracer::renderFrame(frame, control);
-    if (result.stats.cancelled) {
-      std::fprintf(stderr, "glyphtrace: interrupted; no image written\n");
-      return 130;
+    tracer::FrameSequence sequence(scene);
+    const std::size_t count = frames ? frames->count() : 1;
+    for (std::size_t index = 0; index < count; ++index) {
+      fs::path framePath = outputPath;
+      tracer::PreparedFrame frame;
+      if (frames) {
+        const std::int64_t timestep =
+            frames->first + static_cast<std::int64_t>(index) * frames->step;
+        framePath = frameFileName(outputPath.string(), timestep);
+        tracer::checkOutputWritable(framePath);
+        frame = sequence.prepare(timestep);
+        // The frame's own file, so its provenance is exactly that of the still rendered there.
+        frame.resolved.output.file = framePath;
+        if (!o.quiet)
+          std::fprintf(stderr, "glyphtrace: frame %zu of %zu: timestep %lld\n", index + 1, count,
+                       static_cast<long long>(timestep));
+      } else {
+        frame = sequence.prepare();
+      }
+      if (!o.quiet) {
+        std::fprintf(stderr, "glyphtrace: %zu glyphs from %zu data points at t = %g\n",
+                     frame.glyphs.count(), frame.stats.count, frame.resolved.data.time);
+      }
+      if (frame.report.skippedNonFinite > 0) {
+        std::fprintf(stderr,
+                     "glyphtrace: warning: skipped %zu data points with NaN or Inf values\n",
+                     frame.report.skippedNonFinite);
+      }
+
+      ProgressReporter reporter(o.quiet, stderr);
+      control.progress = [&](const tracer::RenderProgress& p) { reporter.update(p); };
+      control.cancel = &gCancel;
+      const tracer::RenderResult result = tracer::renderFrame(frame, control);
+      if (result.stats.cancelled) {
+        std::fprintf(stderr, "glyphtrace: interrupted; no image written for this frame\n");
+        return 130;
+      }
+      reporter.finish(result.stats);
+      tracer::writeImage(framePath, *result.film,
+                         {frame.resolved.output.pixelType, frame.resolved.output.transparent},
+                         tracer::metadataFor(frame));
+      if (!o.quiet) std::fprintf(stderr, "glyphtrace: wrote %s\n", framePath.c_str());
     }
-    reporter.finish(result.stats);
-    tracer::writeImage(outputPath, *result.film,
-                       {frame.resolved.output.pixelType, frame.resolved.output.transparent},
-                       tracer::metadataFor(frame));
-    if (!o.quiet) std::fprintf(stderr, "glyphtrace: wrote %s\n", outputPath.c_str());
     return 0;
   } catch (const scene::SceneError& e) {
+    std::fprintf(stderr, "glyphtrace: error: %s\n", e.what());
+  } catch (const scene::DataError& e) {
     std::fprintf(stderr, "glyphtrace: error: %s\n", e.what());
   } catch (const tracer::OutputError& e) {
     std::fprintf(stderr, "glyphtrace: error: %s\n", e.what());

@@ -1,6 +1,8 @@
 // `glyphtrace render`: scene file in, image out.
 #pragma once
 
+#include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -19,7 +21,21 @@ struct RenderOptions {
   bool quiet = false;
   std::string pixel;  // "X,Y": render only this pixel (debugging)
   std::optional<int> sample;
+  std::string frames;  // "A:B[:STEP]": render timesteps A to B (inclusive) into a numbered series
 };
+
+// A parsed --frames A:B[:STEP]: timesteps first, first + step, ... up to last.
+struct FrameRange {
+  std::int64_t first = 0;
+  std::int64_t last = 0;
+  std::int64_t step = 1;
+  std::size_t count() const { return static_cast<std::size_t>((last - first) / step) + 1; }
+};
+// Throws CLI::ValidationError naming --frames and what is allowed.
+FrameRange parseFrameRange(const std::string& text);
+// `pattern` with its one printf integer conversion filled in by `timestep`; throws
+// std::invalid_argument when the pattern has no conversion or more than one.
+std::string frameFileName(const std::string& pattern, std::int64_t timestep);
 
 void addRenderCommand(CLI::App& app, RenderOptions& options);
 

@@ -3,12 +3,14 @@
 #pragma once
 
 #include <atomic>
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <optional>
 
 #include <glm/vec2.hpp>
 
+#include "scene/filter_chain.h"
 #include "scene/filters.h"
 #include "scene/glyph_set.h"
 #include "scene/scene.h"
@@ -26,6 +28,21 @@ struct PreparedFrame {
   scene::FieldStats stats;
   scene::GlyphSet glyphs;
   scene::GlyphBuildReport report;
+};
+
+// The frames of one scene: one data source and one filter chain, whose caches (recent timesteps,
+// the running displacement) carry from frame to frame. Each frame is exactly the still of its
+// timestep: the caches change what is read, never what is computed.
+class FrameSequence {
+ public:
+  explicit FrameSequence(const scene::Scene& scene);
+  // The frame at `timestep`, or at the scene's [data] time / timestep.
+  PreparedFrame prepare(std::optional<std::int64_t> timestep = std::nullopt);
+
+ private:
+  scene::Scene scene_;
+  scene::FilterChain chain_;
+  std::optional<scene::QuantityRanges> seriesRanges_;  // auto_range = "series", once computed
 };
 
 // Samples the data at the scene's time, resolves defaults and builds the glyph set.

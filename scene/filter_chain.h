@@ -1,0 +1,81 @@
+// The filter chain of thesis §5.2: data source → (time series) → orientation, displaced
+// positions, quantities for scale and colour, temporal visibility → what buildGlyphs takes.
+//
+// | [filters] key | default    | allowed                                          | thesis  |
+// |---------------|------------|--------------------------------------------------|---------|
+// | orientation   | "velocity" | "velocity" (the data as read), "acceleration",   | §5.2,   |
+// |               |            | "displacement", "curl", "magnitude_gradient"     | §1.2    |
+// | displace      | 0          | >= 0: positions + displace × displacement        | §2.4    |
+//
+// Quantities (for [glyphs] scale_by and color_by): "magnitude" (|glyph vector|), "x", "y", "z"
+// (its components), "divergence", "curl" (|∇ × v|), "gradient" (|∇|v||) of the data's vectors
+// (grids only), or the name of a scalar that the data file carries (a table column, a VTK
+// SCALARS array).
+//
+// The temporal visibility functions read the data's vectors at earlier timesteps: linear
+// history (§2.5.3) their magnitudes two and one steps back, normalised like scale_by;
+// orientation difference (§2.5.4) the previous step's directions against the glyph's own.
+//
+//   [filters]
+//   orientation = "displacement"
+//   displace = 20.0
+//
+//   [glyphs]
+//   scale = "linear_history"
+//   history = { p = 1.0, s = 8.0, c = 0.0 }
+//   color_by = "divergence"
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "scene/data_source.h"
+#include "scene/scene.h"
+#include "scene/time_series.h"
+#include "scene/vector_field.h"
+
+namespace gt::scene {
+
+// The frame after the filters: one entry per data point, in the source's order.
+struct FilteredField {
+  VectorField field;              // positions (displaced) and the glyphs' vectors
+  std::vector<float> scaleInput;  // the scale_by quantity (magnitude functions and Bézier)
+  std::vector<float> history;     // temporal visibility in [0, 1]; empty for other functions
+  // For linear history: the scale_by quantity two and one timesteps back (normalised later,
+  // with magnitude_max); empty otherwise.
+  std::vector<float> twoBack, oneBack;
+  std::vector<float> colorValue;  // the color_by quantity
+  FrameTime time;
+};
+
+// The quantities a scene can name, for the parser's messages.
+inline constexpr std::string_view kQuantityNames =
+    "\"magnitude\", \"x\", \"y\", \"z\", \"divergence\", \"curl\", \"gradient\", or the name of "
+    "a scalar in the data file";
+// Whether the quantity can be negative (so its default colour range is symmetric about 0).
+bool isSignedQuantity(const std::string& name);
+
+class FilterChain {
+ public:
+  explicit FilterChain(const Scene& scene);
+
+  // The frame at the scene's [data] time / timestep, or at `timestep` when given.
+  FilteredField run(std::optional<std::int64_t> timestep = std::nullopt);
+  FrameTime frameTime(std::optional<std::int64_t> timestep) const;
+
+  const DataSource& source() const { return *source_; }
+  TimeSeries& series() { return series_; }
+
+ private:
+  std::vector<float> quantity(const std::string& name, const VectorField& glyphs,
+                              const VectorField& data) const;
+
+  Scene scene_;
+  std::unique_ptr<DataSource> source_;
+  TimeSeries series_;
+};
+
+}  // namespace gt::scene
