@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string>
 
+#include <tbb/parallel_for.h>
 #include <glm/geometric.hpp>
 
 namespace gt::scene {
@@ -51,19 +52,22 @@ T partial(const At& at, std::size_t c, int q, const Axis& a) {
   return (at(c + s) - at(c - s)) / (2.0 * a.h);
 }
 
-// Calls out(c, d/dx, d/dy, d/dz) for every point, i fastest, with the partials of `at`.
+// Calls out(c, d/dx, d/dy, d/dz) for every point with the partials of `at`, z-planes in
+// parallel: each point's result depends on its own stencil only and lands in its own slot, so
+// the output is the same for any thread count.
 template <class T, class At, class Out>
 void forEachPartials(const GridGeometry& grid, const At& at, const Out& out) {
   const std::array<Axis, 3> axes = axesOf(grid);
-  std::size_t c = 0;
-  for (int k = 0; k < grid.dims.z; ++k) {
+  const auto plane = static_cast<std::size_t>(grid.dims.x) * static_cast<std::size_t>(grid.dims.y);
+  tbb::parallel_for(0, grid.dims.z, [&](int k) {
+    std::size_t c = static_cast<std::size_t>(k) * plane;
     for (int j = 0; j < grid.dims.y; ++j) {
       for (int i = 0; i < grid.dims.x; ++i, ++c) {
         out(c, partial<T>(at, c, i, axes[0]), partial<T>(at, c, j, axes[1]),
             partial<T>(at, c, k, axes[2]));
       }
     }
-  }
+  });
 }
 
 bool finite3(const glm::vec3& v) {

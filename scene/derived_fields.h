@@ -30,8 +30,9 @@
 // Inputs are i-fastest, as GridGeometry; outputs have the same layout and length. Sums run in
 // double and are rounded to float once. Spacing components must be non-zero (negative spacing
 // is fine: it flips the axis and the derivative with it). A size mismatch or negative dims
-// throws std::invalid_argument. Serial: on a 128³ grid, one core, curl takes about 0.1 µs and
-// divergence 0.05 µs per point.
+// throws std::invalid_argument. z-planes run in parallel (oneTBB), each point written by one
+// task, so results do not depend on the thread count. On a 128³ grid, one core, curl takes
+// about 0.1 µs and divergence 0.05 µs per point.
 //
 // Scene keys: the glyphs' vectors can be a derived field, and the derived scalars can drive
 // colour or visibility (names as the filter chain spells them):

@@ -298,9 +298,32 @@ VectorField QuakeSource::sample(double time) const {
       }
     }
   });
+  if (settings_.basin.enabled) {
+    NamedScalar vs{"vs", std::vector<float>(g.pointCount())};
+    tbb::parallel_for(std::size_t{0}, g.pointCount(), [&](std::size_t i) {
+      vs.values[i] = static_cast<float>(basinVs(glm::dvec3(out.positions[i])));
+    });
+    out.scalars.push_back(std::move(vs));
+  }
   out.grid = g;
   out.time = time;
   return out;
+}
+
+double QuakeSource::basinVs(const glm::dvec3& x) const {
+  const BasinSettings& b = settings_.basin;
+  const GridGeometry g = grid();
+  const glm::dvec3 top = g.position(g.dims.x - 1, g.dims.y - 1, g.dims.z - 1);
+  const glm::dvec3 extent = glm::abs(top - g.origin);
+  const glm::dvec2 centre = b.center.value_or(0.5 * (glm::dvec2(g.origin) + glm::dvec2(top)));
+  const glm::dvec2 radii = b.radii.value_or(kBasinRadiusFraction * glm::dvec2(extent));
+  const double bowlDepth = b.depth.value_or(kBasinDepthFraction * extent.z);
+  const double below = std::max(std::max(top.z, g.origin.z) - x.z, 0.0);
+  const glm::dvec2 u = (glm::dvec2(x) - centre) / glm::max(radii, glm::dvec2(1e-300));
+  const double floorDepth = bowlDepth * std::sqrt(std::max(0.0, 1.0 - glm::dot(u, u)));
+  if (below < floorDepth) return b.vsSurface + (b.vsFloor - b.vsSurface) * (below / floorDepth);
+  const double fraction = extent.z > 0.0 ? below / extent.z : 0.0;
+  return b.vsRock + (settings_.vs - b.vsRock) * fraction;
 }
 
 VectorField QuakeSource::timestep(std::int64_t k) const {

@@ -18,6 +18,8 @@
 // | duration         | 0.05                 | Gaussian half-width h / Brune corner time tau  |
 // | strike, dip, rake| 30, 60, 90           | degrees, Aki & Richards conventions            |
 // | source_position  | grid centre          | hypocentre, metres                             |
+// | [data.basin]     | off                  | a layered model with a sediment basin, as the  |
+// |                  |                      | scalar "vs" (see BasinSettings in scene.h)     |
 //
 //   [data]
 //   source = "quake"
@@ -91,6 +93,9 @@ class QuakeSource final : public DataSource {
   const glm::dmat3& momentTensor() const { return unitMoment_; }
   glm::dvec3 sourcePosition() const { return source_; }
   GridGeometry grid() const;
+
+  // The basin model's S speed at x (m/s); meaningful when settings.basin.enabled.
+  double basinVs(const glm::dvec3& x) const;
 
   // Within this distance of the source the field is evaluated on the sphere of this radius
   // (same direction): the point source is singular at r = 0. At r = 0 exactly it is zero.

@@ -55,6 +55,26 @@ struct CameraSettings {
 
 enum class SourceTimeFunction { Gaussian, Brune };
 
+// A layered velocity model with a sediment basin beside the quake's vectors (thesis §6.2's
+// 2.5 km/s basin surface): delivered as the scalar "vs" (m/s) for isosurfaces, slices and
+// colour. Context only: the wavefield stays that of the homogeneous whole space.
+// The basin is the lower half of an ellipsoid hanging from the grid's top face (z up); inside
+// it vs rises linearly with depth from vs_surface to vs_floor at the bowl's floor; the rock
+// around it rises linearly from vs_rock at the top face to the medium's vs at the bottom face.
+struct BasinSettings {
+  bool enabled = false;
+  std::optional<glm::dvec2> center;  // (x, y) of the bowl at the surface; default: grid centre
+  std::optional<glm::dvec2> radii;  // horizontal semi-axes; default: kBasinRadiusFraction × extent
+  std::optional<double> depth;      // bowl depth; default: kBasinDepthFraction × the z extent
+  double vsSurface = 500.0;         // m/s, basin sediment at the surface
+  double vsFloor = 2500.0;          // m/s at the bowl's floor: the basin surface's isovalue
+  double vsRock = 2800.0;           // m/s, rock at the surface (> vs_floor)
+
+  bool operator==(const BasinSettings&) const = default;
+};
+inline constexpr double kBasinRadiusFraction = 0.3;
+inline constexpr double kBasinDepthFraction = 0.4;
+
 // Parameters of the built-in double-couple point source (scene/quake_source.h).
 struct QuakeSettings {
   glm::ivec3 dims{56, 34, 24};              // thesis §6.1 synthetic case
@@ -70,6 +90,7 @@ struct QuakeSettings {
   double dip = 60.0;       // degrees
   double rake = 90.0;      // degrees
   std::optional<glm::dvec3> sourcePosition;  // default: grid centre
+  BasinSettings basin;
 
   bool operator==(const QuakeSettings&) const = default;
 };

@@ -886,6 +886,22 @@ void readQuake(TableReader& r, DataSettings& data, const fs::path& /*baseDir*/) 
   q.dip = r.number("dip", closed(0.0, kRightAngle), q.dip);
   q.rake = r.number("rake", closed(-kHalfTurn, kHalfTurn), q.rake);
   q.sourcePosition = r.optionalVec3("source_position", kAnyFinite);
+  TableReader b = r.table("basin");
+  BasinSettings& basin = q.basin;
+  basin.enabled = b.boolean("enabled", b.raw() != nullptr);
+  basin.center = b.optionalVec2("center", kAnyFinite);
+  basin.radii = b.optionalVec2("radii", kPositive);
+  basin.depth = b.optionalNumber("depth", kPositive);
+  basin.vsSurface = b.number("vs_surface", kPositive, basin.vsSurface);
+  basin.vsFloor = b.number("vs_floor", kPositive, basin.vsFloor);
+  basin.vsRock = b.number("vs_rock", kPositive, basin.vsRock);
+  if (!(basin.vsSurface < basin.vsFloor && basin.vsFloor < basin.vsRock))
+    b.fail(b.raw(), b.fullKey("vs_floor"),
+           "the speeds must rise from the sediment to the rock: vs_surface " +
+               formatNumber(basin.vsSurface) + ", vs_floor " + formatNumber(basin.vsFloor) +
+               ", vs_rock " + formatNumber(basin.vsRock),
+           allowed("vs_surface < vs_floor < vs_rock"));
+  b.finish();
 }
 
 constexpr IntRange kComponentCounts{1, 3};
@@ -1052,6 +1068,17 @@ void writeQuake(const DataSettings& data, toml::table& t) {
   t.insert_or_assign("dip", q.dip);
   t.insert_or_assign("rake", q.rake);
   setIf(t, "source_position", q.sourcePosition);
+  if (q.basin != BasinSettings{}) {
+    const BasinSettings& b = q.basin;
+    toml::table basin{{"enabled", b.enabled},
+                      {"vs_surface", b.vsSurface},
+                      {"vs_floor", b.vsFloor},
+                      {"vs_rock", b.vsRock}};
+    setIf(basin, "center", b.center);
+    setIf(basin, "radii", b.radii);
+    setIf(basin, "depth", b.depth);
+    t.insert_or_assign("basin", basin);
+  }
 }
 
 void writeSeries(const FileSeriesSettings& f, toml::table& t) {

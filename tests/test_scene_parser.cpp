@@ -1107,6 +1107,18 @@ TEST(DataFiles, ATimeOrTimestepOnTheCommandLineWinsOverTheFile) {
   EXPECT_EQ(b.data.time, 4.5);
 }
 
+TEST(DataFiles, QuakeBasinParsesRoundTripsAndChecksItsSpeeds) {
+  const Scene s = parseScene("[data.basin]\ndepth = 900\nvs_floor = 2000\n", "t.toml");
+  EXPECT_TRUE(s.data.quake.basin.enabled);
+  EXPECT_EQ(s.data.quake.basin.depth, 900.0);
+  EXPECT_EQ(s.data.quake.basin.vsFloor, 2000.0);
+  expectSameScene(parseScene(toToml(s), "again.toml"), s);
+  EXPECT_TRUE(contains(errorOf("[data.basin]\nvs_floor = 3000\n"),
+                       "data.basin.vs_floor: the speeds must rise from the sediment to the rock"));
+  EXPECT_TRUE(contains(errorOf("[data]\nsource = \"npy\"\nfile = \"v.npy\"\n[data.basin]\n"),
+                       "only allowed with data.source = \"quake\""));
+}
+
 TEST(FiltersAndVisibility, KeysParseAndValidate) {
   const Scene s = parseScene(
       "[filters]\norientation = \"displacement\"\ndisplace = 20\n"

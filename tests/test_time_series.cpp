@@ -337,5 +337,51 @@ TEST(FilterChain, QuantitiesForColourAndScale) {
   }
 }
 
+TEST(QuakeBasin, TheVsFloorIsovalueIsTheBowlAndRockIsFasterEverywhere) {
+  QuakeSettings q = smallQuake();
+  q.dims = {21, 17, 11};
+  q.spacing = glm::dvec3(100.0);
+  q.basin.enabled = true;
+  const QuakeSource quake(q);
+  const BasinSettings& b = q.basin;
+  // Grid: x in [0, 2000], y in [0, 1600], z in [0, 1000]; top face z = 1000.
+  const glm::dvec2 centre(1000.0, 800.0);
+  const glm::dvec2 radii = kBasinRadiusFraction * glm::dvec2(2000.0, 1600.0);
+  const double depth = kBasinDepthFraction * 1000.0;
+  EXPECT_DOUBLE_EQ(quake.basinVs({centre.x, centre.y, 1000.0}), b.vsSurface);
+  EXPECT_NEAR(quake.basinVs({centre.x, centre.y, 1000.0 - depth + 1e-9}), b.vsFloor, 1e-3);
+  // Half way down at the centre: half way between the sediment speeds.
+  EXPECT_DOUBLE_EQ(quake.basinVs({centre.x, centre.y, 1000.0 - 0.5 * depth}),
+                   0.5 * (b.vsSurface + b.vsFloor));
+  // Just outside the rim, at the surface: rock.
+  EXPECT_DOUBLE_EQ(quake.basinVs({centre.x + radii.x * 1.001, centre.y, 1000.0}), b.vsRock);
+  // The bottom face is the medium's own speed.
+  EXPECT_DOUBLE_EQ(quake.basinVs({0.0, 0.0, 0.0}), q.vs);
+  // Every grid point: below vs_floor exactly when inside the bowl.
+  const VectorField f = quake.sample(0.3);
+  ASSERT_EQ(f.scalars.size(), 1u);
+  EXPECT_EQ(f.scalars[0].name, "vs");
+  for (std::size_t i = 0; i < f.positions.size(); ++i) {
+    const glm::dvec3 x(f.positions[i]);
+    const glm::dvec2 u = (glm::dvec2(x) - centre) / radii;
+    const double floorDepth = depth * std::sqrt(std::max(0.0, 1.0 - glm::dot(u, u)));
+    const bool inside = 1000.0 - x.z < floorDepth;
+    EXPECT_EQ(f.scalars[0].values[i] < b.vsFloor, inside) << "point " << i;
+  }
+}
+
+TEST(QuakeBasin, VsIsAQuantityForColour) {
+  Scene s = chainScene();
+  s.data.quake.basin.enabled = true;
+  s.glyphs.colorBy = "vs";
+  FilterChain chain(s);
+  const FilteredField f = chain.run();
+  ASSERT_FALSE(f.field.scalars.empty());
+  EXPECT_EQ(f.colorValue, f.field.scalars[0].values);
+  const QuantityRanges r = rangesOf(s, f);
+  EXPECT_GE(r.color.x, s.data.quake.basin.vsSurface);
+  EXPECT_LE(r.color.y, s.data.quake.vs);
+}
+
 }  // namespace
 }  // namespace gt::scene
