@@ -51,8 +51,8 @@ FrameTime FilterChain::frameTime(std::optional<std::int64_t> timestep) const {
   return resolveFrameTime(data, *source_);
 }
 
-std::vector<float> FilterChain::quantity(const std::string& name, const VectorField& glyphs,
-                                         const VectorField& data) const {
+std::vector<float> evaluateQuantity(const std::string& name, const VectorField& glyphs,
+                                    const VectorField& data) {
   const std::vector<glm::vec3>& v = glyphs.vectors;
   if (name == "magnitude") return lengths(v);
   if (name == "x" || name == "y" || name == "z") {
@@ -78,6 +78,7 @@ FilteredField FilterChain::run(std::optional<std::int64_t> timestep) {
   const std::shared_ptr<const VectorField> data = series_.data(ft);
   FilteredField out;
   out.time = ft;
+  out.data = data;
   out.field = *data;
   VectorField& f = out.field;
   f.time = ft.time;
@@ -113,16 +114,16 @@ FilteredField FilterChain::run(std::optional<std::int64_t> timestep) {
   switch (g.scale) {
     case ScaleMapping::LinearHistory: {
       // §2.5.3 extrapolates the data's own history: all three steps read the data's vectors.
-      out.scaleInput = quantity(g.scaleBy, *data, *data);
+      out.scaleInput = evaluateQuantity(g.scaleBy, *data, *data);
       const auto two = series_.before(ft, 2);
       const auto one = series_.before(ft, 1);
-      out.twoBack = quantity(g.scaleBy, *two, *two);
-      out.oneBack = quantity(g.scaleBy, *one, *one);
+      out.twoBack = evaluateQuantity(g.scaleBy, *two, *two);
+      out.oneBack = evaluateQuantity(g.scaleBy, *one, *one);
       break;
     }
     case ScaleMapping::OrientationDifference: {
       const auto one = series_.before(ft, 1);
-      out.scaleInput = quantity(g.scaleBy, f, *data);
+      out.scaleInput = evaluateQuantity(g.scaleBy, f, *data);
       out.history = perPoint(f.vectors.size(), [&](std::size_t i) {
         return orientationDifferenceVisibility(one->vectors[i], data->vectors[i],
                                                g.orientationDifference);
@@ -130,12 +131,12 @@ FilteredField FilterChain::run(std::optional<std::int64_t> timestep) {
       break;
     }
     default:
-      out.scaleInput = quantity(g.scaleBy, f, *data);
+      out.scaleInput = evaluateQuantity(g.scaleBy, f, *data);
       break;
   }
   out.colorValue = g.colorBy == g.scaleBy && g.scale != ScaleMapping::LinearHistory
                        ? out.scaleInput
-                       : quantity(g.colorBy, f, *data);
+                       : evaluateQuantity(g.colorBy, f, *data);
   return out;
 }
 

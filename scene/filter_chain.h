@@ -49,7 +49,16 @@ struct FilteredField {
   std::vector<float> twoBack, oneBack;
   std::vector<float> colorValue;  // the color_by quantity
   FrameTime time;
+  // The data as read at the frame (shared with the chain's cache, not copied): context objects
+  // evaluate their own quantities on it.
+  std::shared_ptr<const VectorField> data;
 };
+
+// A quantity (kQuantityNames) per point: of the glyphs' vectors (`glyphs`: magnitude,
+// components) or of the data (derived fields, named scalars). Throws DataError for an unknown
+// name (listing the data's scalars) and for a derived field without a grid.
+std::vector<float> evaluateQuantity(const std::string& name, const VectorField& glyphs,
+                                    const VectorField& data);
 
 // The quantities a scene can name, for the parser's messages.
 inline constexpr std::string_view kQuantityNames =
@@ -70,9 +79,6 @@ class FilterChain {
   TimeSeries& series() { return series_; }
 
  private:
-  std::vector<float> quantity(const std::string& name, const VectorField& glyphs,
-                              const VectorField& data) const;
-
   Scene scene_;
   std::unique_ptr<DataSource> source_;
   TimeSeries series_;

@@ -323,10 +323,125 @@ struct FilterSettings {
   bool operator==(const FilterSettings&) const = default;
 };
 
+// ------------------------------------------------------------------------------ context
+// Scene objects around the glyphs (thesis chapter 3), sharing their AO, shadows and
+// transparency. Colours are sRGB; a `field` names a quantity of the frame (the names of
+// glyphs.color_by: "magnitude", a component, a derived field, or a scalar of the data, such as
+// the quake basin's "vs").
+
+// [[context.isosurface]] (§3.2): marching tetrahedra on the grid, then CGAL.
+struct IsosurfaceSettings {
+  std::string field = "magnitude";
+  double value = 0.0;                  // the isovalue (required)
+  glm::dvec3 color{0.80, 0.72, 0.60};  // sand: sediment, the usual basin colour
+  std::optional<std::string> colorBy;  // colour by a second quantity instead, through `colormap`
+  std::string colormap = "viridis";
+  std::optional<glm::dvec2> colorRange;  // default: that quantity's range on the surface
+  double opacity = 1.0;
+  int smoothing = 0;                        // smoothing iterations after extraction
+  std::optional<std::int64_t> targetFaces;  // decimate to about this many triangles
+
+  bool operator==(const IsosurfaceSettings&) const = default;
+};
+
+// [[context.lattice]] (§3.1): lines through the (displaced) grid points.
+enum class LatticeKind { Full, Kelp };
+struct LatticeSettings {
+  LatticeKind kind = LatticeKind::Kelp;
+  double density = 12.0;               // §3.1: samples = max(⌊density·dim/max(dims)⌋, 2)
+  double radius = 0.08;                // tube radius, as a fraction of the glyph size
+  glm::dvec3 color{0.25, 0.45, 0.30};  // kelp green
+  double opacity = 1.0;
+
+  bool operator==(const LatticeSettings&) const = default;
+};
+
+// [[context.slice]] (§3.3.1): an axis-aligned plane through the grid, coloured by a field.
+struct SliceSettings {
+  int axis = 2;                    // 0, 1, 2 for "x", "y", "z": the plane's normal
+  std::optional<double> position;  // world coordinate along the axis; default: the grid's middle
+  std::string field = "magnitude";
+  std::string colormap = "viridis";
+  std::optional<glm::dvec2> colorRange;  // default: the field's robust range on the frame
+  double opacity = 1.0;
+
+  bool operator==(const SliceSettings&) const = default;
+};
+
+// [[context.plane]]: a rectangle origin + s·edge_u + t·edge_v, (s, t) in [0, 1]², showing an
+// image (a map, §6.1's geographic context) or a time-dependent 2-D field (a fault's slip rate,
+// §3.3.2), or one colour.
+enum class PlaneKind { Color, Map, Fault };
+struct PlaneSettings {
+  PlaneKind kind = PlaneKind::Color;
+  glm::dvec3 origin{0.0};
+  glm::dvec3 edgeU{1.0, 0.0, 0.0};
+  glm::dvec3 edgeV{0.0, 1.0, 0.0};
+  glm::dvec3 color{0.7, 0.7, 0.7};
+  std::filesystem::path image;  // map: any image OpenImageIO reads; (0, 0) at `origin`
+  DataSettings data;            // fault: a scalar (components = 1) file source, nx × ny × 1
+  std::string colormap = "inferno";
+  std::optional<glm::dvec2> colorRange;  // fault: default the field's range at the frame
+  double opacity = 1.0;
+
+  bool operator==(const PlaneSettings&) const = default;
+};
+
+// [context.box]: the data's bounding box as thin tubes.
+struct BoxSettings {
+  bool enabled = false;
+  double radius = 0.05;  // a fraction of the glyph size
+  glm::dvec3 color{0.1, 0.1, 0.1};
+
+  bool operator==(const BoxSettings&) const = default;
+};
+
+struct ContextSettings {
+  std::vector<IsosurfaceSettings> isosurfaces;
+  std::vector<LatticeSettings> lattices;
+  std::vector<SliceSettings> slices;
+  std::vector<PlaneSettings> planes;
+  BoxSettings box;
+
+  bool operator==(const ContextSettings&) const = default;
+};
+
+// [colorbar]: the legend of the glyphs' colormap and range (tracer/colorbar.h).
+enum class Corner { TopLeft, TopRight, BottomLeft, BottomRight };
+enum class BarOrientation { Vertical, Horizontal };
+struct ColorbarSettings {
+  bool enabled = false;
+  std::optional<std::string> title;  // default: the color_by quantity
+  std::string units;
+  Corner corner = Corner::TopRight;
+  BarOrientation orientation = BarOrientation::Vertical;
+  double length = 0.4;          // of the image's height (vertical) or width (horizontal)
+  double thickness = 0.025;     // of the image's shorter side
+  std::string format = "auto";  // or a printf format such as "%.2f"
+  bool background = true;       // a translucent box behind it
+  std::optional<std::filesystem::path> svg;  // also write the legend as SVG here
+
+  bool operator==(const ColorbarSettings&) const = default;
+};
+
+// Depth cues (§3.5, §3.6): both fall off linearly from `start` to `end` (distances from the
+// camera, world units; default: the nearest and farthest glyph) down to `minimum`.
+struct DepthCueSettings {
+  bool enabled = false;
+  std::optional<double> start;
+  std::optional<double> end;
+  double minimum = 0.2;
+
+  bool operator==(const DepthCueSettings&) const = default;
+};
+
+enum class AoMode { Darken, Lighten };
+
 struct AmbientOcclusionSettings {
   int samples = 16;                // AO rays per camera sample
   std::optional<double> distance;  // max occluder distance; default 4 × glyph size
   double strength = 1.0;           // 0 = no AO, 1 = full
+  AoMode mode = AoMode::Darken;    // §5.5.1's print-friendly AO lightens toward white instead
 
   bool operator==(const AmbientOcclusionSettings&) const = default;
 };
@@ -343,6 +458,8 @@ struct LightingSettings {
   double ambient = 0.6;
   AmbientOcclusionSettings ao;
   DirectionalLightSettings light;
+  DepthCueSettings fog;          // §3.5 "fog of science": opacity falls off with distance
+  DepthCueSettings attenuation;  // §3.6: light falls off with distance
 
   bool operator==(const LightingSettings&) const = default;
 };
@@ -355,6 +472,8 @@ struct Scene {
   DataSettings data;
   FilterSettings filters;
   GlyphSettings glyphs;
+  ContextSettings context;
+  ColorbarSettings colorbar;
   LightingSettings lighting;
 
   std::filesystem::path sourcePath;  // the scene file; empty for scenes built in code

@@ -131,6 +131,34 @@ constexpr std::array kAutoRangeNames{
     EnumName<AutoRange>{"frame", AutoRange::Frame},
     EnumName<AutoRange>{"series", AutoRange::Series},
 };
+constexpr std::array kLatticeKindNames{
+    EnumName<LatticeKind>{"full", LatticeKind::Full},
+    EnumName<LatticeKind>{"kelp", LatticeKind::Kelp},
+};
+constexpr std::array kAxisNames{
+    EnumName<int>{"x", 0},
+    EnumName<int>{"y", 1},
+    EnumName<int>{"z", 2},
+};
+constexpr std::array kPlaneKindNames{
+    EnumName<PlaneKind>{"color", PlaneKind::Color},
+    EnumName<PlaneKind>{"map", PlaneKind::Map},
+    EnumName<PlaneKind>{"fault", PlaneKind::Fault},
+};
+constexpr std::array kCornerNames{
+    EnumName<Corner>{"top-left", Corner::TopLeft},
+    EnumName<Corner>{"top-right", Corner::TopRight},
+    EnumName<Corner>{"bottom-left", Corner::BottomLeft},
+    EnumName<Corner>{"bottom-right", Corner::BottomRight},
+};
+constexpr std::array kBarOrientationNames{
+    EnumName<BarOrientation>{"vertical", BarOrientation::Vertical},
+    EnumName<BarOrientation>{"horizontal", BarOrientation::Horizontal},
+};
+constexpr std::array kAoModeNames{
+    EnumName<AoMode>{"darken", AoMode::Darken},
+    EnumName<AoMode>{"lighten", AoMode::Lighten},
+};
 constexpr std::array kOrientationMetricNames{
     EnumName<OrientationMetric>{"spherical", OrientationMetric::Spherical},
     EnumName<OrientationMetric>{"angle", OrientationMetric::Angle},
@@ -603,6 +631,21 @@ class TableReader {
     for (int i = 0; i < 3; ++i)
       v[i] = static_cast<int>(toInteger(*a.get(i), elementKey(full, i), range));
     return v;
+  }
+
+  // [[key]] entries, each a table named key[i] in messages; none when absent.
+  std::vector<TableReader> tables(std::string_view key) {
+    const toml::node* n = take(key, /*isTable=*/true);
+    std::vector<TableReader> out;
+    if (n == nullptr) return out;
+    const toml::array* a = n->as_array();
+    const std::string full = fullKey(key);
+    if (a == nullptr || !a->is_array_of_tables())
+      fail(n, full, "expected an array of tables, found " + describeFound(*n),
+           allowed("one [[" + full + "]] section per object"));
+    for (std::size_t i = 0; i < a->size(); ++i)
+      out.emplace_back(*origins_, a->get(i)->as_table(), elementKey(full, i));
+    return out;
   }
 
   TableReader table(std::string_view key) {
@@ -1348,6 +1391,163 @@ void readFilters(TableReader r, FilterSettings& f) {
   r.finish();
 }
 
+// Context objects ([[context.*]], [context.box]) and the colour legend ([colorbar]).
+constexpr std::size_t kMaxContextObjects = 64;  // per kind: a figure, not a scene graph
+constexpr double kMaxLatticeDensity = 1e6;
+
+std::string readQuantity(TableReader& r, std::string_view key, std::string fallback) {
+  std::string name = r.string(key, std::move(fallback), kQuantityNames);
+  if (name.empty())
+    r.fail(r.node(key), r.fullKey(key), "the name is empty", allowed(kQuantityNames));
+  return name;
+}
+
+std::optional<glm::dvec2> readRange(TableReader& r, std::string_view key) {
+  auto range = r.optionalVec2(key, kAnyFinite);
+  if (range && !(range->x < range->y))
+    r.fail(r.node(key), r.fullKey(key),
+           "the low end " + formatNumber(range->x) + " is not below the high end " +
+               formatNumber(range->y),
+           allowed("[lo, hi] with lo < hi"));
+  return range;
+}
+
+std::string readColormap(TableReader& r, std::string fallback) {
+  static const std::vector<std::string> kNames = materials::Colormap::names();
+  return r.choice("colormap", kNames, std::move(fallback));
+}
+
+template <class T>
+std::vector<TableReader> contextTables(TableReader& r, std::string_view key) {
+  std::vector<TableReader> tables = r.tables(key);
+  if (tables.size() > kMaxContextObjects)
+    r.fail(r.node(key), r.fullKey(key), std::to_string(tables.size()) + " objects are too many",
+           allowed("at most " + std::to_string(kMaxContextObjects)));
+  return tables;
+}
+
+void readContext(TableReader r, ContextSettings& c, const fs::path& baseDir) {
+  for (TableReader& t : contextTables<IsosurfaceSettings>(r, "isosurface")) {
+    IsosurfaceSettings iso;
+    iso.field = readQuantity(t, "field", iso.field);
+    if (t.node("value") == nullptr)
+      t.fail(t.raw(), t.fullKey("value"), "missing: the isovalue is required",
+             allowed("a finite number in the units of `field`"));
+    iso.value = t.number("value", kAnyFinite, iso.value);
+    iso.color = t.vec3("color", kUnitInterval, iso.color);
+    if (t.node("color_by") != nullptr)
+      iso.colorBy = readQuantity(t, "color_by", "");
+    else
+      t.string("color_by", "", kQuantityNames);
+    iso.colormap = readColormap(t, iso.colormap);
+    iso.colorRange = readRange(t, "color_range");
+    iso.opacity = t.number("opacity", openClosed(0.0, 1.0), iso.opacity);
+    iso.smoothing = t.integer("smoothing", IntRange{0, 1000}, iso.smoothing);
+    if (t.node("target_faces") != nullptr)
+      iso.targetFaces = t.integer("target_faces", IntRange{4, kInt64Max}, std::int64_t{4});
+    else
+      t.integer("target_faces", IntRange{4, kInt64Max}, std::int64_t{4});
+    t.finish();
+    c.isosurfaces.push_back(iso);
+  }
+  for (TableReader& t : contextTables<LatticeSettings>(r, "lattice")) {
+    LatticeSettings l;
+    l.kind = t.choice("kind", kLatticeKindNames, l.kind);
+    l.density = t.number("density", openClosed(0.0, kMaxLatticeDensity), l.density);
+    l.radius = t.number("radius", kPositive, l.radius);
+    l.color = t.vec3("color", kUnitInterval, l.color);
+    l.opacity = t.number("opacity", openClosed(0.0, 1.0), l.opacity);
+    t.finish();
+    c.lattices.push_back(l);
+  }
+  for (TableReader& t : contextTables<SliceSettings>(r, "slice")) {
+    SliceSettings sl;
+    sl.axis = t.choice("axis", kAxisNames, sl.axis);
+    sl.position = t.optionalNumber("position", kAnyFinite);
+    sl.field = readQuantity(t, "field", sl.field);
+    sl.colormap = readColormap(t, sl.colormap);
+    sl.colorRange = readRange(t, "color_range");
+    sl.opacity = t.number("opacity", openClosed(0.0, 1.0), sl.opacity);
+    t.finish();
+    c.slices.push_back(sl);
+  }
+  for (TableReader& t : contextTables<PlaneSettings>(r, "plane")) {
+    PlaneSettings pl;
+    pl.kind = t.choice("kind", kPlaneKindNames, pl.kind);
+    pl.origin = t.vec3("origin", kAnyFinite, pl.origin);
+    pl.edgeU = t.vec3("edge_u", kAnyFinite, pl.edgeU);
+    pl.edgeV = t.vec3("edge_v", kAnyFinite, pl.edgeV);
+    if (glm::length(glm::cross(pl.edgeU, pl.edgeV)) == 0.0)
+      t.fail(t.node("edge_v") != nullptr ? t.node("edge_v") : t.raw(), t.fullKey("edge_v"),
+             "edge_u and edge_v span no area", allowed("two non-parallel, non-zero edges"));
+    pl.color = t.vec3("color", kUnitInterval, pl.color);
+    const std::string image = t.string("image", "", "an image file OpenImageIO reads");
+    if (!image.empty()) pl.image = resolvedPath(image, baseDir);
+    if (pl.kind == PlaneKind::Map && image.empty())
+      t.fail(t.raw(), t.fullKey("image"), "missing: a map plane shows an image",
+             allowed("an image file OpenImageIO reads (PNG, TIFF, JPEG, EXR, ...)"));
+    TableReader data = t.table("data");
+    if (pl.kind == PlaneKind::Fault) {
+      if (data.raw() == nullptr)
+        t.fail(t.raw(), t.fullKey("data"), "missing: a fault plane shows a 2-D field",
+               allowed("a [" + t.fullKey("data") +
+                       "] table with source = \"raw\", \"npy\" or \"vtk\" and components = 1"));
+      pl.data.source = DataSourceKind::Raw;
+      readData(data, pl.data, baseDir);
+      const int components = pl.data.source == DataSourceKind::Raw   ? pl.data.raw.components
+                             : pl.data.source == DataSourceKind::Npy ? pl.data.npy.components
+                             : pl.data.source == DataSourceKind::Vtk ? pl.data.vtk.components
+                                                                     : 0;
+      if (components != 1)
+        t.fail(data.raw(), data.fullKey("source"),
+               "a fault plane needs a scalar file source (components = 1)",
+               allowed("source = \"raw\", \"npy\" or \"vtk\" with components = 1"));
+    }
+    pl.colormap = readColormap(t, pl.colormap);
+    pl.colorRange = readRange(t, "color_range");
+    pl.opacity = t.number("opacity", openClosed(0.0, 1.0), pl.opacity);
+    t.finish();
+    c.planes.push_back(pl);
+  }
+  TableReader box = r.table("box");
+  c.box.enabled = box.boolean("enabled", box.raw() != nullptr);
+  c.box.radius = box.number("radius", kPositive, c.box.radius);
+  c.box.color = box.vec3("color", kUnitInterval, c.box.color);
+  box.finish();
+  r.finish();
+}
+
+void readColorbar(TableReader r, ColorbarSettings& b, const fs::path& baseDir) {
+  b.enabled = r.boolean("enabled", r.raw() != nullptr);
+  if (r.node("title") != nullptr)
+    b.title = r.string("title", "", "any text");
+  else
+    r.string("title", "", "any text");
+  b.units = r.string("units", b.units, "any text, e.g. \"m/s\"");
+  b.corner = r.choice("corner", kCornerNames, b.corner);
+  b.orientation = r.choice("orientation", kBarOrientationNames, b.orientation);
+  b.length = r.number("length", openClosed(0.0, 1.0), b.length);
+  b.thickness = r.number("thickness", openClosed(0.0, 0.5), b.thickness);
+  b.format =
+      r.string("format", b.format, "\"auto\" or a printf format for one double, e.g. \"%.2f\"");
+  b.background = r.boolean("background", b.background);
+  const std::string svg = r.string("svg", "", "a file name ending in .svg");
+  if (!svg.empty()) b.svg = resolvedPath(svg, baseDir);
+  r.finish();
+}
+
+void readDepthCue(TableReader r, DepthCueSettings& d) {
+  d.enabled = r.boolean("enabled", r.raw() != nullptr);
+  d.start = r.optionalNumber("start", atLeast(0.0));
+  d.end = r.optionalNumber("end", kPositive);
+  if (d.start && d.end && !(*d.start < *d.end))
+    r.fail(r.node("end"), r.fullKey("end"),
+           "end " + formatNumber(*d.end) + " is not beyond start " + formatNumber(*d.start),
+           allowed("start < end"));
+  d.minimum = r.number("minimum", kUnitInterval, d.minimum);
+  r.finish();
+}
+
 void readLighting(TableReader r, LightingSettings& l) {
   l.ambient = r.number("ambient", closed(0.0, kMaxCoefficient), l.ambient);
 
@@ -1355,6 +1555,7 @@ void readLighting(TableReader r, LightingSettings& l) {
   l.ao.samples = ao.integer("samples", kAoSamples, l.ao.samples);
   l.ao.distance = ao.optionalNumber("distance", kPositive);
   l.ao.strength = ao.number("strength", kUnitInterval, l.ao.strength);
+  l.ao.mode = ao.choice("mode", kAoModeNames, l.ao.mode);
   ao.finish();
 
   TableReader light = r.table("light");
@@ -1365,6 +1566,8 @@ void readLighting(TableReader r, LightingSettings& l) {
   l.light.intensity = light.number("intensity", closed(0.0, kMaxLightIntensity), l.light.intensity);
   l.light.shadows = light.boolean("shadows", l.light.shadows);
   light.finish();
+  readDepthCue(r.table("fog"), l.fog);
+  readDepthCue(r.table("attenuation"), l.attenuation);
   r.finish();
 }
 
@@ -1377,6 +1580,8 @@ Scene readScene(TableReader r, const fs::path& baseDir) {
   readData(r.table("data"), s.data, baseDir);
   readFilters(r.table("filters"), s.filters);
   readGlyphs(r.table("glyphs"), s.glyphs);
+  readContext(r.table("context"), s.context, baseDir);
+  readColorbar(r.table("colorbar"), s.colorbar, baseDir);
   if (s.glyphs.autoRange == AutoRange::Series && s.data.source == DataSourceKind::Quake) {
     TableReader g = r.table("glyphs");
     g.fail(g.node("auto_range"), g.fullKey("auto_range"),
@@ -1577,13 +1782,105 @@ toml::table writeGlyphs(const GlyphSettings& g) {
   return t;
 }
 
+toml::table writeDepthCue(const DepthCueSettings& d) {
+  toml::table t{{"enabled", d.enabled}, {"minimum", d.minimum}};
+  setIf(t, "start", d.start);
+  setIf(t, "end", d.end);
+  return t;
+}
+
 toml::table writeLighting(const LightingSettings& l) {
-  toml::table ao{{"samples", l.ao.samples}, {"strength", l.ao.strength}};
+  toml::table ao{{"samples", l.ao.samples},
+                 {"strength", l.ao.strength},
+                 {"mode", nameOf(kAoModeNames, l.ao.mode)}};
   setIf(ao, "distance", l.ao.distance);
   toml::table light{{"direction", toArray(l.light.direction)},
                     {"intensity", l.light.intensity},
                     {"shadows", l.light.shadows}};
-  return toml::table{{"ambient", l.ambient}, {"ao", std::move(ao)}, {"light", std::move(light)}};
+  return toml::table{{"ambient", l.ambient},
+                     {"ao", std::move(ao)},
+                     {"light", std::move(light)},
+                     {"fog", writeDepthCue(l.fog)},
+                     {"attenuation", writeDepthCue(l.attenuation)}};
+}
+
+void setRange(toml::table& t, const std::optional<glm::dvec2>& range) {
+  if (range) t.insert_or_assign("color_range", toArray(*range));
+}
+
+toml::table writeContext(const ContextSettings& c) {
+  toml::table out;
+  if (!c.isosurfaces.empty()) {
+    toml::array a;
+    for (const IsosurfaceSettings& iso : c.isosurfaces) {
+      toml::table t{{"field", iso.field},          {"value", iso.value},
+                    {"color", toArray(iso.color)}, {"colormap", iso.colormap},
+                    {"opacity", iso.opacity},      {"smoothing", iso.smoothing}};
+      if (iso.colorBy) t.insert_or_assign("color_by", *iso.colorBy);
+      setRange(t, iso.colorRange);
+      if (iso.targetFaces) t.insert_or_assign("target_faces", *iso.targetFaces);
+      a.push_back(std::move(t));
+    }
+    out.insert_or_assign("isosurface", std::move(a));
+  }
+  if (!c.lattices.empty()) {
+    toml::array a;
+    for (const LatticeSettings& l : c.lattices)
+      a.push_back(toml::table{{"kind", nameOf(kLatticeKindNames, l.kind)},
+                              {"density", l.density},
+                              {"radius", l.radius},
+                              {"color", toArray(l.color)},
+                              {"opacity", l.opacity}});
+    out.insert_or_assign("lattice", std::move(a));
+  }
+  if (!c.slices.empty()) {
+    toml::array a;
+    for (const SliceSettings& sl : c.slices) {
+      toml::table t{{"axis", nameOf(kAxisNames, sl.axis)},
+                    {"field", sl.field},
+                    {"colormap", sl.colormap},
+                    {"opacity", sl.opacity}};
+      setIf(t, "position", sl.position);
+      setRange(t, sl.colorRange);
+      a.push_back(std::move(t));
+    }
+    out.insert_or_assign("slice", std::move(a));
+  }
+  if (!c.planes.empty()) {
+    toml::array a;
+    for (const PlaneSettings& pl : c.planes) {
+      toml::table t{{"kind", nameOf(kPlaneKindNames, pl.kind)},
+                    {"origin", toArray(pl.origin)},
+                    {"edge_u", toArray(pl.edgeU)},
+                    {"edge_v", toArray(pl.edgeV)},
+                    {"color", toArray(pl.color)},
+                    {"colormap", pl.colormap},
+                    {"opacity", pl.opacity}};
+      if (!pl.image.empty()) t.insert_or_assign("image", pl.image.string());
+      if (pl.kind == PlaneKind::Fault) t.insert_or_assign("data", writeData(pl.data));
+      setRange(t, pl.colorRange);
+      a.push_back(std::move(t));
+    }
+    out.insert_or_assign("plane", std::move(a));
+  }
+  out.insert_or_assign("box", toml::table{{"enabled", c.box.enabled},
+                                          {"radius", c.box.radius},
+                                          {"color", toArray(c.box.color)}});
+  return out;
+}
+
+toml::table writeColorbar(const ColorbarSettings& b) {
+  toml::table t{{"enabled", b.enabled},
+                {"units", b.units},
+                {"corner", nameOf(kCornerNames, b.corner)},
+                {"orientation", nameOf(kBarOrientationNames, b.orientation)},
+                {"length", b.length},
+                {"thickness", b.thickness},
+                {"format", b.format},
+                {"background", b.background}};
+  if (b.title) t.insert_or_assign("title", *b.title);
+  if (b.svg) t.insert_or_assign("svg", b.svg->string());
+  return t;
 }
 
 std::string readFile(const fs::path& file) {
@@ -1654,6 +1951,8 @@ std::string toToml(const Scene& scene) {
                    {"data", writeData(scene.data)},
                    {"filters", writeFilters(scene.filters)},
                    {"glyphs", writeGlyphs(scene.glyphs)},
+                   {"context", writeContext(scene.context)},
+                   {"colorbar", writeColorbar(scene.colorbar)},
                    {"lighting", writeLighting(scene.lighting)}};
   // Basic strings only: toml++ 3.3 writes literal and multi-line strings that do not read back
   // (parsing drops a leading newline, and a ''' inside ends the string early).

@@ -415,6 +415,56 @@ TEST(Cli, RawFileSeriesRendersAndReportsBadData) {
                 "v.bin");
 }
 
+TEST(Cli, ColorbarIsCompositedAndWrittenAsSvg) {
+  TempDir dir;
+  const fs::path plain = dir / "plain.png";
+  const fs::path legend = dir / "legend.png";
+  const fs::path svg = dir / "legend.svg";
+  // Big enough that the legend's minimum pixel sizes leave the far corner free.
+  const std::string base = "render " + quote(kExample) +
+                           " --width 480 --height 320 --samples 1 --set lighting.ao.samples=1 "
+                           "--quiet";
+  ASSERT_EQ(glyphtrace(base + " -o " + quote(plain.string())).code, 0);
+  const RunResult r =
+      glyphtrace(base + " -o " + quote(legend.string()) + " --set colorbar.enabled=true" +
+                 " --set colorbar.corner=bottom-left --set 'colorbar.units=\"m/s\"' --set " +
+                 quote("colorbar.svg=\"" + svg.string() + "\""));
+  ASSERT_EQ(r.code, 0) << r.err;
+  // The legend changes the bottom-left corner and leaves the top-right one alone.
+  auto a = openImage(plain);
+  auto b = openImage(legend);
+  ASSERT_TRUE(a && b);
+  const std::vector<float> pa = pixelsOf(*a);
+  const std::vector<float> pb = pixelsOf(*b);
+  const int w = a->spec().width, h = a->spec().height, c = a->spec().nchannels;
+  const auto differs = [&](int x0, int y0, int x1, int y1) {
+    for (int y = y0; y < y1; ++y)
+      for (int x = x0; x < x1; ++x)
+        for (int k = 0; k < c; ++k) {
+          const std::size_t i = (static_cast<std::size_t>(y) * w + x) * c + k;
+          if (pa[i] != pb[i]) return true;
+        }
+    return false;
+  };
+  EXPECT_TRUE(differs(0, h / 2, w / 4, h));
+  EXPECT_FALSE(differs(w / 2, 0, w, h / 3));
+  const std::string text = readFile(svg);
+  EXPECT_NE(text.find("<svg"), std::string::npos);
+  EXPECT_NE(text.find("m/s"), std::string::npos);
+  EXPECT_NE(text.find("</svg>"), std::string::npos);
+}
+
+TEST(Cli, BlocksNotYetDrawnAreRefusedNotIgnored) {
+  TempDir dir;
+  writeFile(dir / "ctx.toml",
+            "[output]\nwidth = 32\nheight = 24\n[data]\ndims = [8, 6, 5]\n"
+            "[[context.isosurface]]\nvalue = 0.001\n");
+  expectFailure(dir,
+                "render " + quote((dir / "ctx.toml").string()) + " -o " +
+                    quote((dir / "out.png").string()) + " --quiet",
+                "[[context.isosurface]]: parsed and validated, but not drawn");
+}
+
 TEST(Cli, PlainProgressLinesWhenNotATerminal) {
   TempDir dir;
   const RunResult r =

@@ -253,15 +253,17 @@ TEST(SceneErrors, UnknownKeysInNestedTables) {
                "time, timestep, time_start, time_step, dims, spacing, origin, vp, vs, density, "
                "moment, stf, duration, "
                "strike, dip, rake, source_position"));
-  EXPECT_TRUE(contains(errorOf("top = 1\n"),
-                       "t.toml:1:1: top: unknown key; the top level takes: format, seed, "
-                       "[output], [camera], [data], [filters], [glyphs], [lighting]"));
+  EXPECT_TRUE(contains(
+      errorOf("top = 1\n"),
+      "t.toml:1:1: top: unknown key; the top level takes: format, seed, "
+      "[output], [camera], [data], [filters], [glyphs], [context], [colorbar], [lighting]"));
 }
 
 TEST(SceneErrors, UnknownTables) {
   EXPECT_EQ(errorOf("[outptu]\nwidth = 3\n"),
             "t.toml:1:2: outptu: unknown table (did you mean 'output'?); the top level takes: "
-            "format, seed, [output], [camera], [data], [filters], [glyphs], [lighting]");
+            "format, seed, [output], [camera], [data], [filters], [glyphs], [context], [colorbar], "
+            "[lighting]");
   EXPECT_TRUE(contains(errorOf("[glyphs]\nshape = \"sphere\"\n[glyphs.dipol]\nka = 1\n"),
                        "t.toml:3:9: glyphs.dipol: unknown table (did you mean 'dipole'?); "
                        "[glyphs] takes: shape,"));
@@ -795,8 +797,13 @@ TEST(SceneRoundTrip, DefaultAndFullScenes) {
 TEST(SceneRoundTrip, UnsetOptionalsAreOmitted) {
   const std::string text = toToml(Scene{});
   for (const char* key : {"position", "look_at", "view_height", "source_position",
-                          "\nsize =", "magnitude_max", "color_range", "\ncolor =", "distance"})
+                          "\nsize =", "magnitude_max", "color_range", "distance"})
     EXPECT_FALSE(contains(text, key)) << key;
+  // glyphs.color (context objects have colours of their own).
+  const std::size_t glyphs = text.find("\n[glyphs]\n");
+  ASSERT_NE(glyphs, std::string::npos);
+  const std::string glyphTable = text.substr(glyphs, text.find("\n\n", glyphs + 1) - glyphs);
+  EXPECT_FALSE(contains(glyphTable, "\ncolor =")) << glyphTable;
 }
 
 TEST(SceneRoundTrip, FloatsAndStringsSurviveExactly) {
@@ -1117,6 +1124,66 @@ TEST(DataFiles, QuakeBasinParsesRoundTripsAndChecksItsSpeeds) {
                        "data.basin.vs_floor: the speeds must rise from the sediment to the rock"));
   EXPECT_TRUE(contains(errorOf("[data]\nsource = \"npy\"\nfile = \"v.npy\"\n[data.basin]\n"),
                        "only allowed with data.source = \"quake\""));
+}
+
+TEST(Context, ObjectsColorbarAndDepthCuesParseAndRoundTrip) {
+  const Scene s = parseScene(
+      "[data.basin]\n"
+      "[[context.isosurface]]\nfield = \"vs\"\nvalue = 2500\nopacity = 0.4\nsmoothing = 3\n"
+      "target_faces = 20000\n"
+      "[[context.isosurface]]\nvalue = 0.1\ncolor_by = \"vs\"\ncolormap = \"magma\"\n"
+      "[[context.lattice]]\nkind = \"full\"\ndensity = 5\n"
+      "[[context.slice]]\naxis = \"y\"\nposition = 1500\nfield = \"vs\"\ncolor_range = [500, "
+      "3500]\n"
+      "[[context.plane]]\nkind = \"map\"\nimage = \"map.png\"\norigin = [0, 0, 2300]\n"
+      "edge_u = [5500, 0, 0]\nedge_v = [0, 3300, 0]\n"
+      "[[context.plane]]\nkind = \"fault\"\n[context.plane.data]\nsource = \"npy\"\n"
+      "file = \"slip_%03d.npy\"\ncomponents = 1\n"
+      "[context.box]\n"
+      "[colorbar]\ntitle = \"|v|\"\nunits = \"m/s\"\ncorner = \"bottom-left\"\nsvg = "
+      "\"legend.svg\"\n"
+      "[lighting.fog]\nstart = 100\nend = 9000\n[lighting.ao]\nmode = \"lighten\"\n",
+      "t.toml", {}, "/figs");
+  const ContextSettings& c = s.context;
+  ASSERT_EQ(c.isosurfaces.size(), 2u);
+  EXPECT_EQ(c.isosurfaces[0].field, "vs");
+  EXPECT_EQ(c.isosurfaces[0].value, 2500.0);
+  EXPECT_EQ(c.isosurfaces[0].targetFaces, 20000);
+  EXPECT_EQ(c.isosurfaces[1].colorBy, "vs");
+  ASSERT_EQ(c.lattices.size(), 1u);
+  EXPECT_EQ(c.lattices[0].kind, LatticeKind::Full);
+  ASSERT_EQ(c.slices.size(), 1u);
+  EXPECT_EQ(c.slices[0].axis, 1);
+  ASSERT_EQ(c.planes.size(), 2u);
+  EXPECT_EQ(c.planes[0].image, "/figs/map.png");
+  EXPECT_EQ(c.planes[1].data.npy.file.pattern, "/figs/slip_%03d.npy");
+  EXPECT_TRUE(c.box.enabled);
+  EXPECT_TRUE(s.colorbar.enabled);
+  EXPECT_EQ(s.colorbar.corner, Corner::BottomLeft);
+  EXPECT_EQ(s.colorbar.svg, "/figs/legend.svg");
+  EXPECT_TRUE(s.lighting.fog.enabled);
+  EXPECT_FALSE(s.lighting.attenuation.enabled);
+  EXPECT_EQ(s.lighting.ao.mode, AoMode::Lighten);
+  expectSameScene(parseScene(toToml(s), "again.toml"), s);
+}
+
+TEST(Context, MistakesAreNamed) {
+  EXPECT_TRUE(contains(errorOf("[[context.isosurface]]\nfield = \"vs\"\n"),
+                       "context.isosurface[0].value: missing: the isovalue is required"));
+  EXPECT_TRUE(contains(errorOf("[[context.plane]]\nkind = \"map\"\n"),
+                       "context.plane[0].image: missing: a map plane shows an image"));
+  EXPECT_TRUE(contains(errorOf("[[context.plane]]\nkind = \"fault\"\n"),
+                       "context.plane[0].data: missing: a fault plane shows a 2-D field"));
+  EXPECT_TRUE(contains(errorOf("[[context.plane]]\nedge_u = [1, 0, 0]\nedge_v = [2, 0, 0]\n"),
+                       "context.plane[0].edge_v: edge_u and edge_v span no area"));
+  EXPECT_TRUE(contains(errorOf("[[context.lattice]]\ndensity = 0\n"),
+                       "context.lattice[0].density: 0 is out of range"));
+  EXPECT_TRUE(contains(errorOf("[context]\nisosurface = 3\n"),
+                       "context.isosurface: expected an array of tables"));
+  EXPECT_TRUE(contains(errorOf("[lighting.fog]\nstart = 10\nend = 5\n"),
+                       "lighting.fog.end: end 5 is not beyond start 10"));
+  EXPECT_TRUE(contains(errorOf("[colorbar]\ncorner = \"middle\"\n"),
+                       "colorbar.corner: \"middle\" is not one of the choices"));
 }
 
 TEST(FiltersAndVisibility, KeysParseAndValidate) {

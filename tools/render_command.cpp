@@ -132,6 +132,8 @@ int runRender(const RenderOptions& o) {
     if (!o.output.empty()) scene.output.file = fs::absolute(o.output);
     const fs::path outputPath = scene.output.file;
     tracer::checkOutputWritable(outputPath);
+    if (scene.colorbar.enabled && scene.colorbar.svg)
+      tracer::checkFileWritable(*scene.colorbar.svg);
     tracer::resolvePixelType(tracer::formatForPath(outputPath), scene.output.pixelType);
 
     tracer::RenderControl control;
@@ -203,6 +205,13 @@ int runRender(const RenderOptions& o) {
         return 130;
       }
       reporter.finish(result.stats);
+      for (const std::string& w : result.warnings)
+        std::fprintf(stderr, "glyphtrace: warning: colorbar: %s\n", w.c_str());
+      if (frame.resolved.colorbar.svg) {
+        tracer::writeTextFile(*frame.resolved.colorbar.svg, tracer::colorbarSvgFor(frame));
+        if (!o.quiet)
+          std::fprintf(stderr, "glyphtrace: wrote %s\n", frame.resolved.colorbar.svg->c_str());
+      }
       tracer::writeImage(framePath, *result.film,
                          {frame.resolved.output.pixelType, frame.resolved.output.transparent},
                          tracer::metadataFor(frame));

@@ -6,6 +6,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <fstream>
 #include <system_error>
 
 #include <OpenImageIO/half.h>
@@ -138,11 +139,15 @@ scene::PixelType resolvePixelType(ImageFormat format, scene::PixelType requested
 }
 
 void checkOutputWritable(const fs::path& path) {
+  formatForPath(path);
+  checkFileWritable(path);
+}
+
+void checkFileWritable(const fs::path& path) {
   std::error_code ec;
   if (fs::is_directory(path, ec)) {
     throw OutputError(path.string() + ": cannot write: it is a folder");
   }
-  formatForPath(path);
   const fs::path dir = path.parent_path().empty() ? fs::path(".") : path.parent_path();
   if (!fs::is_directory(dir, ec)) {
     throw OutputError(path.string() + ": cannot write: folder '" + dir.string() +
@@ -259,6 +264,28 @@ void writeImage(const fs::path& path, const ImageFilm& film, const OutputOptions
     fs::remove(tmp, ec);
     throw OutputError(path.string() +
                       ": cannot move the finished image into place: " + ec.message());
+  }
+}
+
+void writeTextFile(const std::filesystem::path& path, const std::string& text) {
+  checkFileWritable(path);
+  const fs::path tmp = temporaryPathFor(path);
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out.write(text.data(), static_cast<std::streamsize>(text.size()));
+    out.flush();
+    if (!out) {
+      std::error_code ec;
+      fs::remove(tmp, ec);
+      throw OutputError(path.string() + ": cannot write the file");
+    }
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    throw OutputError(path.string() +
+                      ": cannot move the finished file into place: " + ec.message());
   }
 }
 

@@ -41,6 +41,8 @@ scene::PixelType resolvePixelType(ImageFormat format, scene::PixelType requested
 // Fails early (before rendering) when the output cannot be written: missing folder, a folder
 // in the way, no write permission, or an unsupported extension.
 void checkOutputWritable(const std::filesystem::path& path);
+// The same checks for any file (no image format): the folder exists and is writable.
+void checkFileWritable(const std::filesystem::path& path);
 
 struct ImageMetadata {
   std::string version;
@@ -60,5 +62,9 @@ void writeImage(const std::filesystem::path& path, const ImageFilm& film,
 
 // The temporary name used while writing `path` (same folder, same extension).
 std::filesystem::path temporaryPathFor(const std::filesystem::path& path);
+
+// Writes `text` (e.g. an SVG legend) to a temporary file beside `path` and renames it into
+// place, so a failure never leaves a half-written file; throws OutputError naming the path.
+void writeTextFile(const std::filesystem::path& path, const std::string& text);
 
 }  // namespace gt::tracer

@@ -61,6 +61,7 @@ PreparedFrame FrameSequence::prepare(std::optional<std::int64_t> timestep) {
   scene::resolveDefaults(frame.resolved, filtered, frame.stats, ranges);
   frame.glyphs = scene::buildGlyphs(frame.resolved, filtered, &frame.report);
   frame.field = std::move(filtered.field);
+  frame.data = std::move(filtered.data);
   return frame;
 }
 
@@ -127,8 +128,89 @@ ShadingSettings shadingSettingsFor(const scene::Scene& resolved) {
   return out;
 }
 
+std::optional<ColorbarSpec> colorbarSpecFor(const scene::Scene& resolved) {
+  const scene::ColorbarSettings& c = resolved.colorbar;
+  if (!c.enabled) return std::nullopt;
+  if (resolved.glyphs.color)
+    throw scene::SceneError(
+        "colorbar: the glyphs have one constant colour (glyphs.color), so there is no colormap "
+        "to explain; allowed: remove glyphs.color, or the [colorbar] table");
+  ColorbarSpec spec;
+  spec.enabled = true;
+  spec.title = c.title.value_or(resolved.glyphs.colorBy);
+  spec.units = c.units;
+  switch (c.corner) {
+    case scene::Corner::TopLeft:
+      spec.corner = ColorbarCorner::TopLeft;
+      break;
+    case scene::Corner::TopRight:
+      spec.corner = ColorbarCorner::TopRight;
+      break;
+    case scene::Corner::BottomLeft:
+      spec.corner = ColorbarCorner::BottomLeft;
+      break;
+    case scene::Corner::BottomRight:
+      spec.corner = ColorbarCorner::BottomRight;
+      break;
+  }
+  spec.orientation = c.orientation == scene::BarOrientation::Vertical
+                         ? ColorbarOrientation::Vertical
+                         : ColorbarOrientation::Horizontal;
+  spec.length = c.length;
+  spec.thickness = c.thickness;
+  spec.format = c.format;
+  spec.background = c.background;
+  try {
+    validateColorbarSpec(spec);
+  } catch (const std::invalid_argument& e) {
+    throw scene::SceneError(e.what());
+  }
+  return spec;
+}
+
+std::string colorbarSvgFor(const PreparedFrame& frame) {
+  const scene::Scene& s = frame.resolved;
+  const std::optional<ColorbarSpec> spec = colorbarSpecFor(s);
+  if (!spec) return {};
+  const glm::dvec2 range = s.glyphs.colorRange.value_or(glm::dvec2(0.0, 1.0));
+  return colorbarSvg(*spec, materials::Colormap::byName(s.glyphs.colormap), range.x, range.y,
+                     s.output.width, s.output.height);
+}
+
+namespace {
+
+// Scene blocks that are parsed and validated but that this build does not draw yet: an error,
+// never a silent no-op.
+void rejectUnrenderedBlocks(const scene::Scene& s) {
+  const scene::ContextSettings& c = s.context;
+  std::string what;
+  if (!c.isosurfaces.empty())
+    what = "[[context.isosurface]]";
+  else if (!c.lattices.empty())
+    what = "[[context.lattice]]";
+  else if (!c.slices.empty())
+    what = "[[context.slice]]";
+  else if (!c.planes.empty())
+    what = "[[context.plane]]";
+  else if (c.box.enabled)
+    what = "[context.box]";
+  else if (s.lighting.fog.enabled)
+    what = "[lighting.fog]";
+  else if (s.lighting.attenuation.enabled)
+    what = "[lighting.attenuation]";
+  else if (s.lighting.ao.mode != scene::AoMode::Darken)
+    what = "lighting.ao.mode = \"lighten\"";
+  if (!what.empty())
+    throw scene::SceneError(what +
+                            ": parsed and validated, but not drawn by this version of the tracer "
+                            "yet (docs/scene-format.md); allowed: remove it");
+}
+
+}  // namespace
+
 RenderResult renderFrame(const PreparedFrame& frame, const RenderControl& control) {
   const scene::Scene& s = frame.resolved;
+  rejectUnrenderedBlocks(s);
   const EmbreeScene embree(frame.glyphs, geometryParamsFor(s), control.threads,
                            opacityMappingFor(s.glyphs));
   const Camera camera(s.camera, s.output.width, s.output.height);
@@ -148,7 +230,17 @@ RenderResult renderFrame(const PreparedFrame& frame, const RenderControl& contro
   RenderResult result;
   result.film = std::make_unique<ImageFilm>(s.output.width, s.output.height);
   result.bvhSeconds = embree.buildSeconds();
-  result.stats = renderer.render(*result.film, control.progress, control.cancel);
+  if (const std::optional<ColorbarSpec> legend = colorbarSpecFor(s)) {
+    const glm::dvec2 range = s.glyphs.colorRange.value_or(glm::dvec2(0.0, 1.0));
+    const ColorbarRaster raster =
+        rasterizeColorbar(*legend, materials::Colormap::byName(s.glyphs.colormap), range.x, range.y,
+                          s.output.width, s.output.height);
+    result.warnings = raster.warnings;
+    ColorbarSink sink(*result.film, raster);
+    result.stats = renderer.render(sink, control.progress, control.cancel);
+  } else {
+    result.stats = renderer.render(*result.film, control.progress, control.cancel);
+  }
   return result;
 }
 

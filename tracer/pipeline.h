@@ -7,6 +7,8 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <string>
+#include <vector>
 
 #include <glm/vec2.hpp>
 
@@ -15,6 +17,7 @@
 #include "scene/glyph_set.h"
 #include "scene/scene.h"
 #include "scene/vector_field.h"
+#include "tracer/colorbar.h"
 #include "tracer/film.h"
 #include "tracer/image_output.h"
 #include "tracer/integrator.h"
@@ -23,8 +26,9 @@
 namespace gt::tracer {
 
 struct PreparedFrame {
-  scene::Scene resolved;  // every data-dependent default filled in
-  scene::VectorField field;
+  scene::Scene resolved;                           // every data-dependent default filled in
+  scene::VectorField field;                        // after the filters (displaced, oriented)
+  std::shared_ptr<const scene::VectorField> data;  // as read, for context objects
   scene::FieldStats stats;
   scene::GlyphSet glyphs;
   scene::GlyphBuildReport report;
@@ -63,9 +67,19 @@ struct RenderResult {
   std::unique_ptr<ImageFilm> film;
   RenderStats stats;
   double bvhSeconds = 0.0;
+  std::vector<std::string> warnings;  // e.g. legend text the font could not show
 };
 
+// The legend of the resolved scene's glyph colours ([colorbar]); nullopt when it is off.
+// Throws scene::SceneError when the glyphs have one constant colour (nothing to explain).
+std::optional<ColorbarSpec> colorbarSpecFor(const scene::Scene& resolved);
+
+// Renders the frame; with [colorbar], the legend is rasterised first (so a bad font fails
+// before the render) and composited into each tile as it leaves the renderer.
 RenderResult renderFrame(const PreparedFrame& frame, const RenderControl& control);
+
+// The legend as SVG, for [colorbar] svg = "...", laid out as for the frame's image size.
+std::string colorbarSvgFor(const PreparedFrame& frame);
 
 // Provenance for the image file: version, scene hash, resolved scene and seed.
 ImageMetadata metadataFor(const PreparedFrame& frame);
