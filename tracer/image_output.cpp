@@ -139,6 +139,11 @@ scene::PixelType resolvePixelType(ImageFormat format, scene::PixelType requested
 }
 
 void checkOutputWritable(const fs::path& path) {
+  std::error_code ec;
+  // A folder first: "it is a folder" says more than "no extension".
+  if (fs::is_directory(path, ec)) {
+    throw OutputError(path.string() + ": cannot write: it is a folder");
+  }
   formatForPath(path);
   checkFileWritable(path);
 }
