@@ -8,3 +8,25 @@ if(GLYPHTRACE_BUILD_TESTS)
   add_test(NAME bench_glyphs_quick COMMAND bench_glyphs --quick)
   set_tests_properties(bench_glyphs_quick PROPERTIES LABELS bench TIMEOUT 120)
 endif()
+
+add_executable(bench_load bench_load.cpp)
+target_link_libraries(bench_load PRIVATE gt_tracer)
+
+# A CI-sized run (a few seconds): it fails when the values read back differ from those written,
+# when the glyph count changes between runs or configurations, or when the skipped points are not
+# the NaN samples written. docs/performance.md has the full-size figures.
+if(GLYPHTRACE_BUILD_TESTS)
+  add_test(NAME bench_load_quick COMMAND bench_load --quick)
+  set_tests_properties(bench_load_quick PROPERTIES LABELS bench TIMEOUT 120)
+endif()
+
+add_executable(bench_isosurface bench_isosurface.cpp)
+target_link_libraries(bench_isosurface PRIVATE gt_geometry TBB::tbb)
+
+# A CI-sized run (a few seconds on a 64³ volume): it fails when the extraction differs between
+# one thread and all of them, or when decimation of a surface without border stops above its
+# face target. docs/performance.md has the 256³ figures.
+if(GLYPHTRACE_BUILD_TESTS)
+  add_test(NAME bench_isosurface_quick COMMAND bench_isosurface --quick)
+  set_tests_properties(bench_isosurface_quick PROPERTIES LABELS bench TIMEOUT 120)
+endif()

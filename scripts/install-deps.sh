@@ -7,6 +7,7 @@ packages=(
   g++ cmake make pkg-config
   libembree-dev libopenimageio-dev libopenexr-dev libtbb-dev libglm-dev
   libtomlplusplus-dev libcli11-dev libgtest-dev libssl-dev
+  libcgal-dev        # isosurface mesh processing (geometry/isosurface.cpp)
   fonts-dejavu-core  # colorbar text (tracer/colorbar.cpp)
   tachyon            # the peer renderer that bench/ compares against
 )

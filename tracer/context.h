@@ -1,0 +1,80 @@
+// Context objects (thesis chapter 3) as the tracer draws them: built once per frame from the
+// resolved scene and the frame's data, before any Embree type is involved.
+//
+// | scene block          | becomes                                        | colour |
+// |----------------------|------------------------------------------------|----------------------------|
+// | [[context.isosurface]] | a TriangleMesh (geometry/isosurface.h)       | constant, or color_by
+// per  | |                      |                                                | vertex through a
+// colormap  | | [[context.lattice]]  | round tubes through the displaced grid points  | constant |
+// |                      | (geometry/lattice.h)                           | | | [context.box] |
+// round tubes along the grid's 12 edges          | constant                   | | [[context.slice]]
+// | a rectangle across the grid                    | colormap of the field,     | | | | bilinear in
+// the plane      | | [[context.plane]]    | a rectangle origin + s·edge_u + t·edge_v       | one
+// colour, an image (map) | |                      | | or a 2-D field (fault)     |
+//
+// A slice cuts the grid at `position` along its axis; its field is interpolated linearly
+// between the two grid planes around it once, and bilinearly within the plane at each hit, and
+// the colormap is applied to the interpolated value (not to interpolated colours), so a pixel
+// shows exactly colormap(field(x)).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+
+#include "geometry/lattice.h"
+#include "geometry/mesh.h"
+#include "materials/colormap.h"
+#include "scene/scene.h"
+#include "scene/vector_field.h"
+
+namespace gt::tracer {
+
+// A rectangle origin + s·edgeU + t·edgeV, (s, t) in [0, 1]², with what it shows.
+struct ContextQuad {
+  glm::vec3 origin{0.0f};
+  glm::vec3 edgeU{1.0f, 0.0f, 0.0f};
+  glm::vec3 edgeV{0.0f, 1.0f, 0.0f};
+  // A scalar image of width × height samples at the corners of its cells (s = i / (width − 1)):
+  // coloured through `mapping` after bilinear interpolation. Empty: see `rgb`.
+  int width = 0;
+  int height = 0;
+  std::vector<float> values;
+  materials::ColorMapping mapping;
+  // An RGB image (linear), texel-centred, bilinear: a map. Empty with `values` empty too: the
+  // object's constant colour.
+  std::vector<glm::vec3> rgb;
+
+  // The colour at (s, t) in [0, 1]² (linear RGB); `fallback` when the quad shows no image. A
+  // NaN sample makes the point transparent-free grey: `fallback` as well.
+  glm::vec3 colorAt(glm::vec2 st, const glm::vec3& fallback) const;
+};
+
+struct ContextObject {
+  enum class Kind { Mesh, Tubes, Quad };
+  Kind kind = Kind::Mesh;
+  std::string label;      // "context.isosurface[0]", for messages and tests
+  glm::vec3 color{0.5f};  // linear RGB
+  float opacity = 1.0f;
+
+  geometry::TriangleMesh mesh;          // Kind::Mesh
+  std::vector<glm::vec3> vertexColors;  // Kind::Mesh with color_by (linear), else empty
+
+  geometry::LatticeLines tubes;  // Kind::Tubes
+  float radius = 0.0f;
+
+  ContextQuad quad;  // Kind::Quad
+};
+
+// Every context object of the resolved scene at this frame. `data` is the frame's data as read
+// (quantities, the grid), `glyphPositions` the glyphs' (displaced) positions, one per data
+// point, which lattices follow. Throws scene::DataError for a field the data lacks, or a
+// context object that needs a grid on scattered data.
+std::vector<ContextObject> buildContext(const scene::Scene& resolved,
+                                        const scene::VectorField& data,
+                                        const scene::VectorField& glyphs);
+
+}  // namespace gt::tracer
