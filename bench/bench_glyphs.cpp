@@ -24,8 +24,9 @@
 // Ray test: one primary ray per pixel centre; for every hit of the glyph path, S AO rays
 // (cosine-weighted hemisphere around the normal, directions from the Sampler exactly as
 // Integrator::ambientVisibility draws them), up to 4 · glyph size. The rays are generated once and
-// stored, so timings cover tracing only, and the glyph path and the built-in spheres trace the
-// very same rays. The glyph path skips its own glyph (ignoreGlyph, tnear 0); the built-in
+// stored, so timings cover tracing only (and, as in the integrator, one EmbreeScene::spawnAt per
+// hit for its S rays), and the glyph path and the built-in spheres trace the very same rays.
+// The glyph path skips its own glyph (the spawn point's, tnear 0); the built-in
 // spheres cannot skip a primitive without a filter callback, so their AO rays start at
 // tnear = 1e-3 (world units; radii are 0.25..0.5) instead.
 //
@@ -104,9 +105,10 @@ constexpr ShapeInfo kShapes[] = {
     {GlyphShape::Twig, "twig"},
 };
 
-// Twigs are Embree round linear curves; every other shape is the one user geometry.
+// Every shape is the one user geometry (twigs too: capsules since 2026-12-13, Embree round
+// linear curves before).
 std::string glyphLabel(const std::string& name) {
-  return name + (name == "twig" ? ", glyph (curve)" : ", glyph (user)");
+  return name + ", glyph (user)";
 }
 
 const char* shapeName(GlyphShape shape) {
@@ -496,6 +498,12 @@ std::vector<Ray> primaryRays(const gt::tracer::Camera& camera, int width, int he
     }
   }
   return rays;
+}
+
+// Consecutive AO rays of one hit share their start, which the timed loops, like
+// Integrator::ambientVisibility, locate on its glyph once (EmbreeScene::spawnAt).
+bool sameStart(const AoRay& a, const AoRay& b) {
+  return a.glyph == b.glyph && a.ray.origin == b.ray.origin;
 }
 
 // The AO rays of Integrator::ambientVisibility for camera sample 0 of every hit pixel.
@@ -904,8 +912,11 @@ ShapeResult rayTest(const Options& o, const std::string& name, const gt::tracer:
       refOccluded(nr);
   const Body glyphAo = [&](std::size_t b, std::size_t e) {
     std::uint64_t c = 0;
+    gt::tracer::SpawnPoint from;
     for (std::size_t i = b; i < e; ++i) {
-      glyphOccluded[i] = scene.occluded(ao[i].ray, 0.0f, aoDist, ao[i].glyph);
+      if (i == b || !sameStart(ao[i], ao[i - 1]))
+        from = scene.spawnAt(ao[i].glyph, ao[i].ray.origin);
+      glyphOccluded[i] = scene.occluded(ao[i].ray, 0.0f, aoDist, from);
       c += glyphOccluded[i];
     }
     return c;
@@ -920,9 +931,13 @@ ShapeResult rayTest(const Options& o, const std::string& name, const gt::tracer:
   };
   const Body referenceAo = [&](std::size_t b, std::size_t e) {
     std::uint64_t c = 0;
+    gt::tracer::SpawnPoint from;
     for (std::size_t i = b; i < e; ++i) {
       const AoRay& r = reference->ao[i];
-      refOccluded[i] = reference->scene->occluded(r.ray, 0.0f, aoDist, r.glyph);
+      if (i == b || !sameStart(r, reference->ao[i - 1])) {
+        from = reference->scene->spawnAt(r.glyph, r.ray.origin);
+      }
+      refOccluded[i] = reference->scene->occluded(r.ray, 0.0f, aoDist, from);
       c += refOccluded[i];
     }
     return c;
@@ -1093,7 +1108,10 @@ int runTachyonMode(const Options& o) {
   namespace fs = std::filesystem;
   const fs::path dir(o.tachyonDir);
   fs::create_directories(dir);
-  const GlyphSet glyphs = makeGlyphs(o.glyphs);
+  GlyphSet glyphs = makeGlyphs(o.glyphs);
+  // Tachyon's TEXDEF COLOR, linear; the glyph set stores it as sRGB8 (within half a step).
+  glyphs.color.assign(glyphs.count(),
+                      gt::scene::packColor(glm::vec3(static_cast<float>(kTachyonGrey)), 1.0f));
   const View view = makeView(o.glyphs);
   const gt::tracer::Camera camera = makeCamera(view, o.width, o.height);
 
@@ -1114,7 +1132,6 @@ int runTachyonMode(const Options& o) {
   gt::tracer::ShadingSettings shading;
   shading.texture = gt::materials::TextureKind::Diffuse;  // base colour, lit: AO only
   shading.ambient = 1.0f;                                 // colour = base · AO visibility
-  shading.coloring.constant = glm::vec3(kTachyonGrey);    // Tachyon's TEXDEF COLOR
   shading.aoSamples = o.aoSamples;
   shading.aoDistance = o.aoDistance;
   shading.aoStrength = 1.0f;

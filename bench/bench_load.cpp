@@ -584,8 +584,7 @@ void measureBvh(const Scene& scene, int threads) {
   print("resident_after_prepare_kib", statusKiB("VmRSS"));
   const auto embree = measured([&] {
     return std::make_unique<gt::tracer::EmbreeScene>(
-        frame.glyphs, gt::tracer::geometryParamsFor(frame.resolved), threads,
-        gt::tracer::opacityMappingFor(frame.resolved.glyphs));
+        frame.glyphs, gt::tracer::geometryParamsFor(frame.resolved), threads);
   });
   print("embree_peak_bytes", static_cast<std::uint64_t>(embree->peakEmbreeBytes()));
   printGlyphs(frame);

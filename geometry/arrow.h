@@ -32,6 +32,7 @@
 #include <glm/exponential.hpp>
 
 #include "geometry/ray.h"
+#include "geometry/texture_direction.h"
 
 namespace gt::geometry {
 
@@ -92,45 +93,131 @@ class Arrow {
   // computed parameter for the join plane, so a ray passing from shaft to head through the join
   // disc gets exactly touching intervals and no phantom crossing there. The ray is first moved to
   // its point nearest the glyph centre, so every quadratic sees coefficients of the glyph's own
-  // scale and sizes 1e-3…1e5 seen from far keep their precision.
+  // scale and sizes 1e-3…1e5 seen from far keep their precision. A line farther from the axis
+  // than the head's rim misses both pieces and is dropped before either is solved.
   ArrowCrossings Intersect(const Ray& ray, float tMin, float tMax) const {
     ArrowCrossings out;
     if (!(length_ > 0.0f)) return out;
-    const glm::vec3& d = ray.direction;
-    const glm::vec3 rel = ray.origin - center_;
-    const float shift = -glm::dot(rel, d);
-    const glm::vec3 o = (rel + shift * d) - baseOffset_ * axis_;  // relative to the shaft base
+    const Line line = lineOf(ray);
+    if (line.outsideRim) return out;
+    merge(shaftPiece(line), headPiece(line), line.shift, tMin, tMax, out);
+    return out;
+  }
 
-    const float ox = glm::dot(o, axis_);
-    const float dx = glm::dot(d, axis_);
-    const glm::vec3 qo = o - ox * axis_;
-    const glm::vec3 qd = d - dx * axis_;
+  // The crossings in (tMin, tMax) of a ray that starts on this arrow's surface and leaves it
+  // (an AO or shadow ray spawned where a ray met the arrow): those of Intersect(), for less
+  // work. `tolerance` is how far from the surface the start may have rounded, and tMin must
+  // exceed it. A ray that leaves a convex piece outwards never re-enters it, and the extended
+  // head cone r ≤ k·(length − x) contains the whole arrow, so only two outward starts can meet
+  // the arrow again: the shaft's side heading forward (only the head can be met) and the
+  // annulus heading back (only the shaft). Only that piece is solved; outward starts on the
+  // cone, on the base disc, or on the shaft heading back meet nothing. A start within
+  // `tolerance` of several patches (a rim) must leave every one of them; a ray that enters the
+  // arrow at its start, or starts farther than `tolerance` from the surface, gets Intersect().
+  // The one difference from Intersect(): a start that rounded inside a piece it leaves no
+  // longer finds that piece's exit just past tMin on a grazing ray (no surface is there).
+  ArrowCrossings IntersectFromSurface(const Ray& ray, float tMin, float tMax,
+                                      float tolerance) const {
+    return IntersectReaching(ray, tMin, tMax, Reachable(StartAt(ray.origin, tolerance), ray));
+  }
 
-    Interval shaft = slab(ox, dx, 0.0f, joinAt_);
-    Interval head = slab(ox, dx, joinAt_, length_);
-    shaft = shaft.meet(cylinder(qo, qd));
-    head = head.meet(cone(qo, qd, length_ - ox, -dx));
+  // IntersectFromSurface() in two steps, for rays that share their start (the AO rays of one
+  // shading point): where the start lies, which needs the arrow, once; then for each ray what it
+  // can reach, which needs only the Start, so a ray that reaches nothing never builds the arrow.
+  struct Start {
+    glm::vec3 axis;
+    glm::vec3 across;  // the start's offset from the axis
+    float coneTilt;    // headRadius·|across| / headLength: the cone normal's lean along the axis
+    bool onShaft, onAnnulus, onBase, onCone;
+  };
+  enum class Reach { Nothing, Head, Shaft, Both, Everything };
 
-    const Interval* first = &shaft;
-    const Interval* second = &head;
-    if (!first->empty() && !second->empty()) {
-      if (second->lo < first->lo) std::swap(first, second);
-      if (second->lo <= first->hi) {
-        add(out, first->lo, shift, tMin, tMax);
-        add(out, std::max(first->hi, second->hi), shift, tMin, tMax);
-        return out;
-      }
+  // The patches within `tolerance` of `origin`, in squared radii (no root unless the start may
+  // be on the cone).
+  Start StartAt(const glm::vec3& origin, float tolerance) const {
+    Start s{axis_, glm::vec3(0.0f), 0.0f, false, false, false, false};
+    if (!(length_ > 0.0f)) return s;
+    const glm::vec3 o = (origin - center_) - baseOffset_ * axis_;
+    const float x = glm::dot(o, axis_);
+    s.across = o - x * axis_;
+    const float r2 = glm::dot(s.across, s.across);
+    const auto square = [](float v) { return v * v; };
+    const float shaftInner = std::max(shaftRadius_ - tolerance, 0.0f);
+    const bool withinShaft = r2 <= square(shaftRadius_ + tolerance);
+    s.onShaft =
+        withinShaft && r2 >= square(shaftInner) && x >= -tolerance && x <= joinAt_ + tolerance;
+    s.onAnnulus = std::abs(x - joinAt_) <= tolerance && r2 >= square(shaftInner) &&
+                  r2 <= square(headRadius_ + tolerance);
+    s.onBase = std::abs(x) <= tolerance && withinShaft;
+    if (headLength_ > 0.0f && x >= joinAt_ - tolerance && x <= length_ + tolerance &&
+        r2 <= square(headRadius_ + tolerance)) {
+      const float r = std::sqrt(r2);
+      // (r·headLength − headRadius·(length − x)) / slant is the distance from the cone's side.
+      s.onCone = square(r * headLength_ - headRadius_ * (length_ - x)) <=
+                 square(tolerance) * (square(headLength_) + square(headRadius_));
+      s.coneTilt = headRadius_ * r / headLength_;
     }
-    for (const Interval* piece : {first, second}) {
-      if (piece->empty()) continue;
-      add(out, piece->lo, shift, tMin, tMax);
-      add(out, piece->hi, shift, tMin, tMax);
+    return s;
+  }
+
+  // What a ray from `start` can meet of the arrow (its origin must be the Start's point).
+  static Reach Reachable(const Start& start, const Ray& ray) {
+    if (!(start.onShaft || start.onAnnulus || start.onBase || start.onCone)) {
+      return Reach::Everything;  // not a surface start
+    }
+    const float dx = glm::dot(ray.direction, start.axis);
+    const float outwards = glm::dot(ray.direction, start.across);  // |across| × d·radial
+    // Into the solid through a patch the start is on: against its outward normal (radial on
+    // the shaft, −a on both caps, ∝ radial + a·headRadius/headLength on the cone).
+    const bool enters = (start.onShaft && outwards < 0.0f) ||
+                        ((start.onAnnulus || start.onBase) && dx > 0.0f) ||
+                        (start.onCone && outwards + dx * start.coneTilt < 0.0f);
+    if (enters) return Reach::Everything;
+    const bool head = start.onShaft && dx > 0.0f;
+    const bool shaft = start.onAnnulus && dx < 0.0f;
+    if (head && shaft) return Reach::Both;
+    return head ? Reach::Head : (shaft ? Reach::Shaft : Reach::Nothing);
+  }
+
+  // The crossings in (tMin, tMax) of the pieces `reach` names (Everything: Intersect()).
+  ArrowCrossings IntersectReaching(const Ray& ray, float tMin, float tMax, Reach reach) const {
+    ArrowCrossings out;
+    if (reach == Reach::Everything) return Intersect(ray, tMin, tMax);
+    if (reach == Reach::Nothing || !(length_ > 0.0f)) return out;
+    const Line line = lineOf(ray);
+    if (line.outsideRim) return out;
+    if (reach == Reach::Both) {
+      merge(shaftPiece(line), headPiece(line), line.shift, tMin, tMax, out);
+    } else {
+      const Interval piece = reach == Reach::Head ? headPiece(line) : shaftPiece(line);
+      if (!piece.empty()) {
+        add(out, piece.lo, line.shift, tMin, tMax);
+        add(out, piece.hi, line.shift, tMin, tMax);
+      }
     }
     return out;
   }
 
   bool IntersectP(const Ray& ray, float tMin, float tMax) const {
     return Intersect(ray, tMin, tMax).count > 0;
+  }
+
+  // The radius of a ball about the glyph centre that holds the arrow, from its parameters
+  // alone: a ray can be rejected before the axis is even decoded. Centred, the arrow spans ±s
+  // along the axis; at the centre, 0…2s; across, the wider of head and shaft.
+  static float BoundingRadius(float size, float shaftRatio, float headRadiusRatio, ArrowBase base) {
+    const float along = (base == ArrowBase::Centred ? 1.0f : 2.0f) * size;
+    const float across = size * std::max(shaftRatio, headRadiusRatio);
+    return std::sqrt(along * along + across * across);
+  }
+
+  // Texture direction (geometry/texture_direction.h): the axial projection about the middle of
+  // the arrow's length. v·d runs from −1 on the base disc to +1 at the apex in proportion to
+  // the distance along the arrow, so the shaft carries the tail half of every texture and the
+  // head end the rest; the annulus lies at its own place along the axis, not at the tail pole.
+  glm::vec3 TextureDirection(const glm::vec3& p) const {
+    const float half = 0.5f * length_;
+    return axialTextureDirection((p - center_) - (baseOffset_ + half) * axis_, axis_, half);
   }
 
   // The patch nearest p, by distance in the (along, radial) half-plane.
@@ -194,6 +281,65 @@ class Arrow {
     return {x, glm::length(across), across};
   }
 
+  // The ray moved to its point nearest the glyph centre (parameters relative to `shift`), in
+  // the arrow's frame: along the axis from the shaft base (ox + t·dx) and across it (qo + t·qd).
+  struct Line {
+    float shift;
+    float ox, dx;
+    glm::vec3 qo, qd;
+    float qq;         // |qd|²
+    float closest2;   // the line's least squared distance from the axis (|qo|² when qq = 0)
+    bool outsideRim;  // farther from the axis than the head's rim: meets neither piece
+  };
+
+  Line lineOf(const Ray& ray) const {
+    Line l;
+    const glm::vec3& d = ray.direction;
+    const glm::vec3 rel = ray.origin - center_;
+    l.shift = -glm::dot(rel, d);
+    const glm::vec3 o = (rel + l.shift * d) - baseOffset_ * axis_;  // relative to the shaft base
+    l.ox = glm::dot(o, axis_);
+    l.dx = glm::dot(d, axis_);
+    l.qo = o - l.ox * axis_;
+    l.qd = d - l.dx * axis_;
+    l.qq = glm::dot(l.qd, l.qd);
+    if (l.qq == 0.0f) {
+      l.closest2 = glm::dot(l.qo, l.qo);
+    } else {
+      const glm::vec3 closest = l.qo + (-glm::dot(l.qo, l.qd) / l.qq) * l.qd;
+      l.closest2 = glm::dot(closest, closest);
+    }
+    l.outsideRim = l.closest2 > headRadius_ * headRadius_;
+    return l;
+  }
+
+  Interval shaftPiece(const Line& l) const {
+    return slab(l.ox, l.dx, 0.0f, joinAt_).meet(cylinder(l));
+  }
+  Interval headPiece(const Line& l) const {
+    return slab(l.ox, l.dx, joinAt_, length_).meet(cone(l.qo, l.qd, length_ - l.ox, -l.dx));
+  }
+
+  // The union of the two pieces' intervals as crossings: one interval if they overlap.
+  static void merge(const Interval& shaft, const Interval& head, float shift, float tMin,
+                    float tMax, ArrowCrossings& out) {
+    const Interval* first = &shaft;
+    const Interval* second = &head;
+    if (!first->empty() && !second->empty()) {
+      if (second->lo < first->lo) std::swap(first, second);
+      if (second->lo <= first->hi) {
+        add(out, first->lo, shift, tMin, tMax);
+        add(out, std::max(first->hi, second->hi), shift, tMin, tMax);
+        return;
+      }
+    }
+    for (const Interval* piece : {first, second}) {
+      if (piece->empty()) continue;
+      add(out, piece->lo, shift, tMin, tMax);
+      add(out, piece->hi, shift, tMin, tMax);
+    }
+  }
+
   static void add(ArrowCrossings& out, float t, float shift, float tMin, float tMax) {
     const float value = t + shift;
     if (value > tMin && value < tMax) out.add(value);
@@ -208,15 +354,13 @@ class Arrow {
   }
 
   // Where |qo + t·qd| ≤ shaftRadius, in the distance-to-axis form.
-  Interval cylinder(const glm::vec3& qo, const glm::vec3& qd) const {
-    const float a = glm::dot(qd, qd);
+  Interval cylinder(const Line& l) const {
     const float r2 = shaftRadius_ * shaftRadius_;
-    if (a == 0.0f) return glm::dot(qo, qo) <= r2 ? Interval{} : kNowhere;
-    const float tc = -glm::dot(qo, qd) / a;
-    const glm::vec3 closest = qo + tc * qd;
-    const float disc = r2 - glm::dot(closest, closest);
+    if (l.qq == 0.0f) return l.closest2 <= r2 ? Interval{} : kNowhere;
+    const float disc = r2 - l.closest2;
     if (disc < 0.0f) return kNowhere;
-    const float half = std::sqrt(disc / a);
+    const float tc = -glm::dot(l.qo, l.qd) / l.qq;
+    const float half = std::sqrt(disc / l.qq);
     return {tc - half, tc + half};
   }
 

@@ -127,6 +127,12 @@ class Comet {
     return glm::normalize(axis_ * (along / (tail_ * tail_)) + across / (radius_ * radius_));
   }
 
+  // Texture direction (geometry/texture_direction.h): the normal, as for the ellipsoid and in
+  // the thesis. It is C1 across the join, so every texture is continuous there; the whole head
+  // hemisphere faces +v and carries the head half of each texture, the tail's normal turns to
+  // −v only near its tip.
+  glm::vec3 TextureDirection(const glm::vec3& p) const { return Normal(p); }
+
   const glm::vec3& center() const { return center_; }
   const glm::vec3& axis() const { return axis_; }
   float headRadius() const { return radius_; }

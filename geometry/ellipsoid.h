@@ -60,6 +60,13 @@ class Ellipsoid {
     return glm::normalize(axis_ * (along / (major_ * major_)) + across / (minor_ * minor_));
   }
 
+  // Texture direction (geometry/texture_direction.h): the normal, as in the thesis, whose
+  // dipole constants (s = 100, §5.4.1) were chosen on it. The poles stay small and bright at
+  // the tips; bands of v·n crowd towards the tips on a thin spheroid, where the normal turns.
+  // (The axial projection would be M(p − c), the point mapped to the unit sphere: bands evenly
+  // along the axis, a dipole spread over the whole body. Not taken, to keep GlyphSea's look.)
+  glm::vec3 TextureDirection(const glm::vec3& p) const { return Normal(p); }
+
   const glm::vec3& center() const { return center_; }
   const glm::vec3& axis() const { return axis_; }
   float majorRadius() const { return major_; }

@@ -39,6 +39,10 @@ class Sphere {
   // Outward unit normal at a point on (or near) the surface.
   glm::vec3 Normal(const glm::vec3& p) const { return glm::normalize(p - center_); }
 
+  // Texture direction (geometry/texture_direction.h): the normal, which on a sphere is also the
+  // axial projection about the centre, whatever the axis.
+  glm::vec3 TextureDirection(const glm::vec3& p) const { return Normal(p); }
+
   const glm::vec3& center() const { return center_; }
   float radius() const { return radius_; }
 

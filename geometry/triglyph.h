@@ -45,6 +45,7 @@
 
 #include "geometry/frame.h"
 #include "geometry/ray.h"
+#include "geometry/texture_direction.h"
 
 namespace gt::geometry {
 
@@ -146,6 +147,23 @@ class Triglyph {
 
   bool IntersectP(const Ray& ray, float tMin, float tMax) const {
     return Intersect(ray, tMin, tMax).count > 0;
+  }
+
+  // The radius of a ball about the centre that holds the triglyph, from its parameters alone
+  // (the vertices of the wider cap are the farthest points): a ray can be rejected before the
+  // axis is even decoded.
+  static float BoundingRadius(float size, float radiusRatio, float taper) {
+    const float across = radiusRatio * std::max(1.0f, taper);
+    return size * std::sqrt(1.0f + across * across);
+  }
+
+  // Texture direction (geometry/texture_direction.h): the axial projection about the centre
+  // over the half-length s. v·d runs from −1 on the tail cap to +1 on the head cap in
+  // proportion to the distance along the axis, the same on all three side faces, so bands are
+  // planes across the prism; each cap lies at its pole (the head cap is where the cross's arms
+  // meet, the tail cap is the dark end).
+  glm::vec3 TextureDirection(const glm::vec3& p) const {
+    return axialTextureDirection(p - center_, axis_, size_);
   }
 
   // The face p lies on: the plane with the largest signed distance n·(p − c) − h, which for a

@@ -1,5 +1,9 @@
-// Procedural glyph textures as pure functions of the surface normal, the glyph's direction and
-// its base colour. The GL preview will carry GLSL twins of these beside this file.
+// Procedural glyph textures as pure functions of a unit texture direction, the glyph's direction
+// and its base colour. The texture direction (the parameter called `normal` below, n in the
+// thesis) is the surface normal on smooth shapes and the axial projection of the hit point on
+// arrows, triglyphs and twigs (geometry/texture_direction.h; docs/rendering.md has the table);
+// the lighting never sees it. The GL preview will carry GLSL twins of these beside this file,
+// and will need each shape's TextureDirection() as well.
 //
 // | texture | thesis  | parameters                        |
 // |---------|---------|-----------------------------------|
@@ -81,6 +85,9 @@ inline bool isLit(TextureKind kind) {
 }
 
 namespace detail {
+// The projection of a unit vector on a unit one is known to a few ulps: this much is rounding.
+inline constexpr float kPoleProjection = 16.0f * std::numeric_limits<float>::epsilon();
+
 // Clamp to [0, 1] with NaN going to 0: NaN fails `x > 0`, where std::clamp would pass it on.
 inline float saturate(float x) {
   return x > 0.0f ? (x < 1.0f ? x : 1.0f) : 0.0f;
@@ -143,8 +150,8 @@ struct CrossParams {
 //
 // Head (v·n > 0): on an arm, the triangle colour; elsewhere the base colour. Equator and tail
 // (v·n <= 0) never show arms. Tail: inside the spot (v·n < -cos(spotAngle)) spotColor, else
-// the base colour. At the pole itself the projection is zero and has no azimuth;
-// atan2(0, 0) = 0 puts it on an arm, i.e. at the arms' common tip.
+// the base colour. At the pole itself the projection is zero (to rounding) and has no azimuth:
+// it is on an arm, the arms' common tip.
 //
 // §5.4.2 writes the test as arccos(pos_yz·y_yz)/|pos_yz| < θ_ε against +y and +z only; we read
 // it as "angle of the projected normal to the axis" and test all four half-axes, which is what
@@ -164,8 +171,13 @@ inline glm::vec3 crossMark(const CrossParams& params, const glm::vec3& normal,
     // both axes together, atan2(min, max) is its angle to the nearest half-axis, in [0, π/4].
     const float py = std::abs(glm::dot(normal, tangent));
     const float pz = std::abs(glm::dot(normal, bitangent));
+    const glm::vec3 onArm = detail::saturate(params.armScale * base + params.armLift);
+    // At the pole the projection is rounding alone, whose angle means nothing: it is the arms'
+    // common tip. (A point on a sphere; a whole flat head cap, whose texture direction is the
+    // pole, geometry/texture_direction.h.)
+    if (std::max(py, pz) <= detail::kPoleProjection) return onArm;
     const float offAxis = std::atan2(std::min(py, pz), std::max(py, pz));
-    if (offAxis < params.armAngle) return detail::saturate(params.armScale * base + params.armLift);
+    if (offAxis < params.armAngle) return onArm;
     return detail::saturate(base);
   }
   if (params.spotAngle > 0.0f && x < -std::cos(params.spotAngle)) {
@@ -197,9 +209,10 @@ struct RingParams {
 };
 
 // Concentric ring texture of §2.2.6 / §5.4.3: rings around the axis v, at positions given by
-// x = v·n, the cosine between normal and axis (the thesis's v_x in the glyph frame). On a sphere
-// that is the position along the axis; on an ellipsoid elongated along v the normal turns
-// towards v only near the tips, so the rings crowd there. x inside any interval: the ring
+// x = v·n, the cosine between texture direction and axis (the thesis's v_x in the glyph frame).
+// On a sphere, and on the shapes with an axial texture direction, that is the position along
+// the axis; on an ellipsoid elongated along v the normal turns towards v only near the tips, so
+// the rings crowd there. x inside any interval: the ring
 // colour, else the base colour. Zero direction and NaN as for dipole(): the clamped base
 // colour; the result is always in [0, 1].
 inline glm::vec3 concentricRings(const RingParams& params, const glm::vec3& normal,

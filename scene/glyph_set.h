@@ -68,7 +68,7 @@ struct GlyphSet {
   void reserve(std::size_t n);
   // `dir` is unit length, or zero for an isotropic glyph; `rgba` from packColor().
   void push(const glm::vec3& c, const glm::vec3& dir, float mag, float sz, std::uint32_t rgba);
-  // TRANSITIONAL (removed when the tracer reads `color`): opaque white.
+  // A glyph in opaque white: for tests and benchmarks that colour glyphs themselves.
   void push(const glm::vec3& c, const glm::vec3& dir, float mag, float sz) {
     push(c, dir, mag, sz, kOpaqueWhite);
   }

@@ -85,10 +85,10 @@ INSTANTIATE_TEST_SUITE_P(Tilted, SphereOccluder,
 TEST(AmbientOcclusion, PartlyOpaqueOccluderScalesTheFormFactor) {
   const float d = 10.0f, R = 4.0f, theta = 30.0f * kPi / 180.0f;
   scene::GlyphSet glyphs;
-  glyphs.push(d * glm::vec3(std::sin(theta), 0.0f, std::cos(theta)), glm::vec3(0, 0, 1), 0.4f, R);
-  OpacityMapping opacity;
-  opacity.fromVisibility = true;  // linear: opacity = magnitude / 1 = 0.4
-  const EmbreeScene scene(glyphs, {scene::GlyphShape::Sphere, 1.0f}, 0, opacity);
+  // Opacity 0.4 is stored exactly: 102 / 255.
+  glyphs.push(d * glm::vec3(std::sin(theta), 0.0f, std::cos(theta)), glm::vec3(0, 0, 1), 0.4f, R,
+              scene::packColor(glm::vec3(1.0f), 0.4f));
+  const EmbreeScene scene(glyphs, {scene::GlyphShape::Sphere, 1.0f});
   const Sampler sampler(2);
   const Integrator integrator(scene, unboundedAo(), sampler);
   double occlusion = 0.0;

@@ -118,5 +118,43 @@ TEST(Context, MissingFieldsAndOutsideSlicesAreNamed) {
   }
 }
 
+std::vector<glm::vec4> renderPixels(const scene::Scene& s) {
+  const PreparedFrame frame = prepareFrame(s);
+  RenderControl control;
+  control.threads = 1;
+  const RenderResult r = renderFrame(frame, control);
+  std::vector<glm::vec4> out;
+  for (int y = 0; y < s.output.height; ++y)
+    for (int x = 0; x < s.output.width; ++x) out.push_back(r.film->at(x, y).rgba);
+  return out;
+}
+
+// The filters' colour, jitter and opacity reach the image: the tracer reads the glyph set's
+// packed colour, not a colour mapping of its own.
+TEST(Pipeline, ColourByJitterAndVisibilityOpacityReachThePixels) {
+  scene::Scene s = basinScene();
+  s.output.samples = 1;
+  s.lighting.ao.samples = 0;
+  const std::vector<glm::vec4> plain = renderPixels(s);
+  scene::Scene byX = s;
+  byX.glyphs.colorBy = "x";
+  EXPECT_NE(renderPixels(byX), plain) << "color_by changed nothing";
+  scene::Scene jitter = s;
+  jitter.glyphs.colorJitter.amount = 0.5;
+  const std::vector<glm::vec4> jittered = renderPixels(jitter);
+  EXPECT_NE(jittered, plain) << "color_jitter changed nothing";
+  EXPECT_EQ(renderPixels(jitter), jittered) << "color jitter is not reproducible";
+  scene::Scene faded = s;
+  faded.glyphs.scale = scene::ScaleMapping::Bezier;
+  faded.glyphs.bezier.points = {{0.0, 0.2}, {1.0, 0.6}};
+  faded.glyphs.visibilityTo = scene::VisibilityTarget::Opacity;
+  faded.output.transparent = true;
+  const std::vector<glm::vec4> seeThrough = renderPixels(faded);
+  float maxAlpha = 0.0f;
+  for (const glm::vec4& p : seeThrough) maxAlpha = std::max(maxAlpha, p.a);
+  EXPECT_GT(maxAlpha, 0.0f);
+  EXPECT_LT(maxAlpha, 1.0f) << "opacity from the Bézier visibility did not reach the image";
+}
+
 }  // namespace
 }  // namespace gt::tracer

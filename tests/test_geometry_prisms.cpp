@@ -724,6 +724,79 @@ TEST(Triglyph, AxialRayHitsBothCaps) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// Triglyph 11. Texture direction and bounding ball.
+
+// The axial texture direction at hit points: unit, v·d = the position along the axis over the
+// half-length (−1 on the tail cap, +1 on the head cap, the same on every side face), and the
+// point's own azimuth about the axis. Float rounding of the hit point relative to the centre,
+// per unit of float scale: a few eps, the azimuth compared only this far (in smallest lengths)
+// off the axis.
+constexpr double kTextureDirectionTolerance = 1e-6;
+constexpr double kAzimuthTolerance = 1e-6;
+constexpr double kAxisClearance = 1e-2;
+
+TEST(Triglyph, TextureDirectionIsTheAxialProjection) {
+  Rng rng(0x5eed2311);
+  Worst unit, along, azimuth;
+  int caps = 0, sides = 0;
+  for (int i = 0; i < kRayCount / 2; ++i) {
+    const TriCase c = randomCase(rng);
+    const Ray ray = outsideRay(rng, c.ref);
+    const Crossings got = c.shape.Intersect(ray, 0.0f, kInf);
+    for (int k = 0; k < got.count; ++k) {
+      const glm::vec3 p = ray.origin + got.t[k] * ray.direction;
+      const dvec3 rel = toDouble(p) - c.ref.center;
+      const double x = glm::dot(rel, c.ref.axis);
+      const dvec3 across = rel - x * c.ref.axis;
+      const dvec3 d = toDouble(c.shape.TextureDirection(p));
+      const double scale = floatScale(c.ref, ray);
+      unit.add(std::abs(glm::length(d) - 1.0));
+      EXPECT_NEAR(glm::length(d), 1.0, kTextureDirectionTolerance) << "ray " << i;
+      const double t = std::clamp(x / c.ref.size, -1.0, 1.0);
+      along.add(std::abs(glm::dot(d, c.ref.axis) - t) / scale);
+      EXPECT_NEAR(glm::dot(d, c.ref.axis), t, kTextureDirectionTolerance * scale) << "ray " << i;
+      const int face = c.ref.face(toDouble(p));
+      (face < 2 ? caps : sides)++;
+      if (face >= 2 && glm::length(across) > kAxisClearance * c.ref.feature()) {
+        const double angle = angleBetween(d - glm::dot(d, c.ref.axis) * c.ref.axis, across);
+        azimuth.add(angle / scale);
+        EXPECT_LT(angle, kAzimuthTolerance * scale) << "ray " << i;
+      }
+    }
+  }
+  EXPECT_GT(caps, 0);
+  EXPECT_GT(sides, caps);
+  report("triglyph: |d| - 1", unit.value, kTextureDirectionTolerance);
+  report("triglyph: v.d vs the position along the axis, per float scale", along.value,
+         kTextureDirectionTolerance);
+  report("triglyph: azimuth of d vs the point's (rad), per float scale", azimuth.value,
+         kAzimuthTolerance);
+}
+
+// BoundingRadius holds all six vertices (so the whole convex solid) and is reached by the
+// wider cap's: the relative rounding of a vertex offset, a few eps.
+constexpr double kBoundingTolerance = 1e-6;
+
+TEST(Triglyph, BoundingRadiusHoldsEveryVertexAndIsReached) {
+  Rng rng(0x5eed2312);
+  Worst slack;
+  for (int i = 0; i < kRayCount / 20; ++i) {
+    const double size = std::pow(10.0, uniform(rng, -2.0, 2.0));
+    const float ratio = float(uniform(rng, 0.15, 0.5));
+    const float taper = float(uniform(rng, 0.2, 1.3));
+    const RefTriglyph ref =
+        RefTriglyph::make(glm::vec3(0.0f), toFloat(randomUnit(rng)), float(size), ratio, taper);
+    const double bound = Triglyph::BoundingRadius(float(size), ratio, taper);
+    double farthest = 0.0;
+    for (const dvec3& v : ref.v) farthest = std::max(farthest, glm::length(v - ref.center));
+    EXPECT_LE(farthest, bound * (1.0 + kBoundingTolerance)) << "glyph " << i;
+    slack.add(std::abs(bound / farthest - 1.0));
+    EXPECT_NEAR(bound / farthest, 1.0, kBoundingTolerance) << "glyph " << i;
+  }
+  report("triglyph: BoundingRadius / farthest vertex - 1", slack.value, kBoundingTolerance);
+}
+
+// ---------------------------------------------------------------------------------------------
 // Square. Reference: n = facing, right = normalize(U × n), up = n × right, in double.
 
 struct RefSquare {

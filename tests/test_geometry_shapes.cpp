@@ -1,4 +1,5 @@
-// Property tests for the comet and arrow glyphs (geometry/comet.h, geometry/arrow.h). Every
+// Property tests for the comet, arrow and twig glyphs (geometry/comet.h, geometry/arrow.h,
+// geometry/twig.h). Every
 // expected value comes from an independent double-precision model written here: a signed
 // distance-like function per solid (negative inside), built from the documented
 // parameterisation, never from the code under test. Reference crossings are found by bisecting
@@ -23,6 +24,7 @@
 #include "geometry/comet.h"
 #include "geometry/ray.h"
 #include "geometry/sphere.h"
+#include "geometry/twig.h"
 #include "geometry_test_support.h"
 
 namespace gt::geometry {
@@ -207,8 +209,48 @@ struct RefArrow {
   }
 };
 
+// Twig: every point within ρ of the segment p0 + [0, ℓ]·a, p0 the data point (a capsule; ℓ = 0
+// is a ball). `size` is half the whole extent, ℓ/2 + ρ, so rays aim and sample as for the others.
+struct RefTwig {
+  dvec3 center, axis, p1;  // center = p0
+  double size, radius, length;
+
+  static RefTwig make(const glm::vec3& c, const glm::vec3& a, float length, float radius) {
+    RefTwig ref;
+    ref.center = toDouble(c);
+    ref.axis = toDouble(a);
+    ref.length = length;
+    ref.radius = radius;
+    ref.p1 = ref.center + ref.length * ref.axis;
+    ref.size = 0.5 * ref.length + ref.radius;
+    return ref;
+  }
+  dvec3 nearest(const dvec3& p) const {
+    return center + clampAlong(glm::dot(p - center, axis)) * axis;
+  }
+  double clampAlong(double x) const { return std::clamp(x, 0.0, length); }
+  double phi(const dvec3& p) const { return glm::length(p - nearest(p)) - radius; }
+  dvec3 normal(const dvec3& p) const { return glm::normalize(p - nearest(p)); }
+  double feature() const { return radius; }
+  // Surface point: u ∈ [0, 1] runs over the tail hemisphere (to 1/4), the side (to 3/4) and the
+  // head hemisphere.
+  dvec3 surfacePoint(double u, double azimuth) const {
+    const auto [e1, e2] = perpendiculars(axis);
+    const dvec3 around = e1 * std::cos(azimuth) + e2 * std::sin(azimuth);
+    if (u < 0.25) {
+      const double polar = 2.0 * kPi * u;  // 0 at the tail's tip, π/2 at the rim
+      return center + radius * (-std::cos(polar) * axis + std::sin(polar) * around);
+    }
+    if (u > 0.75) {
+      const double polar = 2.0 * kPi * (1.0 - u);
+      return p1 + radius * (std::cos(polar) * axis + std::sin(polar) * around);
+    }
+    return center + (2.0 * (u - 0.25) * length) * axis + radius * around;
+  }
+};
+
 // ---------------------------------------------------------------------------------------------
-// Shapes under test, behind one interface so the common properties run on both.
+// Shapes under test, behind one interface so the common properties run on all three.
 
 struct CometShape {
   static constexpr const char* kName = "comet";
@@ -248,12 +290,34 @@ struct ArrowShape {
   }
 };
 
+struct TwigShape {
+  static constexpr const char* kName = "twig";
+  using Ref = RefTwig;
+  struct Case {
+    Twig shape;
+    RefTwig ref;
+  };
+  static Case make(const glm::vec3& c, const glm::vec3& a, float length, float radius) {
+    return {Twig(c, a, length, radius), RefTwig::make(c, a, length, radius)};
+  }
+  // `size` is the glyph size: lengths of 1–2 sizes (magnitudes up to the largest), tubes of
+  // 0.1–0.3 sizes, fatter than the default 0.05 so that enough random rays hit them.
+  static Case random(Rng& rng, float size, const glm::vec3& center) {
+    const float length = size * float(uniform(rng, 1.0, 2.0));
+    const float radius = size * float(uniform(rng, 0.1, 0.3));
+    return make(center, toFloat(randomUnit(rng)), length, radius);
+  }
+};
+
 // The point the rays aim around: the middle of the glyph's extent.
 dvec3 middle(const RefComet& ref) {
   return ref.center;
 }
 dvec3 middle(const RefArrow& ref) {
   return ref.base + ref.size * ref.axis;
+}
+dvec3 middle(const RefTwig& ref) {
+  return 0.5 * (ref.center + ref.p1);
 }
 
 template <typename Traits>
@@ -309,7 +373,7 @@ class ShapeProperty : public ::testing::Test {
  protected:
   static std::string label(const char* what) { return std::string(T::kName) + ": " + what; }
 };
-using ShapeTypes = ::testing::Types<CometShape, ArrowShape>;
+using ShapeTypes = ::testing::Types<CometShape, ArrowShape, TwigShape>;
 class ShapeNames {
  public:
   template <typename T>
@@ -455,6 +519,9 @@ double edgeDistance(const RefComet&, const dvec3&) {
 double edgeDistance(const RefArrow& ref, const dvec3& p) {
   return ref.edgeDistance(p);
 }
+double edgeDistance(const RefTwig&, const dvec3&) {
+  return std::numeric_limits<double>::infinity();  // C1 where the side meets the ends
+}
 
 TYPED_TEST(ShapeProperty, NormalsAreUnitAndOutward) {
   using Traits = TypeParam;
@@ -501,6 +568,14 @@ constexpr int kTightnessGlyphs = 30;
 
 template <typename F>
 void forSurfaceSamples(const RefComet& ref, F&& f) {
+  for (int u = 0; u <= kAlongSteps; ++u) {
+    for (int v = 0; v < kAzimuthSteps; ++v) {
+      f(ref.surfacePoint(double(u) / kAlongSteps, 2.0 * kPi * v / kAzimuthSteps));
+    }
+  }
+}
+template <typename F>
+void forSurfaceSamples(const RefTwig& ref, F&& f) {
   for (int u = 0; u <= kAlongSteps; ++u) {
     for (int v = 0; v < kAzimuthSteps; ++v) {
       f(ref.surfacePoint(double(u) / kAlongSteps, 2.0 * kPi * v / kAzimuthSteps));
@@ -887,6 +962,155 @@ TEST(Arrow, ZeroAxisNeverHitsAndHasPointBounds) {
   }
 }
 
+// Secondary rays from the arrow's own surface, as the adapter traces them: IntersectFromSurface
+// must find every crossing Intersect finds past the spawn point's rounding, bit for bit, for
+// rays in any direction from hit points and from surface samples (rims and the shaft–annulus
+// corner included). It may drop only what no surface explains: the exit, just past tMin, of a
+// start that rounded inside a piece the ray leaves (outward by the reference normal, within
+// kDepthMargin·(depth + noise)/cos of the start), which Intersect reports.
+constexpr double kSpawnToleranceUlps = 64.0;  // the adapter's kSelfHitUlps
+// A dropped crossing is Intersect's rounding if the reference has the ray outside at this many
+// points up to this multiple of its distance.
+constexpr int kSpuriousSamples = 64;
+constexpr double kSpuriousReach = 1.5;
+
+TEST(Arrow, IntersectFromSurfaceFindsWhatIntersectFinds) {
+  Rng rng(0x5eed1305);
+  int compared = 0, reHits = 0, dropped = 0, spurious = 0, rimStarts = 0;
+  const auto check = [&](const ArrowShape::Case& c, const glm::vec3& p, int i) {
+    const dvec3 pd = toDouble(p);
+    const dvec3 n = c.ref.normal(pd);
+    dvec3 dir = randomUnit(rng);
+    if (uniform(rng, 0.0, 1.0) < 0.75 && glm::dot(dir, n) < 0.0) dir = -dir;  // mostly leaving
+    const Ray leaving{p, toFloat(dir)};
+    const glm::vec3 o = glm::abs(p);
+    const float tolerance = float(kSecondaryTMin * c.ref.size +
+                                  kSpawnToleranceUlps * kFloatEps * std::max({o.x, o.y, o.z}));
+    const auto all = c.shape.Intersect(leaving, tolerance, kInf);
+    const auto got = c.shape.IntersectFromSurface(leaving, tolerance, kInf, tolerance);
+    ++compared;
+    rimStarts += c.ref.edgeDistance(pd) < 1e-3 * c.ref.feature();
+    reHits += got.count > 0;
+    // `got` must be `all` with at most its first crossing dropped, and only a rounding exit.
+    const int skip = all.count - got.count;
+    ASSERT_TRUE(skip == 0 || skip == 1) << "ray " << i << ": " << all.count << " vs " << got.count;
+    for (int k = 0; k < got.count; ++k) {
+      EXPECT_EQ(got.t[k], all.t[k + skip]) << "ray " << i << " crossing " << k;
+    }
+    if (skip == 0) return;
+    ++dropped;
+    // Either the reference has the ray outside all the way past the dropped crossing, which was
+    // then Intersect's own rounding (a line through the apex region is ill-conditioned) ...
+    const dvec3 along = toDouble(leaving.direction);
+    const double tDrop = all.t[0];
+    bool outside = true;
+    for (int k = 1; k <= kSpuriousSamples && outside; ++k) {
+      const double t = tolerance + (kSpuriousReach * tDrop - tolerance) * k / kSpuriousSamples;
+      outside = c.ref.phi(pd + t * along) > 0.0;
+    }
+    if (outside) {
+      ++spurious;
+      return;
+    }
+    // ... or it is the exit of a start that rounded inside a piece the ray leaves.
+    const double cosine = glm::dot(along, n);
+    const double depth = std::max(0.0, -c.ref.phi(pd));
+    const double noise =
+        kIntersectNoiseUlps * kFloatEps * (glm::length(pd - c.ref.center) + c.ref.size);
+    EXPECT_GT(cosine, 0.0) << "dropped a crossing of an entering ray " << i;
+    EXPECT_LT(c.ref.phi(pd), 0.0) << "dropped a crossing from a start outside, ray " << i;
+    EXPECT_LE(tDrop * cosine, kDepthMargin * (depth + noise))
+        << "dropped a genuine crossing, ray " << i << " t " << tDrop;
+  };
+  for (int i = 0; i < kRayCount; ++i) {
+    const auto c = randomCase<ArrowShape>(rng);
+    const Ray ray = outsideRay(rng, c.ref);
+    const auto hits = c.shape.Intersect(ray, 0.0f, kInf);
+    for (int k = 0; k < hits.count; ++k) check(c, ray.origin + hits.t[k] * ray.direction, i);
+    // A surface sample, a quarter of them on a rim or at the corner (u = 0 or 1).
+    const auto part = static_cast<Part>(i % kPartCount);
+    const double u = i % 4 == 0 ? double(i / 4 % 2) : uniform(rng, 0.0, 1.0);
+    check(c, toFloat(c.ref.surfacePoint(part, u, uniform(rng, 0.0, 2.0 * kPi))), i);
+  }
+  EXPECT_GT(reHits, compared / 100) << "the head never shadowed the shaft: re-hits lost";
+  EXPECT_GT(rimStarts, compared / 20);
+  std::printf(
+      "[ measured ] arrow: %d spawned rays, %d re-hits, %d from rims; dropped %d "
+      "crossings, %d of them Intersect's rounding\n",
+      compared, reHits, rimStarts, dropped, spurious);
+}
+
+// The axial texture direction: unit, v·d = the position along the arrow (−1 at the base disc,
+// +1 at the apex), and the azimuth of the point about the axis; on the axis, the nearer pole.
+// Float rounding of the point relative to the centre, per unit of float scale: a few eps for
+// length and position, more for the azimuth, which is ill-conditioned near the apex (a point
+// 1e-3 smallest lengths off the axis is the closest compared).
+constexpr double kTextureDirectionTolerance = 1e-6;
+constexpr double kAzimuthTolerance = 1e-4;
+constexpr double kAxisClearance = 1e-3;  // smallest lengths off the axis, for the azimuth
+constexpr double kPoleClearance = 1e-3;  // |d across the axis|, for the azimuth
+
+TEST(Arrow, TextureDirectionIsTheAxialProjection) {
+  Rng rng(0x5eed1306);
+  Worst unit, along, azimuth;
+  for (int i = 0; i < kRayCount / 4; ++i) {
+    const auto c = randomCase<ArrowShape>(rng);
+    const auto part = static_cast<Part>(i % kPartCount);
+    const dvec3 p = c.ref.surfacePoint(part, uniform(rng, 0.0, 1.0), uniform(rng, 0.0, 2.0 * kPi));
+    const dvec3 d = toDouble(c.shape.TextureDirection(toFloat(p)));
+    const dvec3 rel = p - middle(c.ref);
+    const double x = glm::dot(rel, c.ref.axis);
+    const dvec3 across = rel - x * c.ref.axis;
+    const double scale = 1.0 + glm::length(c.ref.center) / c.ref.feature();
+    const double tol = kTextureDirectionTolerance * scale;
+    unit.add(std::abs(glm::length(d) - 1.0));
+    EXPECT_NEAR(glm::length(d), 1.0, kTextureDirectionTolerance);
+    const double t = std::clamp(x / c.ref.size, -1.0, 1.0);
+    along.add(std::abs(glm::dot(d, c.ref.axis) - t) / scale);
+    EXPECT_NEAR(glm::dot(d, c.ref.axis), t, tol) << "part " << kPartNames[int(part)];
+    const dvec3 dAcross = d - glm::dot(d, c.ref.axis) * c.ref.axis;
+    if (glm::length(across) > kAxisClearance * c.ref.feature() &&
+        glm::length(dAcross) > kPoleClearance) {
+      const double angle = angleBetween(dAcross, across);
+      azimuth.add(angle / scale);
+      EXPECT_LT(angle, kAzimuthTolerance * scale) << "part " << kPartNames[int(part)];
+    }
+  }
+  report("arrow: |d| - 1", unit.value, kTextureDirectionTolerance);
+  report("arrow: v.d vs the position along the arrow, per float scale", along.value,
+         kTextureDirectionTolerance);
+  report("arrow: azimuth of d vs the point's (rad), per float scale", azimuth.value,
+         kAzimuthTolerance);
+  // The poles: the base disc's centre and the apex.
+  const Arrow arrow(glm::vec3(3, -2, 1), glm::vec3(0, 0, 1), 2.0f);
+  EXPECT_EQ(arrow.TextureDirection(glm::vec3(3, -2, -1)), glm::vec3(0, 0, -1));
+  EXPECT_EQ(arrow.TextureDirection(glm::vec3(3, -2, 3)), glm::vec3(0, 0, 1));
+}
+
+// BoundingRadius holds every surface point of the arrow, both base placements, from the
+// parameters alone; the relative rounding of the reference's points, a few eps, is the slack.
+constexpr double kBoundingTolerance = 1e-6;
+
+TEST(Arrow, BoundingRadiusHoldsTheWholeArrow) {
+  Rng rng(0x5eed1307);
+  Worst fill;
+  for (int i = 0; i < kRayCount / 4; ++i) {
+    const double size = std::pow(10.0, uniform(rng, -2.0, 2.0));
+    const auto c = ArrowShape::random(rng, float(size), glm::vec3(0.0f));
+    const bool centred = glm::length(c.ref.base - c.ref.center) > 0.5 * c.ref.size;
+    const double bound =
+        Arrow::BoundingRadius(float(size), float(c.ref.rs / size), float(c.ref.rh / size),
+                              centred ? ArrowBase::Centred : ArrowBase::AtCentre);
+    const auto part = static_cast<Part>(i % kPartCount);
+    const dvec3 p = c.ref.surfacePoint(part, uniform(rng, 0.0, 1.0), uniform(rng, 0.0, 2.0 * kPi));
+    const double distance = glm::length(p - c.ref.center);
+    fill.add(distance / bound);
+    EXPECT_LE(distance, bound * (1.0 + kBoundingTolerance)) << "part " << kPartNames[int(part)];
+  }
+  std::printf("[ measured ] arrow: farthest surface sample at %.4f of BoundingRadius\n",
+              fill.value);
+}
+
 // Along the axis the arrow is a known stack: base disc at 0, apex at 2s.
 TEST(Arrow, AxialRayHitsBaseAndApex) {
   const float s = 2.0f;
@@ -902,6 +1126,122 @@ TEST(Arrow, AxialRayHitsBaseAndApex) {
   const float join = 2.0f * s - 0.6f * s;
   EXPECT_FLOAT_EQ(side.t[0], 10.0f - s + join);
   EXPECT_NEAR(side.t[1], 10.0f + s - 0.6f * s * r / (0.3f * s), 1e-5f);
+}
+
+// ---------------------------------------------------------------------------------------------
+// 8. Twig: convex, the ball it degenerates to, its texture direction.
+
+// As for the comet, except that a grazing re-hit may also start within the intersector's own
+// noise outside the surface: the cylinder's chord is found from the line's distance to the
+// axis, which carries that much rounding, so a line that close may show a sliver of chord.
+
+TEST(Twig, ConvexNoSelfHitsLeavingTheSurface) {
+  Rng rng(0x5eed1401);
+  int strict = 0, grazing = 0, genuine = 0;
+  for (int i = 0; i < kRayCount; ++i) {
+    const auto c = randomCase<TwigShape>(rng);
+    const Ray ray = outsideRay(rng, c.ref);
+    const auto got = c.shape.Intersect(ray, 0.0f, kInf);
+    const double tMin = kSecondaryTMin * c.ref.size;
+    for (int k = 0; k < got.count; ++k) {
+      const glm::vec3 p = ray.origin + got.t[k] * ray.direction;
+      const dvec3 pd = toDouble(p);
+      const dvec3 n = c.ref.normal(pd);
+      dvec3 dir = randomUnit(rng);
+      if (glm::dot(dir, n) < 0.0) dir = -dir;
+      const Ray leaving{p, toFloat(dir)};
+      const double cosine = glm::dot(toDouble(leaving.direction), n);
+      const double depth = std::max(0.0, -c.ref.phi(pd));
+      const double noise =
+          kIntersectNoiseUlps * kFloatEps * (glm::length(pd - middle(c.ref)) + c.ref.size);
+      const auto again = c.shape.Intersect(leaving, static_cast<float>(tMin), kInf);
+      if (cosine * tMin > kDepthMargin * (depth + noise)) {
+        ++strict;
+        EXPECT_EQ(again.count, 0) << "ray " << i << " crossing " << k << " cos " << cosine;
+        continue;
+      }
+      ++grazing;
+      if (again.count == 0) continue;
+      ++genuine;
+      EXPECT_EQ(again.count, 1) << "ray " << i;
+      EXPECT_LT(c.ref.phi(pd), noise) << "re-hit from a point outside: ray " << i;
+    }
+  }
+  EXPECT_GT(strict, 4 * grazing);
+  std::printf("[ measured ] twig: %d strict spawns, %d grazing, %d genuine re-hits\n", strict,
+              grazing, genuine);
+}
+
+// A zero vector, or a zero length, leaves the ball of the tube's radius at the data point: the
+// same crossings as the Sphere, to the rounding of the two forms (a few ulps of floatScale per
+// unit of the discriminant's conditioning, as for RatioOneMatchesSphere in test_geometry).
+constexpr double kBallMatchUlps = 16.0;
+
+TEST(Twig, ZeroVectorIsABallAtTheDataPoint) {
+  Rng rng(0x5eed1402);
+  Worst error;
+  int compared = 0;
+  for (int i = 0; i < kRayCount / 4; ++i) {
+    const double size = std::pow(10.0, uniform(rng, -2.0, 2.0));
+    const glm::vec3 centre = toFloat(randomInBall(rng) * (kCentreSpread * size));
+    const float radius = float(size * uniform(rng, 0.1, 0.3));
+    const Twig twig = i % 2 ? Twig(centre, glm::vec3(0.0f), float(size), radius)
+                            : Twig(centre, toFloat(randomUnit(rng)), 0.0f, radius);
+    const Sphere ball(centre, radius);
+    const RefTwig ref = RefTwig::make(centre, glm::vec3(0, 0, 1), 0.0f, radius);
+    const Ray ray = outsideRay(rng, ref);
+    const auto a = twig.Intersect(ray, 0.0f, kInf);
+    const auto b = ball.Intersect(ray, 0.0f, kInf);
+    if (!wellConditioned(ref, ray, b)) continue;
+    ++compared;
+    ASSERT_EQ(a.count, b.count) << "ray " << i;
+    const double unit = kFloatEps * floatScale(ref, ray) * radius / kMinCos;
+    for (int k = 0; k < a.count; ++k) {
+      const double e = std::abs(double(a.t[k]) - b.t[k]) / unit;
+      error.add(e);
+      EXPECT_LE(e, kBallMatchUlps) << "ray " << i;
+    }
+  }
+  EXPECT_GT(compared, kRayCount / 16);
+  report("twig of no length vs Sphere: |dt| in eps*floatScale*radius/cos", error.value,
+         kBallMatchUlps);
+}
+
+// The axial texture direction: unit, v·d = the position along the whole tube over half its
+// extent (−1 at the tip of the tail's round end, +1 at the head's), the point's own azimuth.
+TEST(Twig, TextureDirectionIsTheAxialProjection) {
+  Rng rng(0x5eed1403);
+  Worst unit, along, azimuth;
+  for (int i = 0; i < kRayCount / 4; ++i) {
+    const auto c = randomCase<TwigShape>(rng);
+    const dvec3 p = c.ref.surfacePoint(uniform(rng, 0.0, 1.0), uniform(rng, 0.0, 2.0 * kPi));
+    const dvec3 d = toDouble(c.shape.TextureDirection(toFloat(p)));
+    const dvec3 rel = p - middle(c.ref);
+    const double x = glm::dot(rel, c.ref.axis);
+    const dvec3 across = rel - x * c.ref.axis;
+    const double scale = 1.0 + glm::length(c.ref.center) / c.ref.feature();
+    unit.add(std::abs(glm::length(d) - 1.0));
+    EXPECT_NEAR(glm::length(d), 1.0, kTextureDirectionTolerance);
+    const double t = std::clamp(x / c.ref.size, -1.0, 1.0);
+    along.add(std::abs(glm::dot(d, c.ref.axis) - t) / scale);
+    EXPECT_NEAR(glm::dot(d, c.ref.axis), t, kTextureDirectionTolerance * scale) << "ray " << i;
+    const dvec3 dAcross = d - glm::dot(d, c.ref.axis) * c.ref.axis;
+    if (glm::length(across) > kAxisClearance * c.ref.feature() &&
+        glm::length(dAcross) > kPoleClearance) {
+      const double angle = angleBetween(dAcross, across);
+      azimuth.add(angle / scale);
+      EXPECT_LT(angle, kAzimuthTolerance * scale) << "ray " << i;
+    }
+  }
+  report("twig: |d| - 1", unit.value, kTextureDirectionTolerance);
+  report("twig: v.d vs the position along the tube, per float scale", along.value,
+         kTextureDirectionTolerance);
+  report("twig: azimuth of d vs the point's (rad), per float scale", azimuth.value,
+         kAzimuthTolerance);
+  // The tips of the round ends are the poles.
+  const Twig twig(glm::vec3(1, 2, 3), glm::vec3(0, 0, -1), 4.0f, 0.5f);
+  EXPECT_EQ(twig.TextureDirection(glm::vec3(1, 2, -1.5f)), glm::vec3(0, 0, -1));
+  EXPECT_EQ(twig.TextureDirection(glm::vec3(1, 2, 3.5f)), glm::vec3(0, 0, 1));
 }
 
 }  // namespace

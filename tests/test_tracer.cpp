@@ -12,9 +12,12 @@
 #include "geometry/arrow.h"
 #include "geometry/comet.h"
 #include "geometry/ellipsoid.h"
+#include "geometry/frame.h"
 #include "geometry/sphere.h"
 #include "geometry/square.h"
+#include "geometry/texture_direction.h"
 #include "geometry/triglyph.h"
+#include "geometry/twig.h"
 #include "materials/colormap.h"
 #include "materials/textures.h"
 #include "tracer/camera.h"
@@ -27,6 +30,16 @@
 
 namespace gt::tracer {
 namespace {
+
+// Every glyph in one colour (linear RGB) and opacity: the filters' last word, as the tracer
+// reads it from the glyph set.
+void paint(scene::GlyphSet& g, const glm::vec3& linear, float opacity = 1.0f) {
+  g.color.assign(g.count(), scene::packColor(linear, opacity));
+}
+// The colour the tracer sees for `linear` after the glyph set's 8-bit sRGB encoding.
+glm::vec3 stored(const glm::vec3& linear) {
+  return glm::vec3(scene::unpackColor(scene::packColor(linear, 1.0f)));
+}
 
 // --- sampler -----------------------------------------------------------------------------------
 
@@ -211,9 +224,12 @@ scene::GlyphSet randomGlyphs(int n, std::uint32_t seed) {
 
 template <class Shape>
 void compareWithBruteForce(scene::GlyphShape kind,
-                           const std::function<Shape(const scene::GlyphSet&, int)>& make) {
+                           const std::function<Shape(const scene::GlyphSet&, int)>& make,
+                           GlyphGeometryParams params = {}) {
   const scene::GlyphSet glyphs = randomGlyphs(300, 21);
-  const EmbreeScene embree(glyphs, {kind, 0.4f});
+  params.shape = kind;
+  params.ellipsoidRatio = 0.4f;
+  const EmbreeScene embree(glyphs, params);
   std::mt19937 rng(8);
   std::uniform_real_distribution<float> u(-1, 1);
   int hits = 0;
@@ -310,6 +326,48 @@ TEST(EmbreeAdapter, ArrowRaysSkipTheirOwnSpawnPointOnly) {
   EXPECT_GT(reHits, 0) << "the head never shadowed the shaft: self-occlusion lost";
 }
 
+// Secondary rays from a SpawnPoint (the start located on its arrow once, for all of them) get
+// exactly the answers of rays that only name the glyph to skip, the head still shading the
+// shaft; for every shape, and for a ray whose origin is not the spawn point's.
+TEST(EmbreeAdapter, SpawnPointGivesTheSameOcclusion) {
+  const scene::GlyphSet glyphs = randomGlyphs(300, 22);
+  for (auto shape :
+       {scene::GlyphShape::Arrow, scene::GlyphShape::Triglyph, scene::GlyphShape::Sphere}) {
+    GlyphGeometryParams params;
+    params.shape = shape;
+    const EmbreeScene embree(glyphs, params);
+    std::mt19937 rng(9);
+    std::uniform_real_distribution<float> u(-1, 1);
+    int spawned = 0, occluded = 0;
+    for (int i = 0; i < 3000; ++i) {
+      const glm::vec3 o = 30.0f * glm::normalize(glm::vec3(u(rng), u(rng), u(rng)));
+      const glm::vec3 target(10 * u(rng), 10 * u(rng), 10 * u(rng));
+      const geometry::Ray ray{o, glm::normalize(target - o)};
+      const auto hit = embree.intersect(ray, 0.0f, std::numeric_limits<float>::infinity());
+      if (!hit) continue;
+      const glm::vec3 p = o + hit->t * ray.direction;
+      const SpawnPoint from = embree.spawnAt(hit->glyph, p);
+      for (int k = 0; k < 8; ++k) {
+        glm::vec3 d(u(rng), u(rng), u(rng));
+        if (glm::length(d) < 1e-3f) continue;
+        d = glm::normalize(d);
+        if (glm::dot(d, hit->normal) < 0.0f && k % 4 != 0) d = -d;  // mostly leaving
+        const geometry::Ray leaving{p, d};
+        const bool want = embree.occluded(leaving, 0.0f, 4.0f, hit->glyph);
+        ++spawned;
+        occluded += want;
+        ASSERT_EQ(embree.occluded(leaving, 0.0f, 4.0f, from), want) << "ray " << i << "." << k;
+        const geometry::Ray elsewhere{p + 0.5f * d, d};
+        EXPECT_EQ(embree.occluded(elsewhere, 0.0f, 4.0f, from),
+                  embree.occluded(elsewhere, 0.0f, 4.0f, hit->glyph))
+            << "ray " << i << "." << k;
+      }
+    }
+    EXPECT_GT(spawned, 1000);
+    EXPECT_GT(occluded, 0);
+  }
+}
+
 TEST(EmbreeAdapter, TriglyphsMatchBruteForce) {
   compareWithBruteForce<geometry::Triglyph>(
       scene::GlyphShape::Triglyph, [](const scene::GlyphSet& g, int i) {
@@ -317,6 +375,21 @@ TEST(EmbreeAdapter, TriglyphsMatchBruteForce) {
         return geometry::Triglyph(g.center[i], g.directionOf(i), g.size[i], p.triglyphRadiusRatio,
                                   p.triglyphTaper);
       });
+}
+
+// Twigs are capsules intersected by the glyph kernel (thicker and longer than the default here,
+// so that enough rays hit them).
+TEST(EmbreeAdapter, TwigsMatchBruteForce) {
+  GlyphGeometryParams p;
+  p.twigLengthScale = 3.0f;
+  p.twigRadiusRatio = 0.3f;
+  compareWithBruteForce<geometry::Twig>(
+      scene::GlyphShape::Twig,
+      [&](const scene::GlyphSet& g, int i) {
+        return geometry::Twig(g.center[i], g.directionOf(i), p.twigLengthScale * g.magnitude[i],
+                              g.size[i] * p.twigRadiusRatio);
+      },
+      p);
 }
 
 TEST(EmbreeAdapter, SquaresMatchBruteForce) {
@@ -491,8 +564,10 @@ TEST(EmbreeAdapter, EmptyGlyphSetHitsNothing) {
 // --- reproducibility -----------------------------------------------------------------------------
 
 std::vector<PixelResult> renderWith(const scene::GlyphSet& glyphs, int threads, int tileSize,
-                                    scene::GlyphShape shape, const OpacityMapping& opacity = {}) {
-  const EmbreeScene embree(glyphs, {shape, 0.35f}, threads, opacity);
+                                    scene::GlyphShape shape, float opacity = 1.0f) {
+  scene::GlyphSet painted = glyphs;
+  paint(painted, glm::vec3(0.8f), opacity);
+  const EmbreeScene embree(painted, {shape, 0.35f}, threads);
   scene::CameraSettings c;
   c.position = glm::dvec3(25, -30, 18);
   c.lookAt = glm::dvec3(0, 0, 0);
@@ -555,11 +630,10 @@ TEST(Reproducibility, BitIdenticalForAnyThreadCountAndTileSize) {
 
 TEST(Reproducibility, TransparentGlyphsAreBitIdenticalToo) {
   const scene::GlyphSet glyphs = randomGlyphs(2000, 7);
-  OpacityMapping opacity;
-  opacity.constant = 0.6f;
-  const auto reference = renderWith(glyphs, 1, 16, scene::GlyphShape::Ellipsoid, opacity);
+  constexpr float kOpacity = 0.6f;
+  const auto reference = renderWith(glyphs, 1, 16, scene::GlyphShape::Ellipsoid, kOpacity);
   EXPECT_TRUE(
-      bitIdentical(reference, renderWith(glyphs, 2, 9, scene::GlyphShape::Ellipsoid, opacity)));
+      bitIdentical(reference, renderWith(glyphs, 2, 9, scene::GlyphShape::Ellipsoid, kOpacity)));
   EXPECT_FALSE(bitIdentical(reference, renderWith(glyphs, 1, 16, scene::GlyphShape::Ellipsoid)))
       << "opacity changed nothing";
 }
@@ -601,6 +675,7 @@ TEST(Dipole, BrightPoleTowardsTheVectorDarkPoleAway) {
       const glm::vec3 towardsCamera(0, -1, 0);
       scene::GlyphSet g;
       g.push(glm::vec3(0), facing == 0 ? towardsCamera : -towardsCamera, 1.0f, 1.0f);
+      paint(g, glm::vec3(0.5f, 0.3f, 0.2f));
       const EmbreeScene embree(g, {shape, 0.35f});
       scene::CameraSettings c;
       c.position = glm::dvec3(0, -5, 0);
@@ -612,7 +687,6 @@ TEST(Dipole, BrightPoleTowardsTheVectorDarkPoleAway) {
       s.textures.dipole = shape == scene::GlyphShape::Sphere ? materials::kSphereDipole
                                                              : materials::kEllipsoidDipole;
       s.lightDirection = glm::vec3(0, -1, 0);  // light from the camera: no shading asymmetry
-      s.coloring.constant = glm::vec3(0.5f, 0.3f, 0.2f);
       const Integrator integrator(embree, s, sampler);
       const PixelFilter filter(scene::PixelFilter::Box, 0.5f);
       RenderSettings rs;
@@ -633,6 +707,7 @@ TEST(Dipole, BrightPoleTowardsTheVectorDarkPoleAway) {
 TEST(Rings, CapFacesTheVector) {
   scene::GlyphSet g;
   g.push(glm::vec3(0), glm::vec3(0, -1, 0), 1.0f, 1.0f);
+  paint(g, glm::vec3(0.8f));
   const EmbreeScene embree(g, {scene::GlyphShape::Sphere, 1.0f});
   scene::CameraSettings c;
   c.position = glm::dvec3(0, -5, 0);
@@ -642,7 +717,6 @@ TEST(Rings, CapFacesTheVector) {
   const Sampler sampler(0);
   ShadingSettings s;
   s.texture = materials::TextureKind::Rings;
-  s.coloring.constant = glm::vec3(0.8f);
   s.textures.rings.color = glm::vec3(0.0f, 0.0f, 1.0f);
   s.lightDirection = glm::vec3(0, -1, 0);
   s.aoSamples = 0;
@@ -671,32 +745,31 @@ TEST(Transparency, HalfOpaqueGlyphBlendsWithWhatIsBehindFromEveryDirection) {
   for (int trial = 0; trial < 12; ++trial) {
     const glm::vec3 u = glm::normalize(glm::vec3(n(rng), n(rng), n(rng)));
     scene::GlyphSet g;
-    g.push(3.0f * u, glm::vec3(0, 0, 1), 0.5f, 1.0f);   // glyph 0: half opaque, nearer the eye
-    g.push(-3.0f * u, glm::vec3(0, 0, 1), 1.0f, 1.0f);  // glyph 1: opaque, behind it
-    OpacityMapping opacity;
-    opacity.fromVisibility = true;
-    opacity.mapping = scene::ScaleMapping::Linear;
-    opacity.magnitudeMax = 1.0f;
-    const EmbreeScene embree(g, {scene::GlyphShape::Sphere, 1.0f}, 0, opacity);
+    // Glyph 0: half opaque, nearer the eye; glyph 1: opaque, behind it. Colours and opacity
+    // as the filters store them (8-bit sRGB, 8-bit alpha: 0.5 is stored as 128/255).
+    g.push(3.0f * u, glm::vec3(0, 0, 1), 0.5f, 1.0f, scene::packColor(cm(0.5f), 0.5f));
+    g.push(-3.0f * u, glm::vec3(0, 0, 1), 1.0f, 1.0f, scene::packColor(cm(1.0f), 1.0f));
+    const glm::vec4 near = scene::unpackColor(g.color[0]);
+    const glm::vec4 far = scene::unpackColor(g.color[1]);
+    const EmbreeScene embree(g, {scene::GlyphShape::Sphere, 1.0f});
     const Sampler sampler(0);
     ShadingSettings s;
     s.texture = materials::TextureKind::Flat;
-    s.coloring.colormap = &cm;
     const Integrator integrator(embree, s, sampler);
-    const glm::vec3 expected = 0.5f * cm(0.5f) + 0.5f * cm(1.0f);
+    const glm::vec3 expected = near.a * glm::vec3(near) + (1.0f - near.a) * glm::vec3(far);
     const ShadedSample front = integrator.shade({20.0f * u, -u}, 0, 0);
     for (int c = 0; c < 3; ++c) EXPECT_NEAR(front.rgba[c], expected[c], 1e-5f) << trial;
     EXPECT_FLOAT_EQ(front.rgba.a, 1.0f);
     const ShadedSample back = integrator.shade({-20.0f * u, u}, 0, 0);
-    for (int c = 0; c < 3; ++c) EXPECT_NEAR(back.rgba[c], cm(1.0f)[c], 1e-5f) << trial;
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(back.rgba[c], far[c], 1e-5f) << trial;
     // With a transparent background and only the half-opaque glyph on the ray: alpha 0.5.
     ShadingSettings t = s;
     t.transparent = true;
     const Integrator overNothing(embree, t, sampler);
     const glm::vec3 side = glm::normalize(glm::cross(u, glm::vec3(0.3f, 0.5f, 0.7f)));
     const ShadedSample alone = overNothing.shade({3.0f * u + 20.0f * side, -side}, 0, 0);
-    EXPECT_NEAR(alone.rgba.a, 0.5f, 1e-6f);
-    for (int c = 0; c < 3; ++c) EXPECT_NEAR(alone.rgba[c], 0.5f * cm(0.5f)[c], 1e-5f);
+    EXPECT_NEAR(alone.rgba.a, near.a, 1e-6f);
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(alone.rgba[c], near.a * near[c], 1e-5f);
   }
 }
 
@@ -705,6 +778,7 @@ TEST(Transparency, HalfOpaqueGlyphBlendsWithWhatIsBehindFromEveryDirection) {
 TEST(Triglyph, CelShadedWithDarkEdges) {
   scene::GlyphSet g;
   g.push(glm::vec3(0), glm::normalize(glm::vec3(1, 0.3f, 0.4f)), 1.0f, 2.0f);
+  paint(g, glm::vec3(1.0f));
   GlyphGeometryParams params;
   params.shape = scene::GlyphShape::Triglyph;
   params.triglyphRadiusRatio = 0.5f;
@@ -718,7 +792,6 @@ TEST(Triglyph, CelShadedWithDarkEdges) {
   const Sampler sampler(0);
   ShadingSettings s;
   s.texture = materials::TextureKind::Diffuse;
-  s.coloring.constant = glm::vec3(1.0f);
   s.ambient = 0.0f;
   s.aoSamples = 0;
   s.lightIntensity = 1.0f;
@@ -750,12 +823,11 @@ TEST(Triglyph, CelShadedWithDarkEdges) {
   for (float l : levels) EXPECT_NEAR(l * 3.0f, std::round(l * 3.0f), 1e-5f) << l;
 }
 
-// Every shape with volume carries the textures' defining properties, seen through the tracer
-// from an oblique view: the dipole's brightest pixel has its normal towards +v and its darkest
-// towards −v, the cross's arm colour appears only where the normal leans to +v, and on the
-// smooth shapes (sphere, ellipsoid) those pixels also lie on the +v / −v half of the glyph.
-// (The textures are functions of the normal, as in the thesis: on an arrow the annulus under
-// the head faces −v and so carries the dark spot, though it sits at the head end.)
+// The smooth shapes carry the textures' defining properties, seen through the tracer from an
+// oblique view: the dipole's brightest pixel has its normal towards +v and its darkest towards
+// −v, the cross's arm colour appears only where the normal leans to +v, and on the sphere and
+// ellipsoid those pixels also lie on the +v / −v half of the glyph. (Their texture direction is
+// the normal, as in the thesis; the flat-capped shapes follow in the next test.)
 TEST(TexturesOnEveryShape, DipoleAndCrossFollowTheVector) {
   const glm::vec3 v = glm::normalize(glm::vec3(1.0f, 0.2f, 0.1f));
   const glm::vec3 side = glm::normalize(glm::cross(v, glm::vec3(0, 0, 1)));
@@ -770,6 +842,7 @@ TEST(TexturesOnEveryShape, DipoleAndCrossFollowTheVector) {
     params.arrowHeadRadiusRatio = 0.6f;
     scene::GlyphSet g;
     g.push(glm::vec3(0), v, 1.0f, 1.0f);
+    paint(g, glm::vec3(0.4f, 0.3f, 0.5f));
     const EmbreeScene embree(g, params);
     scene::CameraSettings c;
     c.position = glm::dvec3(6.0f * glm::normalize(0.6f * v + side + glm::vec3(0, 0, 0.3f)));
@@ -781,12 +854,12 @@ TEST(TexturesOnEveryShape, DipoleAndCrossFollowTheVector) {
     for (auto texture : {materials::TextureKind::Dipole, materials::TextureKind::Cross}) {
       ShadingSettings s;
       s.texture = texture;
-      s.coloring.constant = glm::vec3(0.4f, 0.3f, 0.5f);
       s.aoSamples = 0;
       s.ambient = 1.0f;
       s.lightIntensity = 0.0f;  // the texture alone
       const Integrator integrator(embree, s, sampler);
-      const glm::vec3 arm = glm::clamp(0.45f * s.coloring.constant + 0.65f, 0.0f, 1.0f);
+      const glm::vec3 arm =
+          glm::clamp(0.45f * stored(glm::vec3(0.4f, 0.3f, 0.5f)) + 0.65f, 0.0f, 1.0f);
       float brightest = -1.0f, darkest = 2.0f;
       float brightAxial = 0.0f, darkAxial = 0.0f, brightLean = 0.0f, darkLean = 0.0f;
       int armPixels = 0, armPixelsLeaningBack = 0;
@@ -824,6 +897,191 @@ TEST(TexturesOnEveryShape, DipoleAndCrossFollowTheVector) {
           EXPECT_LT(darkAxial, 0.0f) << "cross tail spot not at -v, shape " << id;
         }
       }
+    }
+  }
+}
+
+// The shapes with flat caps, straight sides or a thin body (arrow, triglyph, twig) take their
+// textures from the axial projection (geometry/texture_direction.h): x = v·d is the hit point's
+// position along the glyph, t = (p − m)·v / h (m the middle of its extent, h half of it), and
+// the cross's azimuth is the point's own about the axis. Seen through the tracer from the head
+// end and from the tail end, with the texture alone on screen (no light, no AO):
+//  - dipole: every pixel is the dipole of §5.4.1 at x = t, so the glyph brightens steadily from
+//    black at the tail to its brightest at +v;
+//  - rings: a pixel is ring-coloured exactly when t lies in one of the thesis's intervals, and
+//    every interval the view reaches shows;
+//  - cross: on the head end (t > 0) a pixel carries the arm colour exactly when its azimuth is
+//    within θε of ±tangent or ±bitangent of frameAround(v); the tail end past the spot's angle
+//    is the black spot; the head cap of a triglyph (t = 1, no azimuth) is where the arms meet.
+// Pixels within kTextureMargin of a band's edge (in t, or in azimuth) may round either way and
+// are not classified. Everything expected is computed here from the documented geometry.
+constexpr float kTextureMargin = 2e-3f;
+constexpr float kTextureColorTolerance = 2e-3f;
+
+struct AxialGlyph {
+  scene::GlyphShape shape;
+  GlyphGeometryParams params;
+  glm::vec3 middle;  // of the extent along v
+  float halfExtent;
+};
+
+TEST(TexturesOnEveryShape, FlatCappedShapesFollowTheAxis) {
+  const glm::vec3 v = glm::normalize(glm::vec3(1.0f, 0.2f, 0.1f));
+  const glm::vec3 side = glm::normalize(glm::cross(v, glm::vec3(0, 0, 1)));
+  const geometry::Frame frame = geometry::frameAround(v);
+  const float size = 1.0f;
+  std::vector<AxialGlyph> glyphs;
+  {
+    GlyphGeometryParams p;
+    p.shape = scene::GlyphShape::Arrow;
+    p.arrowShaftRatio = 0.3f;
+    p.arrowHeadRadiusRatio = 0.6f;
+    glyphs.push_back({p.shape, p, glm::vec3(0.0f), size});  // centred: c ± s·v
+  }
+  {
+    GlyphGeometryParams p;
+    p.shape = scene::GlyphShape::Triglyph;
+    p.triglyphRadiusRatio = 0.6f;
+    glyphs.push_back({p.shape, p, glm::vec3(0.0f), size});  // caps at c ± s·v
+  }
+  {
+    GlyphGeometryParams p;
+    p.shape = scene::GlyphShape::Twig;
+    p.twigLengthScale = 2.0f;  // magnitude 1: from c to c + 2·v
+    p.twigRadiusRatio = 0.3f;
+    const float half = 0.5f * p.twigLengthScale;
+    glyphs.push_back({p.shape, p, half * v, half + p.twigRadiusRatio * size});
+  }
+  const glm::vec3 base = stored(glm::vec3(0.4f, 0.3f, 0.5f));
+  const materials::DipoleParams dp = materials::kEllipsoidDipole;
+  const materials::CrossParams cp;
+  const materials::RingParams rp;
+  const glm::vec3 arm = glm::clamp(cp.armScale * base + cp.armLift, 0.0f, 1.0f);
+  const float spotEdge = -std::cos(cp.spotAngle);
+  const auto dipoleAt = [&](float x) {
+    const float attenuated = std::pow(std::abs(x), dp.exponent);
+    const float is = x < 0.0f ? -attenuated : attenuated;
+    return glm::clamp(dp.ka * base + glm::vec3(dp.kd * x + dp.ks * is), 0.0f, 1.0f);
+  };
+  for (const AxialGlyph& glyph : glyphs) {
+    const int id = static_cast<int>(glyph.shape);
+    scene::GlyphSet g;
+    g.push(glm::vec3(0), v, 1.0f, size);
+    paint(g, base);
+    const EmbreeScene embree(g, glyph.params);
+    float tLow = 1.0f, tHigh = -1.0f, brightestT = 0.0f, darkestT = 0.0f;
+    float brightest = -1.0f, darkest = 4.0f;
+    int dipolePixels = 0, armPixels = 0, spotPixels = 0, capPixels = 0;
+    std::array<int, materials::kMaxRings> ringPixels{};
+    std::array<int, 4> perArm{};  // ±tangent, ±bitangent
+    for (const float facing : {1.0f, -1.0f}) {
+      scene::CameraSettings c;
+      c.position = glm::dvec3(
+          glyph.middle + 6.0f * glm::normalize(0.6f * facing * v + side + glm::vec3(0, 0, 0.3f)));
+      c.lookAt = glm::dvec3(glyph.middle);
+      c.fov = 30;
+      const int n = 96;
+      const Camera camera(c, n, n);
+      const Sampler sampler(0);
+      for (auto texture : {materials::TextureKind::Dipole, materials::TextureKind::Rings,
+                           materials::TextureKind::Cross}) {
+        ShadingSettings s;
+        s.texture = texture;
+        s.textures.dipole = dp;
+        s.aoSamples = 0;
+        s.ambient = 1.0f;
+        s.lightIntensity = 0.0f;  // the texture alone
+        const Integrator integrator(embree, s, sampler);
+        for (int y = 0; y < n; ++y) {
+          for (int x = 0; x < n; ++x) {
+            const geometry::Ray ray = camera.generateRay({x + 0.5f, y + 0.5f});
+            const auto hit = embree.intersect(ray, 0, 1e9f);
+            if (!hit) continue;
+            const glm::vec3 rel = ray.origin + hit->t * ray.direction - glyph.middle;
+            const float along = glm::dot(rel, v);
+            const float t = std::clamp(along / glyph.halfExtent, -1.0f, 1.0f);
+            const glm::vec3 across = rel - along * v;
+            const float py = std::abs(glm::dot(across, frame.tangent));
+            const float pz = std::abs(glm::dot(across, frame.bitangent));
+            const float offAxis = std::atan2(std::min(py, pz), std::max(py, pz));
+            const glm::vec3 col(integrator.shade(ray, 0, 0).rgba);
+            const auto is = [&](const glm::vec3& want) {
+              return glm::length(col - want) < kTextureColorTolerance;
+            };
+            tLow = std::min(tLow, t);
+            tHigh = std::max(tHigh, t);
+            if (texture == materials::TextureKind::Dipole) {
+              ++dipolePixels;
+              EXPECT_TRUE(is(dipoleAt(t))) << "dipole at t " << t << ", shape " << id;
+              const float lum = col.r + col.g + col.b;
+              if (lum > brightest) brightest = lum, brightestT = t;
+              if (lum < darkest) darkest = lum, darkestT = t;
+            } else if (texture == materials::TextureKind::Rings) {
+              int inside = -1;
+              bool nearEdge = false;
+              for (std::size_t k = 0; k < rp.count; ++k) {
+                const materials::RingInterval& ring = rp.intervals[k];
+                if (t > ring.lo && t < ring.hi) inside = static_cast<int>(k);
+                nearEdge = nearEdge || std::abs(t - ring.lo) < kTextureMargin ||
+                           std::abs(t - ring.hi) < kTextureMargin;
+              }
+              if (nearEdge) continue;
+              if (inside >= 0) ++ringPixels[static_cast<std::size_t>(inside)];
+              EXPECT_TRUE(is(inside >= 0 ? rp.color : base))
+                  << "rings at t " << t << " (interval " << inside << "), shape " << id;
+            } else {
+              if (glyph.shape == scene::GlyphShape::Triglyph &&
+                  std::abs(along - glyph.halfExtent) < 0.5f * geometry::kPoleBand * size) {
+                ++capPixels;
+                EXPECT_TRUE(is(arm)) << "head cap: where the arms meet, t " << t;
+                continue;
+              }
+              if (t > 1.0f - kTextureMargin) continue;  // the tip: no azimuth to speak of
+              if (t > kTextureMargin) {
+                if (std::abs(offAxis - cp.armAngle) < kTextureMargin) continue;
+                const bool onArm = offAxis < cp.armAngle;
+                armPixels += onArm;
+                if (onArm) {
+                  const float ty = glm::dot(across, frame.tangent);
+                  const float tz = glm::dot(across, frame.bitangent);
+                  ++perArm[py > pz ? (ty > 0.0f ? 0 : 1) : (tz > 0.0f ? 2 : 3)];
+                }
+                EXPECT_TRUE(is(onArm ? arm : base))
+                    << "cross at t " << t << ", azimuth " << offAxis << ", shape " << id;
+              } else if (t < -kTextureMargin) {
+                if (std::abs(t - spotEdge) < kTextureMargin) continue;
+                const bool inSpot = t < spotEdge;
+                spotPixels += inSpot;
+                EXPECT_TRUE(is(inSpot ? cp.spotColor : base))
+                    << "tail at t " << t << ", shape " << id;
+              }
+            }
+          }
+        }
+      }
+    }
+    // The views reach both ends, the dipole really ranges from black to its bright end, and
+    // every band shows.
+    EXPECT_LT(tLow, -0.95f) << "shape " << id;
+    EXPECT_GT(tHigh, 0.95f) << "shape " << id;
+    EXPECT_GT(dipolePixels, 500) << "shape " << id;
+    EXPECT_GT(brightestT, 0.9f) << "dipole bright end not at +v, shape " << id;
+    EXPECT_LT(darkestT, -0.5f) << "dipole dark end not at -v, shape " << id;
+    EXPECT_GT(brightest - darkest, 1.5f) << "shape " << id;
+    for (std::size_t k = 0; k < rp.count; ++k) {
+      EXPECT_GT(ringPixels[k], 0) << "ring " << k << " missing, shape " << id;
+    }
+    EXPECT_GT(armPixels, 20) << "no cross arms, shape " << id;
+    EXPECT_GE(std::count_if(perArm.begin(), perArm.end(), [](int k) { return k > 0; }), 2)
+        << "fewer than two of the four arms seen, shape " << id;
+    std::printf(
+        "[ measured ] shape %d: t in [%.3f, %.3f]; %d dipole pixels; rings %d %d %d; "
+        "arms %d %d %d %d; spot %d; head cap %d\n",
+        id, tLow, tHigh, dipolePixels, ringPixels[0], ringPixels[1], ringPixels[2], perArm[0],
+        perArm[1], perArm[2], perArm[3], spotPixels, capPixels);
+    EXPECT_GT(spotPixels, 20) << "no tail spot, shape " << id;
+    if (glyph.shape == scene::GlyphShape::Triglyph) {
+      EXPECT_GT(capPixels, 0) << "head cap not seen";
     }
   }
 }

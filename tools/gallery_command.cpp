@@ -47,7 +47,9 @@ scene::GlyphSet vortexPatch() {
       const float angle = std::atan2(p.y, p.x) + std::numbers::pi_v<float> / 2.0f;
       const glm::vec3 dir = glm::normalize(glm::vec3(std::cos(angle), std::sin(angle), 0.6f));
       const float magnitude = 0.35f + 0.65f * glm::length(p) / std::sqrt(2.0f);
-      g.push(p, dir, magnitude, kGlyphSize);
+      materials::ColorMapping viridis;
+      viridis.colormap = &materials::Colormap::byName("viridis");
+      g.push(p, dir, magnitude, kGlyphSize, scene::packColor(viridis(magnitude), 1.0f));
     }
   }
   return g;
@@ -112,7 +114,6 @@ int runGallery(const GalleryOptions& o) {
         s.textures.dipole = view.glyphs.shape == scene::GlyphShape::Sphere
                                 ? materials::kSphereDipole
                                 : materials::kEllipsoidDipole;
-        s.coloring.colormap = &materials::Colormap::byName("viridis");
         s.aoSamples = o.aoSamples;
         s.aoDistance = 3.0f * kGlyphSize;
         s.lightDirection = glm::normalize(glm::vec3(-0.4f, -0.6f, 1.0f));

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 #include <glm/common.hpp>
 #include <glm/trigonometric.hpp>
@@ -29,6 +30,7 @@ struct GlyphQueryContext {
   const std::uint32_t* skip;
   int skipCount;
   std::uint64_t transmissionKey;
+  const SpawnPoint* spawn;  // where on ignoreGlyph the ray starts, if known (arrows)
 };
 
 bool skipped(const GlyphQueryContext& ctx, unsigned prim) {
@@ -51,11 +53,7 @@ void transparencyFilter(const RTCFilterFunctionNArguments* args) {
   const auto* data = static_cast<const GeometryData*>(args->geometryUserPtr);
   const auto* ctx = reinterpret_cast<const GlyphQueryContext*>(args->context);
   const unsigned prim = RTCHitN_primID(args->hit, args->N, 0);
-  if (prim == ctx->ignoreGlyph) {  // twigs: Embree's own curves do not run our kernel
-    args->valid[0] = 0;
-    return;
-  }
-  const float alpha = data->opacity(data->glyphs->magnitude[prim]);
+  const float alpha = scene::opacityOf(data->glyphs->color[prim]);
   const std::uint64_t bits = mixBits(ctx->transmissionKey ^ mixBits(prim + 0x9e3779b97f4a7c15ULL));
   const double coin = static_cast<double>(bits >> 11) * 0x1p-53;
   if (coin >= alpha) args->valid[0] = 0;  // this ray passes through this glyph
@@ -89,6 +87,12 @@ struct CometTraits {
 struct ArrowTraits {
   // Shaft and head form a non-convex solid: a ray leaving the shaft can meet the head.
   static constexpr bool kConvex = false;
+  static float boundingRadius(const GeometryData& d, unsigned i) {
+    const GlyphGeometryParams& p = d.params;
+    return geometry::Arrow::BoundingRadius(
+        d.glyphs->size[i], p.arrowShaftRatio, p.arrowHeadRadiusRatio,
+        p.arrowBaseAtCentre ? geometry::ArrowBase::AtCentre : geometry::ArrowBase::Centred);
+  }
   static geometry::Arrow make(const GeometryData& d, unsigned i, float scale = 1.0f) {
     const GlyphGeometryParams& p = d.params;
     return {d.glyphs->center[i],
@@ -103,9 +107,26 @@ struct ArrowTraits {
 
 struct TriglyphTraits {
   static constexpr bool kConvex = true;
+  static float boundingRadius(const GeometryData& d, unsigned i) {
+    return geometry::Triglyph::BoundingRadius(d.glyphs->size[i], d.params.triglyphRadiusRatio,
+                                              d.params.triglyphTaper);
+  }
   static geometry::Triglyph make(const GeometryData& d, unsigned i, float scale = 1.0f) {
     return {d.glyphs->center[i], d.glyphs->directionOf(i), scale * d.glyphs->size[i],
             d.params.triglyphRadiusRatio, d.params.triglyphTaper};
+  }
+};
+
+// A twig is the capsule around its segment (geometry/twig.h), convex like Embree's round
+// linear curve of the same radius, which it replaced: as user geometry its own glyph is skipped
+// by the kernel instead of by a filter on every candidate, for 1.5× the AO throughput
+// (docs/performance.md).
+struct TwigTraits {
+  static constexpr bool kConvex = true;
+  static geometry::Twig make(const GeometryData& d, unsigned i, float scale = 1.0f) {
+    const scene::GlyphSet& g = *d.glyphs;
+    return {g.center[i], g.directionOf(i), d.params.twigLengthScale * g.magnitude[i],
+            scale * g.size[i] * d.params.twigRadiusRatio};
   }
 };
 
@@ -175,46 +196,29 @@ float haloDepthOf(const GeometryData& d, unsigned i, const geometry::Ray& ray) {
 constexpr float kSelfHitFraction = 1e-4f;
 constexpr float kSelfHitUlps = 64.0f * std::numeric_limits<float>::epsilon();
 
-// Twigs are Embree round linear curves, intersected by Embree itself; this filter gives them
-// the rules the glyph kernel applies to the other shapes: the ray's own (convex) glyph and the
-// glyphs already composited along it are passed over.
-void twigIntersectFilter(const RTCFilterFunctionNArguments* args) {
-  if (args->valid[0] == 0) return;
-  const auto* ctx = reinterpret_cast<const GlyphQueryContext*>(args->context);
-  const unsigned prim = RTCHitN_primID(args->hit, args->N, 0);
-  if (prim == ctx->ignoreGlyph || (ctx->skipCount > 0 && skipped(*ctx, prim))) {
-    args->valid[0] = 0;
-  }
+// Slack of the bounding-ball test, in ulps of the distances it subtracts: the test must never
+// reject a ray the shape's own intersector, with its own rounding, would find.
+constexpr float kBallSlackUlps = 64.0f * std::numeric_limits<float>::epsilon();
+
+// How far from its origin a ray spawned on a non-convex glyph ignores that glyph's crossings.
+float selfHitDistance(const GeometryData& d, unsigned prim, const glm::vec3& origin) {
+  const glm::vec3 o = glm::abs(origin);
+  return kSelfHitFraction * d.glyphs->size[prim] + kSelfHitUlps * std::max({o.x, o.y, o.z});
 }
 
-void attachTwigs(RTCDevice device, RTCScene scene, GeometryData* data, unsigned count) {
-  RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_ROUND_LINEAR_CURVE);
-  auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
-      geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, 4 * sizeof(float), 2 * count));
-  auto* indices = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
-      geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT, sizeof(unsigned), count));
-  const scene::GlyphSet& g = *data->glyphs;
-  for (unsigned i = 0; i < count; ++i) {
-    const geometry::TwigSegment s = geometry::twigSegment(
-        g.center[i], g.directionOf(i), g.magnitude[i], data->params.twigLengthScale,
-        g.size[i] * data->params.twigRadiusRatio);
-    float* v = vertices + 8 * static_cast<std::size_t>(i);
-    v[0] = s.p0.x;
-    v[1] = s.p0.y;
-    v[2] = s.p0.z;
-    v[3] = s.radius;
-    v[4] = s.p1.x;
-    v[5] = s.p1.y;
-    v[6] = s.p1.z;
-    v[7] = s.radius;
-    indices[i] = 2 * i;
-  }
-  rtcSetGeometryUserData(geom, data);
-  rtcSetGeometryIntersectFilterFunction(geom, twigIntersectFilter);
-  rtcSetGeometryOccludedFilterFunction(geom, transparencyFilter);
-  rtcCommitGeometry(geom);
-  rtcAttachGeometry(scene, geom);
-  rtcReleaseGeometry(geom);
+// Whether the ray meets the ball of `radius` about `centre` within (tNear, tFar), in the same
+// distance-to-centre form as the shapes: the cheap test that spares a candidate glyph the
+// decoding of its axis and the building of its shape when its box, not the glyph, was hit.
+inline bool meetsBall(const geometry::Ray& r, float tNear, float tFar, const glm::vec3& centre,
+                      float radius) {
+  const glm::vec3 rel = r.origin - centre;
+  const float b = glm::dot(rel, r.direction);
+  const glm::vec3 closest = rel - b * r.direction;
+  const float reach = radius + kBallSlackUlps * (std::abs(b) + radius);
+  const float disc = reach * reach - glm::dot(closest, closest);
+  if (disc < 0.0f) return false;
+  const float half = std::sqrt(disc);
+  return -b + half >= tNear && -b - half <= tFar;
 }
 
 template <class Traits>
@@ -249,14 +253,38 @@ void kernel(const Args* args, RTCRay& ray, RTCHit* committed) {
     if (Traits::glyph(*data, prim).IntersectP(r, ray.tnear, std::numeric_limits<float>::infinity()))
       return;
   }
-  const auto shape = Traits::make(*data, prim);
-  float tMin = ray.tnear;
-  if (!Traits::kConvex && prim == ctx->ignoreGlyph) {
-    const glm::vec3 o = glm::abs(r.origin);
-    tMin = std::max(tMin, kSelfHitFraction * data->glyphs->size[prim] +
-                              kSelfHitUlps * std::max({o.x, o.y, o.z}));
+  const bool own = prim == ctx->ignoreGlyph;
+  // From a known start on its own arrow, a ray that can reach none of it is done here.
+  [[maybe_unused]] auto reach = geometry::Arrow::Reach::Everything;
+  if constexpr (std::is_same_v<Traits, ArrowTraits>) {
+    if (own && ctx->spawn != nullptr) {
+      reach = geometry::Arrow::Reachable(ctx->spawn->start, r);
+      if (reach == geometry::Arrow::Reach::Nothing) return;
+    }
   }
-  const auto crossings = shape.Intersect(r, tMin, std::numeric_limits<float>::infinity());
+  if constexpr (requires { Traits::boundingRadius(*data, prim); }) {
+    if (!own && !meetsBall(r, ray.tnear, ray.tfar, data->glyphs->center[prim],
+                           Traits::boundingRadius(*data, prim))) {
+      return;
+    }
+  }
+  const auto shape = Traits::make(*data, prim);
+  constexpr float kNoLimit = std::numeric_limits<float>::infinity();
+  const auto crossings = [&] {
+    if constexpr (!Traits::kConvex) {
+      if (own) {
+        // The ray leaves this glyph's surface: only the parts it can still reach are solved,
+        // and crossings within the spawn point's rounding of its origin are not its own.
+        const float selfHit = selfHitDistance(*data, prim, r.origin);
+        const float tMin = std::max(ray.tnear, selfHit);
+        if constexpr (std::is_same_v<Traits, ArrowTraits>) {
+          if (ctx->spawn != nullptr) return shape.IntersectReaching(r, tMin, kNoLimit, reach);
+        }
+        return shape.IntersectFromSurface(r, tMin, kNoLimit, selfHit);
+      }
+    }
+    return shape.Intersect(r, ray.tnear, kNoLimit);
+  }();
 
   for (int k = 0; k < crossings.count; ++k) {
     const float t = crossings.t[k];
@@ -318,7 +346,7 @@ void occludedCallback(const RTCOccludedFunctionNArguments* args) {
 
 template <class Traits>
 void attach(RTCDevice device, RTCScene scene, GeometryData* data, unsigned count) {
-  const bool transparent = !data->opacity.opaque();
+  const bool transparent = !data->opaque;
   RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_USER);
   rtcSetGeometryUserPrimitiveCount(geom, count);
   rtcSetGeometryUserData(geom, data);
@@ -353,6 +381,26 @@ float EmbreeScene::edgeDistance(std::uint32_t glyph, const glm::vec3& p) const {
   return TriglyphTraits::make(*geometryData_, glyph).EdgeDistance(p);
 }
 
+glm::vec3 EmbreeScene::textureDirection(std::uint32_t glyph, const glm::vec3& p,
+                                        const glm::vec3& normal) const {
+  const GeometryData& d = *geometryData_;
+  switch (params_.shape) {
+    case scene::GlyphShape::Arrow:
+      return ArrowTraits::make(d, glyph).TextureDirection(p);
+    case scene::GlyphShape::Triglyph:
+      return TriglyphTraits::make(d, glyph).TextureDirection(p);
+    case scene::GlyphShape::Twig:
+      return TwigTraits::make(d, glyph).TextureDirection(p);
+    case scene::GlyphShape::Sphere:
+    case scene::GlyphShape::Ellipsoid:
+    case scene::GlyphShape::Comet:
+    case scene::GlyphShape::Square:
+      break;
+  }
+  // Their TextureDirection() is Normal(), which the kernel evaluated at this very point.
+  return normal;
+}
+
 GlyphGeometryParams geometryParamsFor(const scene::Scene& resolved) {
   const scene::GlyphSettings& g = resolved.glyphs;
   GlyphGeometryParams p;
@@ -385,16 +433,6 @@ GlyphGeometryParams geometryParamsFor(const scene::Scene& resolved) {
   return p;
 }
 
-OpacityMapping opacityMappingFor(const scene::GlyphSettings& g) {
-  OpacityMapping m;
-  m.constant = static_cast<float>(g.opacity);
-  m.fromVisibility = g.visibilityTo != scene::VisibilityTarget::Scale;
-  m.mapping = g.scale;
-  m.scaleFactor = static_cast<float>(g.scaleFactor);
-  m.magnitudeMax = static_cast<float>(g.magnitudeMax.value_or(1.0));
-  return m;
-}
-
 void throwOnEmbreeError(RTCDevice device, const char* what) {
   const RTCError err = rtcGetDeviceError(device);
   if (err != RTC_ERROR_NONE) {
@@ -412,13 +450,8 @@ bool EmbreeScene::memoryMonitor(void* self, ssize_t bytes, bool /*post*/) {
   return true;
 }
 
-float OpacityMapping::operator()(float magnitude) const {
-  if (!fromVisibility || magnitude == 0.0f) return constant;  // zero-vector dots: no visibility
-  return constant * scene::visibility(mapping, scaleFactor, magnitude / magnitudeMax);
-}
-
 EmbreeScene::EmbreeScene(const scene::GlyphSet& glyphs, const GlyphGeometryParams& params,
-                         int buildThreads, const OpacityMapping& opacity)
+                         int buildThreads)
     : glyphs_(glyphs), params_(params) {
   // Up to three glyphs per BVH leaf (Embree's default for user geometry is one): fewer inner
   // nodes, so a 1M-glyph BVH8 peaks at 96 instead of 112 bytes per glyph during the build at
@@ -437,7 +470,9 @@ EmbreeScene::EmbreeScene(const scene::GlyphSet& glyphs, const GlyphGeometryParam
   rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_NONE);
   rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_MEDIUM);
 
-  geometryData_ = std::make_unique<GeometryData>(GeometryData{&glyphs_, params_, false, opacity});
+  const bool opaque = std::ranges::all_of(
+      glyphs_.color, [](std::uint32_t c) { return scene::opacityOf(c) >= 1.0f; });
+  geometryData_ = std::make_unique<GeometryData>(GeometryData{&glyphs_, params_, false, opaque});
   GeometryData* data = geometryData_.get();
   const auto count = static_cast<unsigned>(glyphs_.count());
   if (count > 0) {
@@ -461,7 +496,7 @@ EmbreeScene::EmbreeScene(const scene::GlyphSet& glyphs, const GlyphGeometryParam
         attach<SquareTraits>(device_, scene_, data, count);
         break;
       case scene::GlyphShape::Twig:
-        attachTwigs(device_, scene_, data, count);
+        attach<TwigTraits>(device_, scene_, data, count);
         break;
     }
     if (params_.halo) attachHalos(data, count);
@@ -526,23 +561,41 @@ std::optional<TraceHit> EmbreeScene::intersect(const geometry::Ray& ray, float t
   rayhit.hit.primID = RTC_INVALID_GEOMETRY_ID;
   rtcIntersect1(scene_, &ctx.embree, &rayhit);
   if (rayhit.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
-  // Embree's curves report an unnormalised geometric normal; the glyph kernels a unit one.
-  const glm::vec3 ng(rayhit.hit.Ng_x, rayhit.hit.Ng_y, rayhit.hit.Ng_z);
-  const glm::vec3 n = params_.shape == scene::GlyphShape::Twig ? glm::normalize(ng) : ng;
+  const glm::vec3 n(rayhit.hit.Ng_x, rayhit.hit.Ng_y, rayhit.hit.Ng_z);  // unit: the kernels'
   return TraceHit{rayhit.ray.tfar, n, rayhit.hit.primID, rayhit.hit.geomID == haloGeometry_};
 }
 
 bool EmbreeScene::occluded(const geometry::Ray& ray, float tMin, float tMax,
                            std::uint32_t ignoreGlyph, std::uint64_t transmissionKey,
                            bool includeHalos) const {
+  SpawnPoint from;
+  from.glyph = ignoreGlyph;
+  return occluded(ray, tMin, tMax, from, transmissionKey, includeHalos);
+}
+
+bool EmbreeScene::occluded(const geometry::Ray& ray, float tMin, float tMax, const SpawnPoint& from,
+                           std::uint64_t transmissionKey, bool includeHalos) const {
   GlyphQueryContext ctx{};
   rtcInitIntersectContext(&ctx.embree);
-  ctx.ignoreGlyph = ignoreGlyph;
+  ctx.ignoreGlyph = from.glyph;
   ctx.includeHalos = includeHalos;
   ctx.transmissionKey = transmissionKey;
+  ctx.spawn = from.onArrow && ray.origin == from.point ? &from : nullptr;
   RTCRay r = toEmbree(ray, tMin, tMax);
   rtcOccluded1(scene_, &ctx.embree, &r);
   return r.tfar == -std::numeric_limits<float>::infinity();
+}
+
+SpawnPoint EmbreeScene::spawnAt(std::uint32_t glyph, const glm::vec3& point) const {
+  SpawnPoint from;
+  from.glyph = glyph;
+  from.point = point;
+  if (params_.shape == scene::GlyphShape::Arrow && glyph < glyphs_.count()) {
+    const GeometryData& d = *geometryData_;
+    from.start = ArrowTraits::make(d, glyph).StartAt(point, selfHitDistance(d, glyph, point));
+    from.onArrow = true;
+  }
+  return from;
 }
 
 geometry::Bounds3 EmbreeScene::bounds() const {

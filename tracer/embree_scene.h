@@ -19,6 +19,7 @@
 #include <embree3/rtcore.h>
 #include <glm/vec3.hpp>
 
+#include "geometry/arrow.h"
 #include "geometry/ray.h"
 #include "scene/glyph_set.h"
 #include "scene/scene.h"
@@ -55,23 +56,8 @@ struct GlyphGeometryParams {
   bool orthographic = false;
 };
 
-// A glyph's opacity (thesis §2.7): a constant, times the visibility of its magnitude when the
-// scene sends visibility to opacity. Evaluated when a ray meets the glyph, so the glyph set
-// stores nothing for it.
-struct OpacityMapping {
-  float constant = 1.0f;
-  bool fromVisibility = false;
-  scene::ScaleMapping mapping = scene::ScaleMapping::Linear;
-  float scaleFactor = 1.0f;
-  float magnitudeMax = 1.0f;
-
-  bool opaque() const { return constant >= 1.0f && !fromVisibility; }
-  float operator()(float magnitude) const;
-};
-
-// The geometry parameters and opacity of a resolved scene's glyphs.
+// The geometry parameters of a resolved scene's glyphs.
 GlyphGeometryParams geometryParamsFor(const scene::Scene& resolved);
-OpacityMapping opacityMappingFor(const scene::GlyphSettings& glyphs);
 
 struct TraceHit {
   float t;
@@ -80,12 +66,25 @@ struct TraceHit {
   bool halo = false;  // the ray met the glyph's halo, not the glyph
 };
 
+// Where a batch of secondary rays starts (the AO rays of one shading point, its shadow ray): on
+// glyph `glyph` at `point`. spawnAt() works out once what each ray's kernel would otherwise work
+// out again on a non-convex glyph: where on the arrow the point lies, so that a ray which
+// cannot meet its own arrow again skips it without building it. For every other shape it is
+// just the glyph to skip.
+struct SpawnPoint {
+  std::uint32_t glyph = kNoGlyph;
+  glm::vec3 point{0.0f};
+  bool onArrow = false;  // `start` is filled in
+  geometry::Arrow::Start start{};
+};
+
 // What the callbacks read: the glyphs and the shape parameters.
 struct GeometryData {
   const scene::GlyphSet* glyphs;
   GlyphGeometryParams params;
   bool filtersReadNormal = false;  // set when a filter function that reads Ng is installed
-  OpacityMapping opacity;
+  // Every glyph's packed colour has opacity 1 (scene::GlyphSet::color): no transparency filter.
+  bool opaque = true;
 };
 
 // At most this many glyphs are composited along one camera ray; what lies behind them is seen
@@ -96,7 +95,7 @@ class EmbreeScene {
  public:
   // `glyphs` must outlive the scene: callbacks read it by reference. `buildThreads` 0 = all.
   EmbreeScene(const scene::GlyphSet& glyphs, const GlyphGeometryParams& params,
-              int buildThreads = 0, const OpacityMapping& opacity = {});
+              int buildThreads = 0);
   ~EmbreeScene();
   EmbreeScene(const EmbreeScene&) = delete;
   EmbreeScene& operator=(const EmbreeScene&) = delete;
@@ -117,15 +116,27 @@ class EmbreeScene {
   bool occluded(const geometry::Ray& ray, float tMin, float tMax,
                 std::uint32_t ignoreGlyph = kNoGlyph, std::uint64_t transmissionKey = 0,
                 bool includeHalos = false) const;
+  // The same for a ray from a SpawnPoint (its origin must be from.point; another origin only
+  // skips from.glyph): the same answer, with less work per ray on arrows.
+  bool occluded(const geometry::Ray& ray, float tMin, float tMax, const SpawnPoint& from,
+                std::uint64_t transmissionKey = 0, bool includeHalos = false) const;
+  SpawnPoint spawnAt(std::uint32_t glyph, const glm::vec3& point) const;
 
   // How far into its halo a ray passes glyph `glyph`: 0 at the silhouette, 1 at the halo's
   // outer edge (for soft halos).
   float haloDepth(std::uint32_t glyph, const geometry::Ray& ray) const;
-  const OpacityMapping& opacity() const { return geometryData_->opacity; }
+  // Whether every glyph is fully opaque (its packed colour's alpha byte is 255).
+  bool opaque() const { return geometryData_->opaque; }
 
   // Distance from a point on glyph `glyph` to the nearest edge of its face, as a fraction of
   // its size, for shapes with edges (triglyphs); +inf for smooth shapes.
   float edgeDistance(std::uint32_t glyph, const glm::vec3& p) const;
+
+  // The unit direction the textures read at point `p` of glyph `glyph` (the shape's
+  // TextureDirection(), geometry/texture_direction.h): the axial projection on arrows,
+  // triglyphs and twigs, the outward `normal` of the hit at `p` on the smooth shapes.
+  glm::vec3 textureDirection(std::uint32_t glyph, const glm::vec3& p,
+                             const glm::vec3& normal) const;
 
   const scene::GlyphSet& glyphs() const { return glyphs_; }
   const GlyphGeometryParams& params() const { return params_; }

@@ -51,6 +51,8 @@ float Integrator::ambientVisibility(const glm::vec3& point, const glm::vec3& nor
   if (samples <= 0) return 1.0f;
   const geometry::Frame frame = geometry::frameAround(normal);
   const SampleSequence directions = sampler_.sequence(pixel, SampleDimension::AmbientOcclusion);
+  // Every ray starts at `point`: where that lies on its glyph is worked out once.
+  const SpawnPoint from = scene_.spawnAt(ignoreGlyph, point);
   int open = 0;
   for (int k = 0; k < samples; ++k) {
     // One low-discrepancy sequence per pixel spans all camera samples, so the AO directions of
@@ -62,7 +64,7 @@ float Integrator::ambientVisibility(const glm::vec3& point, const glm::vec3& nor
     // The ray starts on the glyph itself: its own (convex) glyph is skipped, not offset around,
     // so touching neighbours still occlude.
     const std::uint64_t key = transmissionKey(pixel, index, kAmbientOcclusionSalt);
-    if (!scene_.occluded({point, dir}, 0.0f, settings_.aoDistance, ignoreGlyph, key,
+    if (!scene_.occluded({point, dir}, 0.0f, settings_.aoDistance, from, key,
                          settings_.haloCastsAo)) {
       ++open;
     }
@@ -80,10 +82,10 @@ Integrator::Surface Integrator::shadeSurface(const geometry::Ray& ray, const Tra
   const glm::vec3 p = ray.origin + hit.t * ray.direction;
   glm::vec3 n = hit.normal;
   // Seen from inside a glyph (camera within it), light the side that faces the viewer; the
-  // texture still follows the outward normal, so the poles stay where they are.
+  // texture still follows the glyph's own texture direction, so the poles stay where they are.
   if (glm::dot(n, ray.direction) > 0.0f) n = -n;
 
-  const glm::vec3 base = settings_.coloring(glyphs.magnitude[hit.glyph]);
+  const glm::vec3 base = glm::vec3(scene::unpackColor(glyphs.color[hit.glyph]));
   if (hit.halo) {
     if (!settings_.softHalo) return {settings_.haloColor, 1.0f, 0};
     const float depth = scene_.haloDepth(hit.glyph, ray);
@@ -98,8 +100,11 @@ Integrator::Surface Integrator::shadeSurface(const geometry::Ray& ray, const Tra
   // The cross texture's arms follow the same frame around the vector as the glyph geometry.
   const geometry::Frame frame =
       glm::dot(dir, dir) > 0.0f ? geometry::frameAround(dir) : geometry::Frame{};
-  const glm::vec3 textured = materials::textureColor(
-      settings_.texture, settings_.textures, hit.normal, dir, frame.tangent, frame.bitangent, base);
+  // Textures read the shape's texture direction, lighting the true normal: on flat caps and
+  // straight sides the normal holds still over a whole face and would carry no texture.
+  const glm::vec3 lookup = scene_.textureDirection(hit.glyph, p, hit.normal);
+  const glm::vec3 textured = materials::textureColor(settings_.texture, settings_.textures, lookup,
+                                                     dir, frame.tangent, frame.bitangent, base);
   if (!materials::isLit(settings_.texture)) return {textured, 1.0f, 0};
 
   std::uint32_t rays = 0;
@@ -117,8 +122,8 @@ Integrator::Surface Integrator::shadeSurface(const geometry::Ray& ray, const Tra
   if (settings_.shadows && nDotL > 0.0f) {
     ++rays;
     const std::uint64_t key = transmissionKey(pixel, sampleIndex, kShadowSalt);
-    if (scene_.occluded({p, settings_.lightDirection}, 0.0f, kInfinity, hit.glyph, key,
-                        settings_.haloCastsShadows)) {
+    if (scene_.occluded({p, settings_.lightDirection}, 0.0f, kInfinity,
+                        scene_.spawnAt(hit.glyph, p), key, settings_.haloCastsShadows)) {
       shadow = 0.0f;
     }
   }
@@ -131,8 +136,7 @@ ShadedSample Integrator::shade(const geometry::Ray& ray, std::uint64_t pixel,
                                std::uint32_t sampleIndex) const {
   const glm::vec4 background =
       settings_.transparent ? glm::vec4(0.0f) : glm::vec4(settings_.background, 1.0f);
-  const OpacityMapping& opacity = scene_.opacity();
-  if (opacity.opaque()) {
+  if (scene_.opaque()) {
     const auto hit = scene_.intersect(ray, 0.0f, kInfinity);
     if (!hit) return {background, 1.0f, 1};
     const Surface s = shadeSurface(ray, *hit, pixel, sampleIndex);
@@ -152,7 +156,7 @@ ShadedSample Integrator::shade(const geometry::Ray& ray, std::uint64_t pixel,
     ++rays;
     const auto hit = scene_.intersect(ray, 0.0f, kInfinity, kNoGlyph, composited.data(), layers);
     if (!hit) break;
-    const float alpha = opacity(scene_.glyphs().magnitude[hit->glyph]);
+    const float alpha = scene::opacityOf(scene_.glyphs().color[hit->glyph]);
     const Surface s = shadeSurface(ray, *hit, pixel, sampleIndex);
     if (layers == 0) firstVisibility = s.visibility;
     rays += s.rays;

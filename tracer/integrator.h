@@ -33,7 +33,6 @@ namespace gt::tracer {
 struct ShadingSettings {
   materials::TextureKind texture = materials::TextureKind::Dipole;
   materials::TextureParams textures{materials::kEllipsoidDipole, {}, {}};
-  materials::ColorMapping coloring;  // glyph magnitude → base colour
   float ambient = 0.6f;
   int aoSamples = 16;
   float aoDistance = 1.0f;

@@ -106,7 +106,6 @@ ShadingSettings shadingSettingsFor(const scene::Scene& resolved) {
                                        static_cast<float>(bands[i].y)};
   }
   out.textures.rings.color = materials::srgbToLinear(glm::vec3(s.glyphs.rings.color));
-  out.coloring = scene::colorMappingFor(s);
   out.flatGlyphs = s.glyphs.shape == scene::GlyphShape::Square;
   out.softHalo = s.glyphs.halo.style == scene::HaloStyle::Soft;
   out.haloColor = materials::srgbToLinear(glm::vec3(s.glyphs.halo.color));
@@ -211,8 +210,7 @@ void rejectUnrenderedBlocks(const scene::Scene& s) {
 RenderResult renderFrame(const PreparedFrame& frame, const RenderControl& control) {
   const scene::Scene& s = frame.resolved;
   rejectUnrenderedBlocks(s);
-  const EmbreeScene embree(frame.glyphs, geometryParamsFor(s), control.threads,
-                           opacityMappingFor(s.glyphs));
+  const EmbreeScene embree(frame.glyphs, geometryParamsFor(s), control.threads);
   const Camera camera(s.camera, s.output.width, s.output.height);
   const Sampler sampler(s.seed);
   const Integrator integrator(embree, shadingSettingsFor(s), sampler);
