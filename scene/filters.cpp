@@ -224,6 +224,11 @@ float visibility(ScaleMapping mapping, float scaleFactor, float normalizedMagnit
       v = std::log1p(s * x) / std::log1p(s);
       break;
     case ScaleMapping::Uniform:
+    // The curve and the temporal functions need more than x (control points, history):
+    // buildGlyphs evaluates them itself (scene/visibility_functions.h) and never asks here.
+    case ScaleMapping::Bezier:
+    case ScaleMapping::LinearHistory:
+    case ScaleMapping::OrientationDifference:
       v = 1.0f;
       break;
   }

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "scene/file_series.h"
+#include "scene/text_input.h"
 
 namespace gt::scene {
 namespace {
@@ -45,36 +46,10 @@ std::string quote(std::string_view s) {
   return out;
 }
 
-std::string join(const std::vector<std::string>& names) {
-  std::string out;
-  for (const auto& n : names) {
-    if (!out.empty()) out += ", ";
-    out += n;
-  }
-  return out;
-}
+using text::join;
 
-struct FileBuffer {
-  std::unique_ptr<char[]> bytes;
-  std::size_t size = 0;
-  std::string_view view() const { return {bytes.get(), size}; }
-};
-
-FileBuffer readWholeFile(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary | std::ios::ate);
-  if (!in) throw DataError(path.string() + ": cannot open: " + std::strerror(errno));
-  const std::streamoff size = in.tellg();
-  if (size < 0) throw DataError(path.string() + ": cannot read its size");
-  FileBuffer buffer;
-  buffer.size = static_cast<std::size_t>(size);
-  // No zero-fill: the read overwrites every byte, and tables can be gigabytes.
-  buffer.bytes = std::make_unique_for_overwrite<char[]>(buffer.size);
-  in.seekg(0);
-  if (!in.read(buffer.bytes.get(), size))
-    throw DataError(path.string() + ": read failed after " + std::to_string(in.gcount()) + " of " +
-                    std::to_string(size) + " bytes");
-  return buffer;
-}
+using text::FileBuffer;
+using text::readWholeFile;
 
 // All of [first, last) as a number: decimal or scientific, "nan", "inf", "infinity", a leading
 // '+'. A finite number beyond double's range becomes ±inf or ±0.

@@ -26,7 +26,10 @@ scene::Scene basinScene() {
 
 TEST(Context, BasinIsosurfaceSitsAtTheIsovalue) {
   scene::Scene s = basinScene();
-  s.context.isosurfaces.push_back({.field = "vs", .value = 2500.0});
+  scene::IsosurfaceSettings iso;
+  iso.field = "vs";
+  iso.value = 2500.0;
+  s.context.isosurfaces.push_back(iso);
   const PreparedFrame frame = prepareFrame(s);
   const std::vector<ContextObject> objects = buildContext(frame.resolved, *frame.data, frame.field);
   ASSERT_EQ(objects.size(), 1u);
@@ -42,7 +45,10 @@ TEST(Context, BasinIsosurfaceSitsAtTheIsovalue) {
 
 TEST(Context, LatticeFollowsTheDisplacedGlyphPositions) {
   scene::Scene s = basinScene();
-  s.context.lattices.push_back({.kind = scene::LatticeKind::Kelp, .density = 5.0});
+  scene::LatticeSettings kelp;
+  kelp.kind = scene::LatticeKind::Kelp;
+  kelp.density = 5.0;
+  s.context.lattices.push_back(kelp);
   const PreparedFrame frame = prepareFrame(s);
   const std::vector<ContextObject> objects = buildContext(frame.resolved, *frame.data, frame.field);
   ASSERT_EQ(objects.size(), 1u);
@@ -75,8 +81,12 @@ TEST(Context, BoxHasTwelveEdgesOnTheGridBounds) {
 
 TEST(Context, SliceColourIsTheColormapOfTheInterpolatedField) {
   scene::Scene s = basinScene();
-  s.context.slices.push_back(
-      {.axis = 2, .position = 950.0, .field = "vs", .colorRange = glm::dvec2(500, 3500)});
+  scene::SliceSettings slice;
+  slice.axis = 2;
+  slice.position = 950.0;
+  slice.field = "vs";
+  slice.colorRange = glm::dvec2(500, 3500);
+  s.context.slices.push_back(slice);
   const PreparedFrame frame = prepareFrame(s);
   const std::vector<ContextObject> objects = buildContext(frame.resolved, *frame.data, frame.field);
   ASSERT_EQ(objects.size(), 1u);
@@ -107,7 +117,10 @@ TEST(Context, SliceColourIsTheColormapOfTheInterpolatedField) {
 
 TEST(Context, MissingFieldsAndOutsideSlicesAreNamed) {
   scene::Scene s = basinScene();
-  s.context.slices.push_back({.axis = 0, .position = 99999.0});
+  scene::SliceSettings outside;
+  outside.axis = 0;
+  outside.position = 99999.0;
+  s.context.slices.push_back(outside);
   const PreparedFrame frame = prepareFrame(s);
   try {
     buildContext(frame.resolved, *frame.data, frame.field);
