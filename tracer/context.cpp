@@ -279,43 +279,42 @@ ContextObject plane(const scene::PlaneSettings& s, const std::string& label, dou
 
 }  // namespace
 
+namespace {
+
+// Bilinear interpolation of a width × height image at continuous sample coordinates (fx, fy),
+// each already clamped to [0, size − 1].
+template <class T>
+T bilinear(const std::vector<T>& image, int width, int height, float fx, float fy) {
+  const int x0 = std::min(static_cast<int>(fx), std::max(width - 2, 0));
+  const int y0 = std::min(static_cast<int>(fy), std::max(height - 2, 0));
+  const int x1 = std::min(x0 + 1, width - 1);
+  const int y1 = std::min(y0 + 1, height - 1);
+  const float wx = fx - static_cast<float>(x0);
+  const float wy = fy - static_cast<float>(y0);
+  const auto at = [&](int x, int y) {
+    return image[static_cast<std::size_t>(y) * static_cast<std::size_t>(width) +
+                 static_cast<std::size_t>(x)];
+  };
+  return (1.0f - wy) * ((1.0f - wx) * at(x0, y0) + wx * at(x1, y0)) +
+         wy * ((1.0f - wx) * at(x0, y1) + wx * at(x1, y1));
+}
+
+}  // namespace
+
 glm::vec3 ContextQuad::colorAt(glm::vec2 st, const glm::vec3& fallback) const {
   st = glm::clamp(st, glm::vec2(0.0f), glm::vec2(1.0f));
   if (!values.empty()) {
-    const float fx = st.x * static_cast<float>(std::max(width - 1, 0));
-    const float fy = st.y * static_cast<float>(std::max(height - 1, 0));
-    const int x0 = std::min(static_cast<int>(fx), std::max(width - 2, 0));
-    const int y0 = std::min(static_cast<int>(fy), std::max(height - 2, 0));
-    const int x1 = std::min(x0 + 1, width - 1);
-    const int y1 = std::min(y0 + 1, height - 1);
-    const float wx = fx - static_cast<float>(x0);
-    const float wy = fy - static_cast<float>(y0);
-    const auto at = [&](int x, int y) {
-      return values[static_cast<std::size_t>(y) * static_cast<std::size_t>(width) +
-                    static_cast<std::size_t>(x)];
-    };
-    const float value = (1.0f - wy) * ((1.0f - wx) * at(x0, y0) + wx * at(x1, y0)) +
-                        wy * ((1.0f - wx) * at(x0, y1) + wx * at(x1, y1));
+    // Corner samples: sample i sits at s = i / (width − 1).
+    const float value = bilinear(values, width, height, st.x * static_cast<float>(width - 1),
+                                 st.y * static_cast<float>(height - 1));
     return std::isfinite(value) ? mapping(value) : fallback;
   }
   if (!rgb.empty()) {
     // Texel-centred: texel i covers s in [i / width, (i + 1) / width].
-    const float fx =
-        std::clamp(st.x * static_cast<float>(width) - 0.5f, 0.0f, static_cast<float>(width - 1));
-    const float fy =
-        std::clamp(st.y * static_cast<float>(height) - 0.5f, 0.0f, static_cast<float>(height - 1));
-    const int x0 = std::min(static_cast<int>(fx), std::max(width - 2, 0));
-    const int y0 = std::min(static_cast<int>(fy), std::max(height - 2, 0));
-    const int x1 = std::min(x0 + 1, width - 1);
-    const int y1 = std::min(y0 + 1, height - 1);
-    const float wx = fx - static_cast<float>(x0);
-    const float wy = fy - static_cast<float>(y0);
-    const auto at = [&](int x, int y) {
-      return rgb[static_cast<std::size_t>(y) * static_cast<std::size_t>(width) +
-                 static_cast<std::size_t>(x)];
+    const auto centred = [](float s, int size) {
+      return std::clamp(s * static_cast<float>(size) - 0.5f, 0.0f, static_cast<float>(size - 1));
     };
-    return (1.0f - wy) * ((1.0f - wx) * at(x0, y0) + wx * at(x1, y0)) +
-           wy * ((1.0f - wx) * at(x0, y1) + wx * at(x1, y1));
+    return bilinear(rgb, width, height, centred(st.x, width), centred(st.y, height));
   }
   return fallback;
 }
