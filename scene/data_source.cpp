@@ -95,6 +95,10 @@ std::unique_ptr<DataSource> makeDataSource(const DataSettings& settings) {
   return std::make_unique<FileSource>(makeFieldReader(settings), settings);
 }
 
+std::int64_t nearestTimestep(double time, double timeStart, double timeStep) {
+  return static_cast<std::int64_t>(std::ceil((time - timeStart) / timeStep - 0.5));
+}
+
 FrameTime resolveFrameTime(const DataSettings& settings, const DataSource& source) {
   const std::optional<std::size_t> count = source.timestepCount();
   FrameTime frame;
@@ -123,7 +127,7 @@ FrameTime resolveFrameTime(const DataSettings& settings, const DataSource& sourc
                       " is outside the series; allowed: " + formatTime(settings.timeStart) +
                       " to " + formatTime(lastTime) + " (time_start + k * time_step, k = 0 to " +
                       std::to_string(last) + ")");
-    k = static_cast<std::int64_t>(std::ceil(position - 0.5));
+    k = nearestTimestep(settings.time, settings.timeStart, settings.timeStep);
   }
   frame.timestep = k;
   frame.time = settings.timeStart + static_cast<double>(k) * settings.timeStep;

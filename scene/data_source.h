@@ -21,6 +21,10 @@ struct FrameTime {
   double time = 0.0;
 };
 
+// The timestep nearest `time` on the clock time_start + k · time_step (ties to the earlier),
+// unbounded: callers clamp or reject.
+std::int64_t nearestTimestep(double time, double timeStart, double timeStep);
+
 // Throws DataError (scene/field_reader.h) for a timestep or time outside a file series.
 FrameTime resolveFrameTime(const DataSettings& settings, const DataSource& source);
 

@@ -197,6 +197,35 @@ void resolveDefaults(Scene& scene, const FilteredField& frame, const FieldStats&
     if (!cam.viewHeight) cam.viewHeight = 2.0 * kFramingMargin * radius / std::min(1.0, aspect);
     if (!cam.position) cam.position = *cam.lookAt + glm::normalize(kDefaultViewFrom) * 4.0 * radius;
   }
+  resolveDepthCue(scene.lighting.fog, *cam.position, lower, upper);
+  resolveDepthCue(scene.lighting.attenuation, *cam.position, lower, upper);
+}
+
+void resolveDepthCue(DepthCueSettings& cue, const glm::dvec3& eye, const glm::dvec3& lower,
+                     const glm::dvec3& upper) {
+  if (!cue.enabled || (cue.start && cue.end)) return;
+  const double nearest = glm::length(eye - glm::clamp(eye, lower, upper));
+  double farthest = nearest;
+  for (int c = 0; c < 8; ++c) {
+    const glm::dvec3 corner(c & 1 ? upper.x : lower.x, c & 2 ? upper.y : lower.y,
+                            c & 4 ? upper.z : lower.z);
+    farthest = std::max(farthest, glm::length(eye - corner));
+  }
+  if (!cue.start) cue.start = cue.end ? std::min(nearest, 0.5 * *cue.end) : nearest;
+  if (!cue.end) {
+    // A start given beyond the data still needs a falloff of some depth: the data's own.
+    const double depth = std::max(farthest - nearest, 1e-9 * std::max(1.0, *cue.start));
+    cue.end = farthest > *cue.start ? farthest : *cue.start + depth;
+  }
+}
+
+float depthCueFactor(const DepthCueSettings& cue, double distance) {
+  if (!cue.enabled) return 1.0f;
+  const double start = cue.start.value_or(0.0);
+  const double end = std::max(cue.end.value_or(start + 1.0), start);
+  const double w = end > start ? std::clamp((distance - start) / (end - start), 0.0, 1.0)
+                               : (distance > start ? 1.0 : 0.0);
+  return static_cast<float>(1.0 - w * (1.0 - cue.minimum));
 }
 
 float visibility(ScaleMapping mapping, float scaleFactor, float normalizedMagnitude) {
@@ -274,6 +303,12 @@ GlyphSet buildGlyphs(const Scene& scene, const FilteredField& frame, GlyphBuildR
   const materials::ColorMapping coloring = colorMappingFor(scene);
   const bool opacityFromVisibility = g.visibilityTo != VisibilityTarget::Scale;
   const float constantOpacity = static_cast<float>(g.opacity);
+  // §3.5's fog of science: opacity falls off with the glyph's distance from the camera.
+  const DepthCueSettings& fog = scene.lighting.fog;
+  const glm::dvec3 eye = scene.camera.position.value_or(glm::dvec3(0.0));
+  const auto fogAt = [&](const glm::vec3& p) {
+    return fog.enabled ? depthCueFactor(fog, glm::length(glm::dvec3(p) - eye)) : 1.0f;
+  };
 
   // The visibility of point i in [0, 1] (§2.5), from the function the scene names.
   const auto visibilityAt = [&](std::size_t i) -> float {
@@ -321,7 +356,7 @@ GlyphSet buildGlyphs(const Scene& scene, const FilteredField& frame, GlyphBuildR
       }
       // No direction, so no visibility either: a dot at the constant opacity.
       set.push(p, glm::vec3(0.0f), 0.0f, baseSize * kZeroDotScale,
-               packColor(coloring(0.0f) * brightness, constantOpacity));
+               packColor(coloring(0.0f) * brightness, constantOpacity * fogAt(p)));
       if (sourceIndex) sourceIndex->push_back(static_cast<std::uint32_t>(i));
       continue;
     }
@@ -332,7 +367,8 @@ GlyphSet buildGlyphs(const Scene& scene, const FilteredField& frame, GlyphBuildR
     }
     // With visibility driving opacity only, every drawn glyph keeps the full size.
     const float scale = g.visibilityTo == VisibilityTarget::Opacity ? 1.0f : vis;
-    const float opacity = opacityFromVisibility ? constantOpacity * vis : constantOpacity;
+    const float opacity =
+        (opacityFromVisibility ? constantOpacity * vis : constantOpacity) * fogAt(p);
     set.push(p, glm::vec3(glm::dvec3(v) / norm), magnitude, baseSize * scale,
              packColor(colour, opacity));
     if (sourceIndex) sourceIndex->push_back(static_cast<std::uint32_t>(i));

@@ -84,6 +84,14 @@ FilteredField magnitudesOf(const VectorField& field);
 
 float visibility(ScaleMapping mapping, float scaleFactor, float normalizedMagnitude);
 
+// Depth cues (§3.5 fog, §3.6 light attenuation). resolveDepthCue fills an enabled cue's unset
+// start and end with the nearest and farthest point of the box [lower, upper] seen from `eye`
+// (resolveDefaults passes the data's bounds, grown by the glyph size). depthCueFactor is 1 up to
+// `start`, falls linearly to `minimum` at `end` and stays there; 1 everywhere when disabled.
+void resolveDepthCue(DepthCueSettings& cue, const glm::dvec3& eye, const glm::dvec3& lower,
+                     const glm::dvec3& upper);
+float depthCueFactor(const DepthCueSettings& cue, double distance);
+
 // Deterministic jitter offset in [−amount, amount]·spacing per axis, from (point index, seed).
 glm::vec3 jitterOffset(std::uint64_t pointIndex, std::uint64_t seed, const glm::dvec3& spacing,
                        double amount);

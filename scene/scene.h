@@ -329,6 +329,10 @@ struct FilterSettings {
 // glyphs.color_by: "magnitude", a component, a derived field, or a scalar of the data, such as
 // the quake basin's "vs").
 
+// How a context object is shaded: lit like a diffuse glyph (ambient × AO + the light, with
+// shadows), or its colour as is (exact colormap colours on a slice, true colours on a map).
+enum class ContextTexture { Diffuse, Flat };
+
 // [[context.isosurface]] (§3.2): marching tetrahedra on the grid, then CGAL.
 struct IsosurfaceSettings {
   std::string field = "magnitude";
@@ -338,6 +342,7 @@ struct IsosurfaceSettings {
   std::string colormap = "viridis";
   std::optional<glm::dvec2> colorRange;  // default: that quantity's range on the surface
   double opacity = 1.0;
+  ContextTexture texture = ContextTexture::Diffuse;
   int smoothing = 0;                        // smoothing iterations after extraction
   std::optional<std::int64_t> targetFaces;  // decimate to about this many triangles
 
@@ -352,6 +357,7 @@ struct LatticeSettings {
   double radius = 0.08;                // tube radius, as a fraction of the glyph size
   glm::dvec3 color{0.25, 0.45, 0.30};  // kelp green
   double opacity = 1.0;
+  ContextTexture texture = ContextTexture::Diffuse;
 
   bool operator==(const LatticeSettings&) const = default;
 };
@@ -364,6 +370,7 @@ struct SliceSettings {
   std::string colormap = "viridis";
   std::optional<glm::dvec2> colorRange;  // default: the field's robust range on the frame
   double opacity = 1.0;
+  ContextTexture texture = ContextTexture::Diffuse;
 
   bool operator==(const SliceSettings&) const = default;
 };
@@ -383,6 +390,7 @@ struct PlaneSettings {
   std::string colormap = "inferno";
   std::optional<glm::dvec2> colorRange;  // fault: default the field's range at the frame
   double opacity = 1.0;
+  ContextTexture texture = ContextTexture::Diffuse;
 
   bool operator==(const PlaneSettings&) const = default;
 };
@@ -392,6 +400,7 @@ struct BoxSettings {
   bool enabled = false;
   double radius = 0.05;  // a fraction of the glyph size
   glm::dvec3 color{0.1, 0.1, 0.1};
+  ContextTexture texture = ContextTexture::Diffuse;
 
   bool operator==(const BoxSettings&) const = default;
 };
@@ -425,7 +434,9 @@ struct ColorbarSettings {
 };
 
 // Depth cues (§3.5, §3.6): both fall off linearly from `start` to `end` (distances from the
-// camera, world units; default: the nearest and farthest glyph) down to `minimum`.
+// camera position, world units; default: the nearest and farthest point of the data's bounding
+// box grown by the glyph size) down to `minimum`. Fog scales each glyph's opacity by the factor
+// at its centre; attenuation scales the shaded colour of every surface point.
 struct DepthCueSettings {
   bool enabled = false;
   std::optional<double> start;

@@ -131,6 +131,10 @@ constexpr std::array kAutoRangeNames{
     EnumName<AutoRange>{"frame", AutoRange::Frame},
     EnumName<AutoRange>{"series", AutoRange::Series},
 };
+constexpr std::array kContextTextureNames{
+    EnumName<ContextTexture>{"diffuse", ContextTexture::Diffuse},
+    EnumName<ContextTexture>{"flat", ContextTexture::Flat},
+};
 constexpr std::array kLatticeKindNames{
     EnumName<LatticeKind>{"full", LatticeKind::Full},
     EnumName<LatticeKind>{"kelp", LatticeKind::Kelp},
@@ -1442,6 +1446,7 @@ void readContext(TableReader r, ContextSettings& c, const fs::path& baseDir) {
     iso.colormap = readColormap(t, iso.colormap);
     iso.colorRange = readRange(t, "color_range");
     iso.opacity = t.number("opacity", openClosed(0.0, 1.0), iso.opacity);
+    iso.texture = t.choice("texture", kContextTextureNames, iso.texture);
     iso.smoothing = t.integer("smoothing", IntRange{0, 1000}, iso.smoothing);
     if (t.node("target_faces") != nullptr)
       iso.targetFaces = t.integer("target_faces", IntRange{4, kInt64Max}, std::int64_t{4});
@@ -1457,6 +1462,7 @@ void readContext(TableReader r, ContextSettings& c, const fs::path& baseDir) {
     l.radius = t.number("radius", kPositive, l.radius);
     l.color = t.vec3("color", kUnitInterval, l.color);
     l.opacity = t.number("opacity", openClosed(0.0, 1.0), l.opacity);
+    l.texture = t.choice("texture", kContextTextureNames, l.texture);
     t.finish();
     c.lattices.push_back(l);
   }
@@ -1468,6 +1474,7 @@ void readContext(TableReader r, ContextSettings& c, const fs::path& baseDir) {
     sl.colormap = readColormap(t, sl.colormap);
     sl.colorRange = readRange(t, "color_range");
     sl.opacity = t.number("opacity", openClosed(0.0, 1.0), sl.opacity);
+    sl.texture = t.choice("texture", kContextTextureNames, sl.texture);
     t.finish();
     c.slices.push_back(sl);
   }
@@ -1506,6 +1513,7 @@ void readContext(TableReader r, ContextSettings& c, const fs::path& baseDir) {
     pl.colormap = readColormap(t, pl.colormap);
     pl.colorRange = readRange(t, "color_range");
     pl.opacity = t.number("opacity", openClosed(0.0, 1.0), pl.opacity);
+    pl.texture = t.choice("texture", kContextTextureNames, pl.texture);
     t.finish();
     c.planes.push_back(pl);
   }
@@ -1513,6 +1521,7 @@ void readContext(TableReader r, ContextSettings& c, const fs::path& baseDir) {
   c.box.enabled = box.boolean("enabled", box.raw() != nullptr);
   c.box.radius = box.number("radius", kPositive, c.box.radius);
   c.box.color = box.vec3("color", kUnitInterval, c.box.color);
+  c.box.texture = box.choice("texture", kContextTextureNames, c.box.texture);
   box.finish();
   r.finish();
 }
@@ -1813,9 +1822,13 @@ toml::table writeContext(const ContextSettings& c) {
   if (!c.isosurfaces.empty()) {
     toml::array a;
     for (const IsosurfaceSettings& iso : c.isosurfaces) {
-      toml::table t{{"field", iso.field},          {"value", iso.value},
-                    {"color", toArray(iso.color)}, {"colormap", iso.colormap},
-                    {"opacity", iso.opacity},      {"smoothing", iso.smoothing}};
+      toml::table t{{"field", iso.field},
+                    {"value", iso.value},
+                    {"color", toArray(iso.color)},
+                    {"colormap", iso.colormap},
+                    {"opacity", iso.opacity},
+                    {"smoothing", iso.smoothing},
+                    {"texture", nameOf(kContextTextureNames, iso.texture)}};
       if (iso.colorBy) t.insert_or_assign("color_by", *iso.colorBy);
       setRange(t, iso.colorRange);
       if (iso.targetFaces) t.insert_or_assign("target_faces", *iso.targetFaces);
@@ -1830,7 +1843,8 @@ toml::table writeContext(const ContextSettings& c) {
                               {"density", l.density},
                               {"radius", l.radius},
                               {"color", toArray(l.color)},
-                              {"opacity", l.opacity}});
+                              {"opacity", l.opacity},
+                              {"texture", nameOf(kContextTextureNames, l.texture)}});
     out.insert_or_assign("lattice", std::move(a));
   }
   if (!c.slices.empty()) {
@@ -1839,7 +1853,8 @@ toml::table writeContext(const ContextSettings& c) {
       toml::table t{{"axis", nameOf(kAxisNames, sl.axis)},
                     {"field", sl.field},
                     {"colormap", sl.colormap},
-                    {"opacity", sl.opacity}};
+                    {"opacity", sl.opacity},
+                    {"texture", nameOf(kContextTextureNames, sl.texture)}};
       setIf(t, "position", sl.position);
       setRange(t, sl.colorRange);
       a.push_back(std::move(t));
@@ -1855,7 +1870,8 @@ toml::table writeContext(const ContextSettings& c) {
                     {"edge_v", toArray(pl.edgeV)},
                     {"color", toArray(pl.color)},
                     {"colormap", pl.colormap},
-                    {"opacity", pl.opacity}};
+                    {"opacity", pl.opacity},
+                    {"texture", nameOf(kContextTextureNames, pl.texture)}};
       if (!pl.image.empty()) t.insert_or_assign("image", pl.image.string());
       if (pl.kind == PlaneKind::Fault) t.insert_or_assign("data", writeData(pl.data));
       setRange(t, pl.colorRange);
@@ -1863,9 +1879,11 @@ toml::table writeContext(const ContextSettings& c) {
     }
     out.insert_or_assign("plane", std::move(a));
   }
-  out.insert_or_assign("box", toml::table{{"enabled", c.box.enabled},
-                                          {"radius", c.box.radius},
-                                          {"color", toArray(c.box.color)}});
+  out.insert_or_assign("box",
+                       toml::table{{"enabled", c.box.enabled},
+                                   {"radius", c.box.radius},
+                                   {"color", toArray(c.box.color)},
+                                   {"texture", nameOf(kContextTextureNames, c.box.texture)}});
   return out;
 }
 

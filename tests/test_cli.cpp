@@ -454,15 +454,25 @@ TEST(Cli, ColorbarIsCompositedAndWrittenAsSvg) {
   EXPECT_NE(text.find("</svg>"), std::string::npos);
 }
 
-TEST(Cli, BlocksNotYetDrawnAreRefusedNotIgnored) {
+// A context block is drawn; one that cannot be built fails before any pixel, naming its key.
+TEST(Cli, ContextObjectsRenderAndTheirMistakesAreNamed) {
   TempDir dir;
-  writeFile(dir / "ctx.toml",
-            "[output]\nwidth = 32\nheight = 24\n[data]\ndims = [8, 6, 5]\n"
-            "[[context.isosurface]]\nvalue = 0.001\n");
-  expectFailure(dir,
-                "render " + quote((dir / "ctx.toml").string()) + " -o " +
-                    quote((dir / "out.png").string()) + " --quiet",
-                "[[context.isosurface]]: parsed and validated, but not drawn");
+  const std::string base =
+      "[output]\nwidth = 32\nheight = 24\nsamples = 1\n[data]\ndims = [8, 6, 5]\n"
+      "[lighting.ao]\nsamples = 2\n";
+  writeFile(dir / "ctx.toml", base +
+                                  "[[context.isosurface]]\nvalue = 0.001\nopacity = 0.5\n"
+                                  "[context.box]\n[lighting.fog]\n");
+  const RunResult ok = glyphtrace("render " + quote((dir / "ctx.toml").string()) + " -o " +
+                                  quote((dir / "out.png").string()) + " --quiet");
+  EXPECT_EQ(ok.code, 0) << ok.err;
+  EXPECT_TRUE(fs::exists(dir / "out.png"));
+  TempDir badDir;
+  writeFile(badDir / "bad.toml", base + "[[context.slice]]\naxis = \"x\"\nposition = 1e9\n");
+  expectFailure(badDir,
+                "render " + quote((badDir / "bad.toml").string()) + " -o " +
+                    quote((badDir / "bad.png").string()) + " --quiet",
+                "context.slice[0].position: 1000000000.000000 is outside the grid");
 }
 
 TEST(Cli, PlainProgressLinesWhenNotATerminal) {

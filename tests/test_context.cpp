@@ -121,9 +121,9 @@ TEST(Context, MissingFieldsAndOutsideSlicesAreNamed) {
   outside.axis = 0;
   outside.position = 99999.0;
   s.context.slices.push_back(outside);
-  const PreparedFrame frame = prepareFrame(s);
+  // The frame builds its context objects, so the mistake surfaces before any rendering.
   try {
-    buildContext(frame.resolved, *frame.data, frame.field);
+    prepareFrame(s);
     FAIL() << "expected a DataError";
   } catch (const scene::DataError& e) {
     EXPECT_NE(std::string(e.what()).find("context.slice[0].position"), std::string::npos)

@@ -1132,7 +1132,7 @@ TEST(Context, ObjectsColorbarAndDepthCuesParseAndRoundTrip) {
       "[[context.isosurface]]\nfield = \"vs\"\nvalue = 2500\nopacity = 0.4\nsmoothing = 3\n"
       "target_faces = 20000\n"
       "[[context.isosurface]]\nvalue = 0.1\ncolor_by = \"vs\"\ncolormap = \"magma\"\n"
-      "[[context.lattice]]\nkind = \"full\"\ndensity = 5\n"
+      "[[context.lattice]]\nkind = \"full\"\ndensity = 5\ntexture = \"flat\"\n"
       "[[context.slice]]\naxis = \"y\"\nposition = 1500\nfield = \"vs\"\ncolor_range = [500, "
       "3500]\n"
       "[[context.plane]]\nkind = \"map\"\nimage = \"map.png\"\norigin = [0, 0, 2300]\n"
@@ -1152,6 +1152,8 @@ TEST(Context, ObjectsColorbarAndDepthCuesParseAndRoundTrip) {
   EXPECT_EQ(c.isosurfaces[1].colorBy, "vs");
   ASSERT_EQ(c.lattices.size(), 1u);
   EXPECT_EQ(c.lattices[0].kind, LatticeKind::Full);
+  EXPECT_EQ(c.lattices[0].texture, ContextTexture::Flat);
+  EXPECT_EQ(c.isosurfaces[0].texture, ContextTexture::Diffuse);
   ASSERT_EQ(c.slices.size(), 1u);
   EXPECT_EQ(c.slices[0].axis, 1);
   ASSERT_EQ(c.planes.size(), 2u);
@@ -1182,6 +1184,8 @@ TEST(Context, MistakesAreNamed) {
                        "context.isosurface: expected an array of tables"));
   EXPECT_TRUE(contains(errorOf("[lighting.fog]\nstart = 10\nend = 5\n"),
                        "lighting.fog.end: end 5 is not beyond start 10"));
+  EXPECT_TRUE(contains(errorOf("[[context.slice]]\ntexture = \"dipole\"\n"),
+                       "context.slice[0].texture: \"dipole\" is not one of the choices"));
   EXPECT_TRUE(contains(errorOf("[colorbar]\ncorner = \"middle\"\n"),
                        "colorbar.corner: \"middle\" is not one of the choices"));
 }

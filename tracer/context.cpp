@@ -10,6 +10,7 @@
 #include <glm/geometric.hpp>
 
 #include "geometry/isosurface.h"
+#include "scene/data_source.h"
 #include "scene/field_reader.h"
 #include "scene/filter_chain.h"
 
@@ -98,6 +99,7 @@ ContextObject isosurface(const scene::IsosurfaceSettings& s, const std::string& 
   o.label = label;
   o.color = linear(s.color);
   o.opacity = static_cast<float>(s.opacity);
+  o.lit = s.texture == scene::ContextTexture::Diffuse;
   o.mesh = geometry::extractIsosurface(grid, options);
   if (s.colorBy && !o.mesh.empty()) {
     const std::vector<float> by = scene::evaluateQuantity(*s.colorBy, glyphs, data);
@@ -125,6 +127,7 @@ ContextObject lattice(const scene::LatticeSettings& s, const std::string& label,
   o.label = label;
   o.color = linear(s.color);
   o.opacity = static_cast<float>(s.opacity);
+  o.lit = s.texture == scene::ContextTexture::Diffuse;
   o.tubes = geometry::buildLattice(g.dims, glyphs.positions, options);
   o.radius = static_cast<float>(s.radius * glyphSize);
   return o;
@@ -147,6 +150,7 @@ ContextObject box(const scene::BoxSettings& s, const scene::VectorField& data, d
   o.kind = ContextObject::Kind::Tubes;
   o.label = "context.box";
   o.color = linear(s.color);
+  o.lit = s.texture == scene::ContextTexture::Diffuse;
   o.radius = static_cast<float>(s.radius * glyphSize);
   if (!(lo.x <= hi.x)) return o;
   const auto corner = [&](int c) {
@@ -187,6 +191,7 @@ ContextObject slice(const scene::SliceSettings& s, const std::string& label,
   o.kind = ContextObject::Kind::Quad;
   o.label = label;
   o.opacity = static_cast<float>(s.opacity);
+  o.lit = s.texture == scene::ContextTexture::Diffuse;
   ContextQuad& q = o.quad;
   q.width = g.dims[u];
   q.height = g.dims[v];
@@ -227,6 +232,7 @@ ContextObject plane(const scene::PlaneSettings& s, const std::string& label, dou
   o.label = label;
   o.color = linear(s.color);
   o.opacity = static_cast<float>(s.opacity);
+  o.lit = s.texture == scene::ContextTexture::Diffuse;
   ContextQuad& q = o.quad;
   q.origin = glm::vec3(s.origin);
   q.edgeU = glm::vec3(s.edgeU);
@@ -237,11 +243,12 @@ ContextObject plane(const scene::PlaneSettings& s, const std::string& label, dou
       throw scene::DataError(s.image.string() + ": cannot read the map image (" + label +
                              "): " + image.geterror());
     const OIIO::ImageSpec& spec = image.spec();
+    // The file's own sample type: spec() already says float, since we asked for floats.
+    const OIIO::TypeDesc stored = image.nativespec().format;
     if (spec.width < 1 || spec.height < 1 || spec.nchannels < 1)
       throw scene::DataError(s.image.string() + ": the map image is empty (" + label + ")");
     // 8- and 16-bit images are sRGB-encoded; float images (EXR) are linear already.
-    const bool encoded =
-        spec.format != OIIO::TypeDesc::FLOAT && spec.format != OIIO::TypeDesc::HALF;
+    const bool encoded = stored != OIIO::TypeDesc::FLOAT && stored != OIIO::TypeDesc::HALF;
     q.width = spec.width;
     q.height = spec.height;
     q.rgb.resize(static_cast<std::size_t>(spec.width) * static_cast<std::size_t>(spec.height));
@@ -258,12 +265,12 @@ ContextObject plane(const scene::PlaneSettings& s, const std::string& label, dou
       }
     }
   } else if (s.kind == scene::PlaneKind::Fault) {
-    // The fault's own series on the same clock: the timestep nearest the frame's time.
+    // The fault's own series on the same clock: the timestep nearest the frame's time (ties to
+    // the earlier, as for the data), held at its first or last outside the series.
     const std::unique_ptr<scene::FieldReader> reader = scene::makeFieldReader(s.data);
-    const std::size_t count = reader->timestepCount();
-    const double position = (frameTime - s.data.timeStart) / s.data.timeStep;
-    const auto k = static_cast<std::size_t>(
-        std::clamp(std::llround(position), 0LL, static_cast<long long>(count) - 1));
+    const auto count = static_cast<std::int64_t>(reader->timestepCount());
+    const auto k = static_cast<std::size_t>(std::clamp<std::int64_t>(
+        scene::nearestTimestep(frameTime, s.data.timeStart, s.data.timeStep), 0, count - 1));
     const scene::FieldFrame frame = reader->read(k);
     if (!frame.grid || frame.grid->dims.z != 1 || frame.components != 1)
       throw scene::DataError(label +
@@ -317,6 +324,50 @@ glm::vec3 ContextQuad::colorAt(glm::vec2 st, const glm::vec3& fallback) const {
     return bilinear(rgb, width, height, centred(st.x, width), centred(st.y, height));
   }
   return fallback;
+}
+
+glm::vec2 quadCoordinates(const ContextQuad& quad, const glm::vec3& p) {
+  // The normal equations of p − origin = s·u + t·v, exact for edges at any angle.
+  const glm::vec3 d = p - quad.origin;
+  const float uu = glm::dot(quad.edgeU, quad.edgeU);
+  const float uv = glm::dot(quad.edgeU, quad.edgeV);
+  const float vv = glm::dot(quad.edgeV, quad.edgeV);
+  const float du = glm::dot(d, quad.edgeU);
+  const float dv = glm::dot(d, quad.edgeV);
+  const float det = uu * vv - uv * uv;
+  if (!(det > 0.0f)) return glm::vec2(0.0f);
+  return {(du * vv - dv * uv) / det, (dv * uu - du * uv) / det};
+}
+
+glm::vec3 ContextObject::colorAt(std::uint32_t primitive, glm::vec2 uv, const glm::vec3& p) const {
+  switch (kind) {
+    case Kind::Mesh:
+      if (!vertexColors.empty() && primitive < mesh.triangles.size()) {
+        const glm::uvec3& t = mesh.triangles[primitive];
+        return (1.0f - uv.x - uv.y) * vertexColors[t.x] + uv.x * vertexColors[t.y] +
+               uv.y * vertexColors[t.z];
+      }
+      return color;
+    case Kind::Quad:
+      return quad.colorAt(quadCoordinates(quad, p), color);
+    case Kind::Tubes:
+      break;
+  }
+  return color;
+}
+
+glm::vec3 ContextObject::shadingNormal(std::uint32_t primitive, glm::vec2 uv,
+                                       const glm::vec3& geometricNormal) const {
+  if (kind != Kind::Mesh || mesh.normals.empty() || primitive >= mesh.triangles.size())
+    return geometricNormal;
+  const glm::uvec3& t = mesh.triangles[primitive];
+  const glm::vec3 n = (1.0f - uv.x - uv.y) * mesh.normals[t.x] + uv.x * mesh.normals[t.y] +
+                      uv.y * mesh.normals[t.z];
+  const float length = glm::length(n);
+  if (!(length > 0.0f)) return geometricNormal;
+  // The interpolated normal on the side the geometric one faces, so that turning the geometric
+  // normal towards the viewer turns this one too.
+  return glm::dot(n, geometricNormal) < 0.0f ? -n / length : n / length;
 }
 
 std::vector<ContextObject> buildContext(const scene::Scene& resolved,

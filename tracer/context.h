@@ -1,16 +1,24 @@
 // Context objects (thesis chapter 3) as the tracer draws them: built once per frame from the
-// resolved scene and the frame's data, before any Embree type is involved.
+// resolved scene and the frame's data, before any Embree type is involved. EmbreeScene then
+// attaches each as Embree geometry beside the glyphs (tracer/embree_scene.h).
 //
-// | scene block          | becomes                                        | colour |
-// |----------------------|------------------------------------------------|----------------------------|
-// | [[context.isosurface]] | a TriangleMesh (geometry/isosurface.h)       | constant, or color_by
-// per  | |                      |                                                | vertex through a
-// colormap  | | [[context.lattice]]  | round tubes through the displaced grid points  | constant |
-// |                      | (geometry/lattice.h)                           | | | [context.box] |
-// round tubes along the grid's 12 edges          | constant                   | | [[context.slice]]
-// | a rectangle across the grid                    | colormap of the field,     | | | | bilinear in
-// the plane      | | [[context.plane]]    | a rectangle origin + s·edge_u + t·edge_v       | one
-// colour, an image (map) | |                      | | or a 2-D field (fault)     |
+// | scene block            | becomes                         | colour                       |
+// |------------------------|---------------------------------|------------------------------|
+// | [[context.isosurface]] | TriangleMesh (isosurface.h)     | constant, or per vertex      |
+// | [[context.lattice]]    | tubes through the displaced     | constant                     |
+// |                        | grid points (lattice.h)         |                              |
+// | [context.box]          | tubes along the grid's 12 edges | constant                     |
+// | [[context.slice]]      | a rectangle across the grid     | colormap of the field        |
+// | [[context.plane]]      | origin + s·edge_u + t·edge_v    | one colour, a map image, or  |
+// |                        |                                 | a 2-D field (fault)          |
+//
+// Every object takes texture = "diffuse" (lit) or "flat" (its colour as is), and opacity.
+//
+//   [[context.slice]]
+//   axis = "z"
+//   position = 600.0
+//   field = "magnitude"
+//   texture = "flat"
 //
 // A slice cuts the grid at `position` along its axis; its field is interpolated linearly
 // between the two grid planes around it once, and bilinearly within the plane at each hit, and
@@ -59,6 +67,7 @@ struct ContextObject {
   std::string label;      // "context.isosurface[0]", for messages and tests
   glm::vec3 color{0.5f};  // linear RGB
   float opacity = 1.0f;
+  bool lit = true;  // texture = "diffuse"; "flat" shows colorAt() as it is
 
   geometry::TriangleMesh mesh;          // Kind::Mesh
   std::vector<glm::vec3> vertexColors;  // Kind::Mesh with color_by (linear), else empty
@@ -67,7 +76,18 @@ struct ContextObject {
   float radius = 0.0f;
 
   ContextQuad quad;  // Kind::Quad
+
+  // What a hit on primitive `primitive` at Embree's hit coordinates `uv` and world point `p`
+  // shows: the colour (vertex colours interpolated across a triangle, the quad's image at p, or
+  // the constant colour), and the shading normal (vertex normals interpolated on a mesh, else
+  // `geometricNormal`).
+  glm::vec3 colorAt(std::uint32_t primitive, glm::vec2 uv, const glm::vec3& p) const;
+  glm::vec3 shadingNormal(std::uint32_t primitive, glm::vec2 uv,
+                          const glm::vec3& geometricNormal) const;
 };
+
+// (s, t) of the point of the quad's plane nearest to p: p ≈ origin + s·edgeU + t·edgeV.
+glm::vec2 quadCoordinates(const ContextQuad& quad, const glm::vec3& p);
 
 // Every context object of the resolved scene at this frame. `data` is the frame's data as read
 // (quantities, the grid), `glyphPositions` the glyphs' (displaced) positions, one per data

@@ -8,7 +8,9 @@
 #include <type_traits>
 
 #include <glm/common.hpp>
+#include <glm/geometric.hpp>
 #include <glm/trigonometric.hpp>
+#include <glm/vec4.hpp>
 
 #include "geometry/arrow.h"
 #include "geometry/comet.h"
@@ -27,24 +29,37 @@ struct GlyphQueryContext {
   RTCIntersectContext embree;
   std::uint32_t ignoreGlyph;
   bool includeHalos;
-  const std::uint32_t* skip;
+  const SurfaceId* skip;
   int skipCount;
   std::uint64_t transmissionKey;
   const SpawnPoint* spawn;  // where on ignoreGlyph the ray starts, if known (arrows)
+  SurfaceId ignoreSurface;  // the context primitive the ray starts on
 };
 
-bool skipped(const GlyphQueryContext& ctx, unsigned prim) {
+bool skipped(const GlyphQueryContext& ctx, SurfaceId surface) {
   for (int i = 0; i < ctx.skipCount; ++i) {
-    if (ctx.skip[i] == prim) return true;
+    if (ctx.skip[i] == surface) return true;
   }
   return false;
 }
+
+// Context objects are attached under these ids, after the glyphs (0) and their halos (1), so a
+// hit's geomID says what it met.
+constexpr unsigned kGlyphGeometry = 0;
+constexpr unsigned kFirstContextGeometry = 2;
 
 // SplitMix64's finaliser: the per-(ray, glyph) coin of stochastic transparency.
 std::uint64_t mixBits(std::uint64_t z) {
   z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
   z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
   return z ^ (z >> 31);
+}
+
+// Whether surface `surface` of opacity `alpha` stops the secondary ray of `transmissionKey`.
+bool blocks(std::uint64_t transmissionKey, SurfaceId surface, float alpha) {
+  const std::uint64_t bits = mixBits(transmissionKey ^ mixBits(surface + 0x9e3779b97f4a7c15ULL));
+  const double coin = static_cast<double>(bits >> 11) * 0x1p-53;
+  return coin < alpha;
 }
 
 // Occlusion filter for partially opaque glyphs (installed only when some glyph can be).
@@ -54,9 +69,27 @@ void transparencyFilter(const RTCFilterFunctionNArguments* args) {
   const auto* ctx = reinterpret_cast<const GlyphQueryContext*>(args->context);
   const unsigned prim = RTCHitN_primID(args->hit, args->N, 0);
   const float alpha = scene::opacityOf(data->glyphs->color[prim]);
-  const std::uint64_t bits = mixBits(ctx->transmissionKey ^ mixBits(prim + 0x9e3779b97f4a7c15ULL));
-  const double coin = static_cast<double>(bits >> 11) * 0x1p-53;
-  if (coin >= alpha) args->valid[0] = 0;  // this ray passes through this glyph
+  // This ray passes through this glyph.
+  if (!blocks(ctx->transmissionKey, glyphSurface(prim), alpha)) args->valid[0] = 0;
+}
+
+// Every candidate on a context object (Embree's triangles, curves and quads call it for each):
+// the primitive a secondary ray starts on and those already composited are passed over, and a
+// partially opaque object stops occlusion rays by the same coin as a glyph.
+template <bool Occlusion>
+void contextFilter(const RTCFilterFunctionNArguments* args) {
+  if (args->valid[0] == 0) return;
+  const auto* object = static_cast<const ContextGeometryData*>(args->geometryUserPtr);
+  const auto* ctx = reinterpret_cast<const GlyphQueryContext*>(args->context);
+  const SurfaceId surface = contextSurface(object->object, RTCHitN_primID(args->hit, args->N, 0));
+  if (surface == ctx->ignoreSurface || (ctx->skipCount > 0 && skipped(*ctx, surface))) {
+    args->valid[0] = 0;
+    return;
+  }
+  if constexpr (Occlusion) {
+    if (object->opacity < 1.0f && !blocks(ctx->transmissionKey, surface, object->opacity))
+      args->valid[0] = 0;
+  }
 }
 
 // Per-shape knowledge the adapter needs: how to build the analytic shape of glyph i.
@@ -243,7 +276,7 @@ void kernel(const Args* args, RTCRay& ray, RTCHit* committed) {
   const auto* ctx = reinterpret_cast<const GlyphQueryContext*>(args->context);
   const unsigned prim = args->primID;
   if (Traits::kConvex && prim == ctx->ignoreGlyph) return;
-  if (ctx->skipCount > 0 && skipped(*ctx, prim)) return;
+  if (ctx->skipCount > 0 && skipped(*ctx, glyphSurface(prim))) return;
 
   const geometry::Ray r{{ray.org_x, ray.org_y, ray.org_z}, {ray.dir_x, ray.dir_y, ray.dir_z}};
   if constexpr (isHalo<Traits>()) {
@@ -288,9 +321,12 @@ void kernel(const Args* args, RTCRay& ray, RTCHit* committed) {
 
   for (int k = 0; k < crossings.count; ++k) {
     const float t = crossings.t[k];
+    // A tie goes to the lower glyph index, and to a glyph over a context object (whose own
+    // test is strict), whatever order traversal found them in.
     const bool nearer =
-        t < ray.tfar || (!Occluded && t == ray.tfar &&
-                         committed->geomID != RTC_INVALID_GEOMETRY_ID && prim < committed->primID);
+        t < ray.tfar ||
+        (!Occluded && t == ray.tfar && committed->geomID != RTC_INVALID_GEOMETRY_ID &&
+         (committed->geomID >= kFirstContextGeometry || prim < committed->primID));
     if (!nearer) return;  // crossings are sorted: the rest are farther still
 
     RTCHit candidate{};
@@ -357,6 +393,67 @@ void attach(RTCDevice device, RTCScene scene, GeometryData* data, unsigned count
   rtcCommitGeometry(geom);
   rtcAttachGeometry(scene, geom);
   rtcReleaseGeometry(geom);
+}
+
+template <class T>
+T* newBuffer(RTCGeometry geom, RTCBufferType type, RTCFormat format, std::size_t count) {
+  return static_cast<T*>(rtcSetNewGeometryBuffer(geom, type, 0, format, sizeof(T), count));
+}
+
+// An Embree geometry of one context object, or nullptr when it has nothing to draw.
+RTCGeometry newContextGeometry(RTCDevice device, const ContextObject& o) {
+  RTCGeometry geom = nullptr;
+  switch (o.kind) {
+    case ContextObject::Kind::Mesh: {
+      if (o.mesh.empty()) return nullptr;
+      geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+      auto* v = newBuffer<glm::vec3>(geom, RTC_BUFFER_TYPE_VERTEX, RTC_FORMAT_FLOAT3,
+                                     o.mesh.vertexCount());
+      std::ranges::copy(o.mesh.positions, v);
+      auto* t = newBuffer<glm::uvec3>(geom, RTC_BUFFER_TYPE_INDEX, RTC_FORMAT_UINT3,
+                                      o.mesh.triangleCount());
+      std::ranges::copy(o.mesh.triangles, t);
+      break;
+    }
+    case ContextObject::Kind::Tubes: {
+      if (o.tubes.segmentStarts.empty() || !(o.radius > 0.0f)) return nullptr;
+      geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_ROUND_LINEAR_CURVE);
+      auto* v = newBuffer<glm::vec4>(geom, RTC_BUFFER_TYPE_VERTEX, RTC_FORMAT_FLOAT4,
+                                     o.tubes.vertices.size());
+      for (std::size_t i = 0; i < o.tubes.vertices.size(); ++i)
+        v[i] = glm::vec4(o.tubes.vertices[i], o.radius);
+      const std::vector<std::uint32_t>& starts = o.tubes.segmentStarts;
+      auto* s =
+          newBuffer<std::uint32_t>(geom, RTC_BUFFER_TYPE_INDEX, RTC_FORMAT_UINT, starts.size());
+      std::ranges::copy(starts, s);
+      // Consecutive segments of one polyline share a vertex: with its neighbours flagged,
+      // Embree draws the joint once, so a ray through it is not composited (or occluded) by
+      // both segments' end caps.
+      auto* flags =
+          newBuffer<std::uint8_t>(geom, RTC_BUFFER_TYPE_FLAGS, RTC_FORMAT_UCHAR, starts.size());
+      for (std::size_t k = 0; k < starts.size(); ++k) {
+        std::uint8_t f = 0;
+        if (k > 0 && starts[k - 1] + 1 == starts[k]) f |= RTC_CURVE_FLAG_NEIGHBOR_LEFT;
+        if (k + 1 < starts.size() && starts[k] + 1 == starts[k + 1])
+          f |= RTC_CURVE_FLAG_NEIGHBOR_RIGHT;
+        flags[k] = f;
+      }
+      break;
+    }
+    case ContextObject::Kind::Quad: {
+      geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_QUAD);
+      const ContextQuad& q = o.quad;
+      auto* v = newBuffer<glm::vec3>(geom, RTC_BUFFER_TYPE_VERTEX, RTC_FORMAT_FLOAT3, 4);
+      v[0] = q.origin;
+      v[1] = q.origin + q.edgeU;
+      v[2] = q.origin + q.edgeU + q.edgeV;
+      v[3] = q.origin + q.edgeV;
+      auto* i = newBuffer<glm::uvec4>(geom, RTC_BUFFER_TYPE_INDEX, RTC_FORMAT_UINT4, 1);
+      i[0] = glm::uvec4(0, 1, 2, 3);
+      break;
+    }
+  }
+  return geom;
 }
 
 RTCRay toEmbree(const geometry::Ray& ray, float tMin, float tMax) {
@@ -451,8 +548,8 @@ bool EmbreeScene::memoryMonitor(void* self, ssize_t bytes, bool /*post*/) {
 }
 
 EmbreeScene::EmbreeScene(const scene::GlyphSet& glyphs, const GlyphGeometryParams& params,
-                         int buildThreads)
-    : glyphs_(glyphs), params_(params) {
+                         int buildThreads, std::span<const ContextObject> context)
+    : glyphs_(glyphs), params_(params), context_(context) {
   // Up to three glyphs per BVH leaf (Embree's default for user geometry is one): fewer inner
   // nodes, so a 1M-glyph BVH8 peaks at 96 instead of 112 bytes per glyph during the build at
   // about the same speed (docs/performance.md). Each glyph of a leaf still gets its own callback.
@@ -501,6 +598,9 @@ EmbreeScene::EmbreeScene(const scene::GlyphSet& glyphs, const GlyphGeometryParam
     }
     if (params_.halo) attachHalos(data, count);
   }
+  opaque_ = opaque &&
+            std::ranges::all_of(context_, [](const ContextObject& o) { return o.opacity >= 1.0f; });
+  attachContext();
   rtcCommitScene(scene_);
   throwOnEmbreeError(device_, "building the glyph BVH");
   buildSeconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -509,7 +609,7 @@ EmbreeScene::EmbreeScene(const scene::GlyphSet& glyphs, const GlyphGeometryParam
 void EmbreeScene::attachHalos(GeometryData* data, unsigned count) {
   // The halo geometry is attached second, so its id tells a halo hit from a glyph hit.
   const auto attachHalo = [&]<class Base>() {
-    haloGeometry_ = count > 0 ? 1u : RTC_INVALID_GEOMETRY_ID;
+    haloGeometry_ = count > 0 ? kGlyphGeometry + 1 : RTC_INVALID_GEOMETRY_ID;
     attach<HaloTraits<Base>>(device_, scene_, data, count);
     haloDepth_ = &haloDepthOf<Base>;
   };
@@ -537,6 +637,58 @@ void EmbreeScene::attachHalos(GeometryData* data, unsigned count) {
   }
 }
 
+void EmbreeScene::attachContext() {
+  if (context_.empty()) return;
+  // Secondary rays leave a context surface this far off it (and skip the primitive they left):
+  // 2^-16 of the scene's extent is far above float rounding at that scale and far below
+  // anything visible.
+  constexpr float kSpawnOffsetPerExtent = 0x1p-16f;
+  glm::vec3 lo(std::numeric_limits<float>::infinity());
+  glm::vec3 hi(-std::numeric_limits<float>::infinity());
+  const auto include = [&](const glm::vec3& p) {
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) return;
+    lo = glm::min(lo, p);
+    hi = glm::max(hi, p);
+  };
+  for (const glm::vec3& c : glyphs_.center) include(c);
+  for (const ContextObject& o : context_) {
+    for (const glm::vec3& p : o.mesh.positions) include(p);
+    for (const glm::vec3& p : o.tubes.vertices) include(p);
+    if (o.kind == ContextObject::Kind::Quad) {
+      include(o.quad.origin);
+      include(o.quad.origin + o.quad.edgeU + o.quad.edgeV);
+    }
+  }
+  // The larger of the extent and the coordinates' magnitude, which sets their rounding.
+  float scale = 1.0f;
+  if (lo.x <= hi.x) {
+    const glm::vec3 magnitude = glm::max(glm::abs(lo), glm::abs(hi));
+    scale = std::max({glm::length(hi - lo), magnitude.x, magnitude.y, magnitude.z});
+  }
+  spawnOffset_ = kSpawnOffsetPerExtent * scale;
+
+  // The filters' user data must not move once Embree holds pointers to it.
+  contextGeometry_.reserve(context_.size());
+  for (std::size_t i = 0; i < context_.size(); ++i) {
+    RTCGeometry geom = newContextGeometry(device_, context_[i]);
+    throwOnEmbreeError(device_, ("building " + context_[i].label).c_str());
+    if (geom == nullptr) continue;
+    contextGeometry_.push_back({static_cast<std::uint32_t>(i), context_[i].opacity});
+    rtcSetGeometryUserData(geom, &contextGeometry_.back());
+    rtcSetGeometryIntersectFilterFunction(geom, contextFilter<false>);
+    rtcSetGeometryOccludedFilterFunction(geom, contextFilter<true>);
+    rtcCommitGeometry(geom);
+    rtcAttachGeometryByID(scene_, geom, kFirstContextGeometry + static_cast<unsigned>(i));
+    rtcReleaseGeometry(geom);
+    throwOnEmbreeError(device_, ("building " + context_[i].label).c_str());
+  }
+}
+
+float EmbreeScene::opacityOf(const TraceHit& hit) const {
+  if (hit.object != kNoObject) return context_[hit.object].opacity;
+  return scene::opacityOf(glyphs_.color[hit.glyph]);
+}
+
 float EmbreeScene::haloDepth(std::uint32_t glyph, const geometry::Ray& ray) const {
   return haloDepth_ != nullptr ? haloDepth_(*geometryData_, glyph, ray) : 1.0f;
 }
@@ -547,11 +699,12 @@ EmbreeScene::~EmbreeScene() {
 }
 
 std::optional<TraceHit> EmbreeScene::intersect(const geometry::Ray& ray, float tMin, float tMax,
-                                               std::uint32_t ignoreGlyph, const std::uint32_t* skip,
+                                               std::uint32_t ignoreGlyph, const SurfaceId* skip,
                                                int skipCount, bool includeHalos) const {
   GlyphQueryContext ctx{};
   rtcInitIntersectContext(&ctx.embree);
   ctx.ignoreGlyph = ignoreGlyph;
+  ctx.ignoreSurface = kNoSurface;
   ctx.includeHalos = includeHalos;
   ctx.skip = skip;
   ctx.skipCount = skipCount;
@@ -562,6 +715,15 @@ std::optional<TraceHit> EmbreeScene::intersect(const geometry::Ray& ray, float t
   rtcIntersect1(scene_, &ctx.embree, &rayhit);
   if (rayhit.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
   const glm::vec3 n(rayhit.hit.Ng_x, rayhit.hit.Ng_y, rayhit.hit.Ng_z);  // unit: the kernels'
+  if (rayhit.hit.geomID >= kFirstContextGeometry) {
+    // Embree's own geometry: Ng is not normalised (and on a degenerate primitive may vanish).
+    const float length = glm::length(n);
+    TraceHit hit{rayhit.ray.tfar, length > 0.0f ? n / length : -ray.direction, kNoGlyph};
+    hit.object = rayhit.hit.geomID - kFirstContextGeometry;
+    hit.primitive = rayhit.hit.primID;
+    hit.uv = {rayhit.hit.u, rayhit.hit.v};
+    return hit;
+  }
   return TraceHit{rayhit.ray.tfar, n, rayhit.hit.primID, rayhit.hit.geomID == haloGeometry_};
 }
 
@@ -578,6 +740,7 @@ bool EmbreeScene::occluded(const geometry::Ray& ray, float tMin, float tMax, con
   GlyphQueryContext ctx{};
   rtcInitIntersectContext(&ctx.embree);
   ctx.ignoreGlyph = from.glyph;
+  ctx.ignoreSurface = from.surface;
   ctx.includeHalos = includeHalos;
   ctx.transmissionKey = transmissionKey;
   ctx.spawn = from.onArrow && ray.origin == from.point ? &from : nullptr;
@@ -595,6 +758,15 @@ SpawnPoint EmbreeScene::spawnAt(std::uint32_t glyph, const glm::vec3& point) con
     from.start = ArrowTraits::make(d, glyph).StartAt(point, selfHitDistance(d, glyph, point));
     from.onArrow = true;
   }
+  return from;
+}
+
+SpawnPoint EmbreeScene::spawnAt(const TraceHit& hit, const glm::vec3& point,
+                                const glm::vec3& facing) const {
+  if (hit.object == kNoObject) return spawnAt(hit.glyph, point);
+  SpawnPoint from;
+  from.surface = hit.surface();
+  from.point = point + spawnOffset_ * facing;
   return from;
 }
 

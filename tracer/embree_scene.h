@@ -15,18 +15,35 @@
 #include <limits>
 #include <memory>
 #include <optional>
+#include <span>
+#include <vector>
 
 #include <embree3/rtcore.h>
+#include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
 #include "geometry/arrow.h"
 #include "geometry/ray.h"
 #include "scene/glyph_set.h"
 #include "scene/scene.h"
+#include "tracer/context.h"
 
 namespace gt::tracer {
 
 inline constexpr std::uint32_t kNoGlyph = std::numeric_limits<std::uint32_t>::max();
+inline constexpr std::uint32_t kNoObject = std::numeric_limits<std::uint32_t>::max();
+
+// One surface primitive, for skip lists, self-intersection and transparency coins: a glyph (its
+// index; its halo counts as the glyph) or primitive `prim` of context object `object`. The two
+// ranges never overlap, since glyph indices stay below 2^32.
+using SurfaceId = std::uint64_t;
+inline constexpr SurfaceId kNoSurface = ~SurfaceId{0};
+constexpr SurfaceId glyphSurface(std::uint32_t glyph) {
+  return glyph;
+}
+constexpr SurfaceId contextSurface(std::uint32_t object, std::uint32_t prim) {
+  return ((static_cast<SurfaceId>(object) + 1) << 32) | prim;
+}
 
 struct GlyphGeometryParams {
   scene::GlyphShape shape = scene::GlyphShape::Ellipsoid;
@@ -61,9 +78,16 @@ GlyphGeometryParams geometryParamsFor(const scene::Scene& resolved);
 
 struct TraceHit {
   float t;
-  glm::vec3 normal;  // outward unit normal of the glyph surface
-  std::uint32_t glyph;
-  bool halo = false;  // the ray met the glyph's halo, not the glyph
+  glm::vec3 normal;     // unit geometric normal: outward on glyphs, as Embree gives it on context
+  std::uint32_t glyph;  // kNoGlyph on a context object
+  bool halo = false;    // the ray met the glyph's halo, not the glyph
+  std::uint32_t object = kNoObject;  // the context object met, an index into context()
+  std::uint32_t primitive = 0;       // its triangle, curve segment or quad
+  glm::vec2 uv{0.0f};                // Embree's hit coordinates on that primitive
+
+  SurfaceId surface() const {
+    return object == kNoObject ? glyphSurface(glyph) : contextSurface(object, primitive);
+  }
 };
 
 // Where a batch of secondary rays starts (the AO rays of one shading point, its shadow ray): on
@@ -71,8 +95,13 @@ struct TraceHit {
 // out again on a non-convex glyph: where on the arrow the point lies, so that a ray which
 // cannot meet its own arrow again skips it without building it. For every other shape it is
 // just the glyph to skip.
+//
+// On a context object the rays skip the primitive they start on and start a little off its
+// surface instead (spawnAt(TraceHit, ...)): an Embree triangle or curve has no analytic
+// "leaving" test like a glyph's.
 struct SpawnPoint {
   std::uint32_t glyph = kNoGlyph;
+  SurfaceId surface = kNoSurface;  // the context primitive to skip
   glm::vec3 point{0.0f};
   bool onArrow = false;  // `start` is filled in
   geometry::Arrow::Start start{};
@@ -87,15 +116,23 @@ struct GeometryData {
   bool opaque = true;
 };
 
+// What the context filters read: which object a geometry is, and how opaque.
+struct ContextGeometryData {
+  std::uint32_t object;
+  float opacity;
+};
+
 // At most this many glyphs are composited along one camera ray; what lies behind them is seen
 // through the remaining transmittance as background.
 inline constexpr int kMaxTransparentLayers = 64;
 
 class EmbreeScene {
  public:
-  // `glyphs` must outlive the scene: callbacks read it by reference. `buildThreads` 0 = all.
+  // `glyphs` and `context` must outlive the scene: callbacks read them by reference.
+  // `buildThreads` 0 = all. Context objects become Embree's own geometry: triangle meshes,
+  // round linear curves and quads, sharing the glyphs' BVH, AO, shadows and transparency.
   EmbreeScene(const scene::GlyphSet& glyphs, const GlyphGeometryParams& params,
-              int buildThreads = 0);
+              int buildThreads = 0, std::span<const ContextObject> context = {});
   ~EmbreeScene();
   EmbreeScene(const EmbreeScene&) = delete;
   EmbreeScene& operator=(const EmbreeScene&) = delete;
@@ -103,11 +140,11 @@ class EmbreeScene {
   // Nearest crossing in (tMin, tMax). `ignoreGlyph`: the glyph the ray starts on; a convex one
   // is skipped outright, a non-convex one (arrow) only within kSelfHitFraction of its size of
   // the origin, so its head can still shade its own shaft.
-  // `skip`: glyphs (up to kMaxTransparentLayers) already composited along this ray, whose
+  // `skip`: surfaces (up to kMaxTransparentLayers) already composited along this ray, whose
   // crossings are passed over entirely.
   std::optional<TraceHit> intersect(const geometry::Ray& ray, float tMin, float tMax,
                                     std::uint32_t ignoreGlyph = kNoGlyph,
-                                    const std::uint32_t* skip = nullptr, int skipCount = 0,
+                                    const SurfaceId* skip = nullptr, int skipCount = 0,
                                     bool includeHalos = true) const;
   // Partially opaque glyphs occlude stochastically: glyph g blocks the ray when
   // hash(transmissionKey, g) < its opacity. The decision depends only on (key, glyph), never on
@@ -121,12 +158,20 @@ class EmbreeScene {
   bool occluded(const geometry::Ray& ray, float tMin, float tMax, const SpawnPoint& from,
                 std::uint64_t transmissionKey = 0, bool includeHalos = false) const;
   SpawnPoint spawnAt(std::uint32_t glyph, const glm::vec3& point) const;
+  // Where the secondary rays of the surface point `point` of `hit` start, on a glyph or a
+  // context object; `facing` is the side they leave by (the geometric normal turned to the
+  // viewer).
+  SpawnPoint spawnAt(const TraceHit& hit, const glm::vec3& point, const glm::vec3& facing) const;
 
   // How far into its halo a ray passes glyph `glyph`: 0 at the silhouette, 1 at the halo's
   // outer edge (for soft halos).
   float haloDepth(std::uint32_t glyph, const geometry::Ray& ray) const;
-  // Whether every glyph is fully opaque (its packed colour's alpha byte is 255).
-  bool opaque() const { return geometryData_->opaque; }
+  // Whether every glyph (its packed colour's alpha byte is 255) and every context object is
+  // fully opaque.
+  bool opaque() const { return opaque_; }
+  std::span<const ContextObject> context() const { return context_; }
+  // The opacity of the surface a hit met.
+  float opacityOf(const TraceHit& hit) const;
 
   // Distance from a point on glyph `glyph` to the nearest edge of its face, as a fraction of
   // its size, for shapes with edges (triglyphs); +inf for smooth shapes.
@@ -150,11 +195,16 @@ class EmbreeScene {
  private:
   static bool memoryMonitor(void* self, ssize_t bytes, bool post);
   void attachHalos(GeometryData* data, unsigned count);
+  void attachContext();
 
   const scene::GlyphSet& glyphs_;
   GlyphGeometryParams params_;
   std::unique_ptr<GeometryData> geometryData_;
   unsigned haloGeometry_ = RTC_INVALID_GEOMETRY_ID;
+  std::span<const ContextObject> context_;
+  std::vector<ContextGeometryData> contextGeometry_;  // the context filters' user data
+  float spawnOffset_ = 0.0f;  // how far off a context surface its secondary rays start
+  bool opaque_ = true;
   float (*haloDepth_)(const GeometryData&, unsigned, const geometry::Ray&) = nullptr;
   RTCDevice device_ = nullptr;
   RTCScene scene_ = nullptr;

@@ -27,10 +27,15 @@ struct PixelResult {
   float depth;       // distance along the viewing axis to the centre ray's hit; +inf if none
   glm::vec3 normal;  // at the centre ray's hit; 0 for background
   float ao;          // filtered AO visibility, 1 = unoccluded
-  std::uint32_t id;  // glyph index at the centre ray, kBackgroundId for background
+  std::uint32_t id;  // glyph index at the centre ray, contextObjectId(k), or kBackgroundId
 };
 
 inline constexpr std::uint32_t kBackgroundId = 0xffffffffu;  // -1 as a signed 32-bit integer
+// Context object k (tracer/context.h) counts down from just below the background: −2 − k as a
+// signed integer, far from any glyph index.
+constexpr std::uint32_t contextObjectId(std::uint32_t object) {
+  return kBackgroundId - 1 - object;
+}
 
 struct TileBuffer {
   TileRect rect;

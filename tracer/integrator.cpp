@@ -9,12 +9,16 @@
 #include <glm/geometric.hpp>
 
 #include "geometry/frame.h"
+#include "scene/filters.h"
 
 namespace gt::tracer {
 namespace {
 constexpr float kInfinity = std::numeric_limits<float>::infinity();
 // Below this transmittance the rest of a camera ray cannot change an 16-bit pixel.
 constexpr float kOpaqueEnough = 1.0f / 65536.0f;
+// Two crossings of one context object this close (relative to the distance) are one crossing of
+// an edge or vertex that its primitives share: a few float ulps.
+constexpr float kSameCrossing = 16.0f * std::numeric_limits<float>::epsilon();
 // Separate streams of transparency coins for AO and shadow rays of the same sample.
 constexpr std::uint64_t kAmbientOcclusionSalt = 0xa0a0a0a0a0a0a0a1ULL;
 constexpr std::uint64_t kShadowSalt = 0x5bd1e9955bd1e995ULL;
@@ -48,11 +52,16 @@ Integrator::Integrator(const EmbreeScene& scene, const ShadingSettings& settings
 float Integrator::ambientVisibility(const glm::vec3& point, const glm::vec3& normal,
                                     std::uint32_t ignoreGlyph, std::uint64_t pixel,
                                     std::uint32_t sampleIndex, int samples) const {
+  // Every ray starts at `point`: where that lies on its glyph is worked out once.
+  return ambientVisibility(scene_.spawnAt(ignoreGlyph, point), normal, pixel, sampleIndex, samples);
+}
+
+float Integrator::ambientVisibility(const SpawnPoint& from, const glm::vec3& normal,
+                                    std::uint64_t pixel, std::uint32_t sampleIndex,
+                                    int samples) const {
   if (samples <= 0) return 1.0f;
   const geometry::Frame frame = geometry::frameAround(normal);
   const SampleSequence directions = sampler_.sequence(pixel, SampleDimension::AmbientOcclusion);
-  // Every ray starts at `point`: where that lies on its glyph is worked out once.
-  const SpawnPoint from = scene_.spawnAt(ignoreGlyph, point);
   int open = 0;
   for (int k = 0; k < samples; ++k) {
     // One low-discrepancy sequence per pixel spans all camera samples, so the AO directions of
@@ -64,7 +73,7 @@ float Integrator::ambientVisibility(const glm::vec3& point, const glm::vec3& nor
     // The ray starts on the glyph itself: its own (convex) glyph is skipped, not offset around,
     // so touching neighbours still occlude.
     const std::uint64_t key = transmissionKey(pixel, index, kAmbientOcclusionSalt);
-    if (!scene_.occluded({point, dir}, 0.0f, settings_.aoDistance, from, key,
+    if (!scene_.occluded({from.point, dir}, 0.0f, settings_.aoDistance, from, key,
                          settings_.haloCastsAo)) {
       ++open;
     }
@@ -76,10 +85,40 @@ std::optional<TraceHit> Integrator::sceneHit(const geometry::Ray& ray) const {
   return scene_.intersect(ray, 0.0f, kInfinity);
 }
 
-Integrator::Surface Integrator::shadeSurface(const geometry::Ray& ray, const TraceHit& hit,
-                                             std::uint64_t pixel, std::uint32_t sampleIndex) const {
+Integrator::Surface Integrator::light(const glm::vec3& albedo, const glm::vec3& n,
+                                      const SpawnPoint& from, std::uint64_t pixel,
+                                      std::uint32_t sampleIndex, int bands) const {
+  std::uint32_t rays = 0;
+  const float visibility = ambientVisibility(from, n, pixel, sampleIndex, settings_.aoSamples);
+  rays += static_cast<std::uint32_t>(std::max(settings_.aoSamples, 0));
+  const float occlusion = settings_.aoStrength * (1.0f - visibility);
+
+  float nDotL = std::max(0.0f, glm::dot(n, settings_.lightDirection));
+  if (bands > 0) {
+    const auto b = static_cast<float>(bands);
+    nDotL = std::floor(nDotL * b) / b;
+  }
+  float shadow = 1.0f;
+  if (settings_.shadows && nDotL > 0.0f) {
+    ++rays;
+    const std::uint64_t key = transmissionKey(pixel, sampleIndex, kShadowSalt);
+    if (scene_.occluded({from.point, settings_.lightDirection}, 0.0f, kInfinity, from, key,
+                        settings_.haloCastsShadows)) {
+      shadow = 0.0f;
+    }
+  }
+  const float direct = settings_.lightIntensity * nDotL * shadow;
+  if (settings_.aoLighten) {
+    const glm::vec3 lit = albedo * (settings_.ambient + direct);
+    return {glm::mix(lit, glm::vec3(1.0f), occlusion), visibility, rays};
+  }
+  return {albedo * (settings_.ambient * (1.0f - occlusion) + direct), visibility, rays};
+}
+
+Integrator::Surface Integrator::shadeGlyph(const geometry::Ray& ray, const TraceHit& hit,
+                                           const glm::vec3& p, std::uint64_t pixel,
+                                           std::uint32_t sampleIndex) const {
   const scene::GlyphSet& glyphs = scene_.glyphs();
-  const glm::vec3 p = ray.origin + hit.t * ray.direction;
   glm::vec3 n = hit.normal;
   // Seen from inside a glyph (camera within it), light the side that faces the viewer; the
   // texture still follows the glyph's own texture direction, so the poles stay where they are.
@@ -106,30 +145,30 @@ Integrator::Surface Integrator::shadeSurface(const geometry::Ray& ray, const Tra
   const glm::vec3 textured = materials::textureColor(settings_.texture, settings_.textures, lookup,
                                                      dir, frame.tangent, frame.bitangent, base);
   if (!materials::isLit(settings_.texture)) return {textured, 1.0f, 0};
+  return light(textured, n, scene_.spawnAt(hit.glyph, p), pixel, sampleIndex, settings_.celBands);
+}
 
-  std::uint32_t rays = 0;
-  const float visibility =
-      ambientVisibility(p, n, hit.glyph, pixel, sampleIndex, settings_.aoSamples);
-  rays += static_cast<std::uint32_t>(std::max(settings_.aoSamples, 0));
-  const float ao = 1.0f - settings_.aoStrength * (1.0f - visibility);
+Integrator::Surface Integrator::shadeContext(const geometry::Ray& ray, const TraceHit& hit,
+                                             const glm::vec3& p, std::uint64_t pixel,
+                                             std::uint32_t sampleIndex) const {
+  const ContextObject& object = scene_.context()[hit.object];
+  const glm::vec3 albedo = object.colorAt(hit.primitive, hit.uv, p);
+  if (!object.lit) return {albedo, 1.0f, 0};
+  // Two-sided: the side the viewer sees is lit, and its secondary rays leave from that side.
+  const float side = glm::dot(hit.normal, ray.direction) > 0.0f ? -1.0f : 1.0f;
+  const glm::vec3 facing = side * hit.normal;
+  const glm::vec3 n = side * object.shadingNormal(hit.primitive, hit.uv, hit.normal);
+  return light(albedo, n, scene_.spawnAt(hit, p, facing), pixel, sampleIndex, 0);
+}
 
-  float nDotL = std::max(0.0f, glm::dot(n, settings_.lightDirection));
-  if (settings_.celBands > 0) {
-    const auto bands = static_cast<float>(settings_.celBands);
-    nDotL = std::floor(nDotL * bands) / bands;
-  }
-  float shadow = 1.0f;
-  if (settings_.shadows && nDotL > 0.0f) {
-    ++rays;
-    const std::uint64_t key = transmissionKey(pixel, sampleIndex, kShadowSalt);
-    if (scene_.occluded({p, settings_.lightDirection}, 0.0f, kInfinity,
-                        scene_.spawnAt(hit.glyph, p), key, settings_.haloCastsShadows)) {
-      shadow = 0.0f;
-    }
-  }
-  const glm::vec3 color =
-      textured * (settings_.ambient * ao + settings_.lightIntensity * nDotL * shadow);
-  return {color, visibility, rays};
+Integrator::Surface Integrator::shadeSurface(const geometry::Ray& ray, const TraceHit& hit,
+                                             std::uint64_t pixel, std::uint32_t sampleIndex) const {
+  const glm::vec3 p = ray.origin + hit.t * ray.direction;
+  Surface s = hit.object == kNoObject ? shadeGlyph(ray, hit, p, pixel, sampleIndex)
+                                      : shadeContext(ray, hit, p, pixel, sampleIndex);
+  if (settings_.attenuation.enabled && !hit.halo)
+    s.color *= scene::depthCueFactor(settings_.attenuation, glm::length(p - settings_.eye));
+  return s;
 }
 
 ShadedSample Integrator::shade(const geometry::Ray& ray, std::uint64_t pixel,
@@ -144,25 +183,36 @@ ShadedSample Integrator::shade(const geometry::Ray& ray, std::uint64_t pixel,
   }
 
   // Order-independent transparency: composite front to back, each glyph once (its nearest
-  // crossing), in the order the ray meets them; the result depends on the glyphs along the
-  // ray, not on the view's quadrant (thesis §5.6).
-  std::array<std::uint32_t, kMaxTransparentLayers> composited{};
+  // crossing) and each context primitive once, in the order the ray meets them; the result
+  // depends on the surfaces along the ray, not on the view's quadrant (thesis §5.6).
+  std::array<SurfaceId, kMaxTransparentLayers> composited{};
   int layers = 0;
   glm::vec3 color(0.0f);
   float transmittance = 1.0f;
   float firstVisibility = 1.0f;
   std::uint32_t rays = 0;
+  // The last context surface composited: a ray through an edge shared by two triangles meets
+  // both at the same distance, and must see the wall once.
+  std::uint32_t lastObject = kNoObject;
+  float lastT = 0.0f;
   while (layers < kMaxTransparentLayers && transmittance > kOpaqueEnough) {
     ++rays;
     const auto hit = scene_.intersect(ray, 0.0f, kInfinity, kNoGlyph, composited.data(), layers);
     if (!hit) break;
-    const float alpha = scene::opacityOf(scene_.glyphs().color[hit->glyph]);
+    if (hit->object != kNoObject && hit->object == lastObject &&
+        hit->t <= lastT + kSameCrossing * std::max(lastT, 1.0f)) {
+      composited[static_cast<std::size_t>(layers++)] = hit->surface();
+      continue;
+    }
+    lastObject = hit->object;
+    lastT = hit->t;
+    const float alpha = scene_.opacityOf(*hit);
     const Surface s = shadeSurface(ray, *hit, pixel, sampleIndex);
     if (layers == 0) firstVisibility = s.visibility;
     rays += s.rays;
     color += transmittance * alpha * s.color;
     transmittance *= 1.0f - alpha;
-    composited[static_cast<std::size_t>(layers++)] = hit->glyph;
+    composited[static_cast<std::size_t>(layers++)] = hit->surface();
   }
   const glm::vec4 rgba(color + transmittance * glm::vec3(background),
                        1.0f - transmittance * (1.0f - background.a));

@@ -1,9 +1,16 @@
-// The shading integrator: texture colour × (ambient × AO + light × n·l × shadow).
+// The shading integrator: texture colour × (ambient × AO + light × n·l × shadow), for glyphs
+// and for context objects alike (those with texture = "diffuse"; "flat" ones show their
+// colour). Context surfaces are two-sided: they are lit on the side the viewer sees.
 //
 // Ambient occlusion is true, ray-traced AO: cosine-weighted hemisphere rays up to a maximum
 // distance, directions from the Owen-scrambled Sobol' sampler, so the estimate of the
 // cosine-weighted visible fraction converges faster than with random directions. The AO term
-// is 1 − strength · (1 − visibility).
+// is 1 − strength · (1 − visibility). With ao.mode = "lighten" (§5.5.1's print-friendly AO)
+// occlusion instead blends the lit colour towards white by strength · (1 − visibility), so
+// crevices turn pale rather than dark and spend no ink.
+//
+// Light attenuation (§3.6) scales the shaded colour of every surface point (halos excepted) by
+// scene::depthCueFactor at its distance from the camera position: the camera carries the light.
 //
 // | parameter                 | default          | meaning                                   |
 // |---------------------------|------------------|-------------------------------------------|
@@ -11,9 +18,11 @@
 // | lighting.ao.samples       | 16               | AO rays per camera sample (0 = off)       |
 // | lighting.ao.distance      | 4 × glyph size   | farthest occluder that counts             |
 // | lighting.ao.strength      | 1                | 0 = ignore AO, 1 = full AO                |
+// | lighting.ao.mode          | "darken"         | or "lighten" (§5.5.1)                     |
 // | lighting.light.direction  | [-0.4, -0.6, 1]  | towards the light                         |
 // | lighting.light.intensity  | 0.7              | n·l is scaled by this                     |
 // | lighting.light.shadows    | false            | hard shadows from the directional light   |
+// | lighting.attenuation      | off              | §3.6: start, end, minimum                 |
 #pragma once
 
 #include <cstdint>
@@ -55,6 +64,9 @@ struct ShadingSettings {
   bool haloCastsShadows = false;
   float edgeWidth = 0.0f;
   bool transparent = false;
+  bool aoLighten = false;
+  scene::DepthCueSettings attenuation;  // resolved: start and end set when enabled
+  glm::vec3 eye{0.0f};                  // the camera position, for attenuation
 };
 
 struct ShadedSample {
@@ -75,6 +87,9 @@ class Integrator {
   float ambientVisibility(const glm::vec3& point, const glm::vec3& normal,
                           std::uint32_t ignoreGlyph, std::uint64_t pixel, std::uint32_t sampleIndex,
                           int samples) const;
+  // The same from a spawn point (EmbreeScene::spawnAt): its rays start at from.point.
+  float ambientVisibility(const SpawnPoint& from, const glm::vec3& normal, std::uint64_t pixel,
+                          std::uint32_t sampleIndex, int samples) const;
 
   // One surface's colour, AO visibility and the secondary rays it took.
   struct Surface {
@@ -85,12 +100,20 @@ class Integrator {
   Surface shadeSurface(const geometry::Ray& ray, const TraceHit& hit, std::uint64_t pixel,
                        std::uint32_t sampleIndex) const;
 
-  // The nearest glyph along a ray, for the AOVs.
+  // The nearest surface along a ray, for the AOVs.
   std::optional<TraceHit> sceneHit(const geometry::Ray& ray) const;
 
   const ShadingSettings& settings() const { return settings_; }
 
  private:
+  Surface shadeGlyph(const geometry::Ray& ray, const TraceHit& hit, const glm::vec3& p,
+                     std::uint64_t pixel, std::uint32_t sampleIndex) const;
+  Surface shadeContext(const geometry::Ray& ray, const TraceHit& hit, const glm::vec3& p,
+                       std::uint64_t pixel, std::uint32_t sampleIndex) const;
+  // albedo × (ambient × AO + light × n·l × shadow), or its lighten twin, with n facing the
+  // viewer and the secondary rays leaving from `from`; `bands` > 0 cel-shades n·l.
+  Surface light(const glm::vec3& albedo, const glm::vec3& n, const SpawnPoint& from,
+                std::uint64_t pixel, std::uint32_t sampleIndex, int bands) const;
   // The seed of the transparency coins of one secondary ray (tracer/embree_scene.h).
   std::uint64_t transmissionKey(std::uint64_t pixel, std::uint32_t index, std::uint64_t salt) const;
 

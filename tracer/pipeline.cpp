@@ -62,6 +62,7 @@ PreparedFrame FrameSequence::prepare(std::optional<std::int64_t> timestep) {
   frame.glyphs = scene::buildGlyphs(frame.resolved, filtered, &frame.report);
   frame.field = std::move(filtered.field);
   frame.data = std::move(filtered.data);
+  if (frame.data) frame.context = buildContext(frame.resolved, *frame.data, frame.field);
   return frame;
 }
 
@@ -124,6 +125,9 @@ ShadingSettings shadingSettingsFor(const scene::Scene& resolved) {
   out.shadows = s.lighting.light.shadows;
   out.background = materials::srgbToLinear(glm::vec3(s.output.background));
   out.transparent = s.output.transparent;
+  out.aoLighten = s.lighting.ao.mode == scene::AoMode::Lighten;
+  out.attenuation = s.lighting.attenuation;
+  out.eye = glm::vec3(s.camera.position.value_or(glm::dvec3(0.0)));
   return out;
 }
 
@@ -176,41 +180,9 @@ std::string colorbarSvgFor(const PreparedFrame& frame) {
                      s.output.width, s.output.height);
 }
 
-namespace {
-
-// Scene blocks that are parsed and validated but that this build does not draw yet: an error,
-// never a silent no-op.
-void rejectUnrenderedBlocks(const scene::Scene& s) {
-  const scene::ContextSettings& c = s.context;
-  std::string what;
-  if (!c.isosurfaces.empty())
-    what = "[[context.isosurface]]";
-  else if (!c.lattices.empty())
-    what = "[[context.lattice]]";
-  else if (!c.slices.empty())
-    what = "[[context.slice]]";
-  else if (!c.planes.empty())
-    what = "[[context.plane]]";
-  else if (c.box.enabled)
-    what = "[context.box]";
-  else if (s.lighting.fog.enabled)
-    what = "[lighting.fog]";
-  else if (s.lighting.attenuation.enabled)
-    what = "[lighting.attenuation]";
-  else if (s.lighting.ao.mode != scene::AoMode::Darken)
-    what = "lighting.ao.mode = \"lighten\"";
-  if (!what.empty())
-    throw scene::SceneError(what +
-                            ": parsed and validated, but not drawn by this version of the tracer "
-                            "yet (docs/scene-format.md); allowed: remove it");
-}
-
-}  // namespace
-
 RenderResult renderFrame(const PreparedFrame& frame, const RenderControl& control) {
   const scene::Scene& s = frame.resolved;
-  rejectUnrenderedBlocks(s);
-  const EmbreeScene embree(frame.glyphs, geometryParamsFor(s), control.threads);
+  const EmbreeScene embree(frame.glyphs, geometryParamsFor(s), control.threads, frame.context);
   const Camera camera(s.camera, s.output.width, s.output.height);
   const Sampler sampler(s.seed);
   const Integrator integrator(embree, shadingSettingsFor(s), sampler);

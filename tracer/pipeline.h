@@ -18,6 +18,7 @@
 #include "scene/scene.h"
 #include "scene/vector_field.h"
 #include "tracer/colorbar.h"
+#include "tracer/context.h"
 #include "tracer/film.h"
 #include "tracer/image_output.h"
 #include "tracer/integrator.h"
@@ -32,6 +33,7 @@ struct PreparedFrame {
   scene::FieldStats stats;
   scene::GlyphSet glyphs;
   scene::GlyphBuildReport report;
+  std::vector<ContextObject> context;  // the scene's [context] objects at this frame
 };
 
 // The frames of one scene: one data source and one filter chain, whose caches (recent timesteps,

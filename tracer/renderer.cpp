@@ -64,7 +64,7 @@ PixelResult Renderer::renderPixel(int x, int y, std::uint64_t* rays,
     const glm::vec3 p = centreRay.origin + hit->t * centreRay.direction;
     result.depth = camera_.depth(p);
     result.normal = glm::dot(hit->normal, centreRay.direction) > 0.0f ? -hit->normal : hit->normal;
-    result.id = hit->glyph;
+    result.id = hit->object == kNoObject ? hit->glyph : contextObjectId(hit->object);
   } else {
     result.depth = std::numeric_limits<float>::infinity();
     result.normal = glm::vec3(0.0f);
