@@ -30,3 +30,16 @@ if(GLYPHTRACE_BUILD_TESTS)
   add_test(NAME bench_isosurface_quick COMMAND bench_isosurface --quick)
   set_tests_properties(bench_isosurface_quick PROPERTIES LABELS bench TIMEOUT 120)
 endif()
+
+add_executable(bench_context bench_context.cpp)
+target_link_libraries(bench_context PRIVATE gt_tracer)
+target_compile_definitions(bench_context PRIVATE GT_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+
+# A CI-sized run (about a second at 160x90): it fails when an AO result changes between runs or
+# thread counts, when the same AO rays see more sky with a context object than without, or when
+# the AO Integrator::shade reports differs from that of the shading points the benchmark times.
+# The figures it prints are not checked; the full-size run prints a table for docs/performance.md.
+if(GLYPHTRACE_BUILD_TESTS)
+  add_test(NAME bench_context_quick COMMAND bench_context --quick)
+  set_tests_properties(bench_context_quick PROPERTIES LABELS bench TIMEOUT 120)
+endif()
