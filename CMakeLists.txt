@@ -49,11 +49,13 @@ find_package(OpenSSL REQUIRED)
 configure_file(cmake/version.h.in ${CMAKE_BINARY_DIR}/generated/glyphtrace/version.h @ONLY)
 
 # Dependencies point downward only: materials and geometry know nothing of scenes;
-# scene uses materials (colormaps); tracer uses scene, geometry and materials; tools use all.
+# scene uses materials (colormaps); tracer uses scene, geometry and materials; preview uses the
+# tracer's pipeline and camera (never the other way round); tools use all.
 add_subdirectory(materials)
 add_subdirectory(geometry)
 add_subdirectory(scene)
 add_subdirectory(tracer)
+add_subdirectory(preview)
 add_subdirectory(tools)
 
 if(GLYPHTRACE_BUILD_TESTS)

@@ -10,6 +10,9 @@ packages=(
   libcgal-dev        # isosurface mesh processing (geometry/isosurface.cpp)
   fonts-dejavu-core  # colorbar text (tracer/colorbar.cpp)
   tachyon            # the peer renderer that bench/ compares against
+  libepoxy-dev libegl-dev libegl-mesa0 libgl1-mesa-dri  # the GL preview, headless on llvmpipe
+  libglfw3-dev libimgui-dev                             # the preview's window and panels
+  xvfb xauth xdotool                                    # its window test (tests/test_preview_window)
 )
 
 missing=()

@@ -5,6 +5,7 @@
 
 #include "glyphtrace/version.h"
 #include "tools/gallery_command.h"
+#include "tools/preview_command.h"
 #include "tools/render_command.h"
 
 int main(int argc, char** argv) {
@@ -15,6 +16,8 @@ int main(int argc, char** argv) {
   gt::tools::addRenderCommand(app, render);
   gt::tools::GalleryOptions gallery;
   gt::tools::addGalleryCommand(app, gallery);
+  gt::tools::PreviewOptions preview;
+  gt::tools::addPreviewCommand(app, preview);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -24,5 +27,6 @@ int main(int argc, char** argv) {
   }
   if (app.got_subcommand("render")) return gt::tools::runRender(render);
   if (app.got_subcommand("gallery")) return gt::tools::runGallery(gallery);
+  if (app.got_subcommand("preview")) return gt::tools::runPreview(preview);
   return 2;
 }

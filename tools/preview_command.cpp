@@ -1,0 +1,75 @@
+#include "tools/preview_command.h"
+
+#include <cstdio>
+#include <filesystem>
+
+#include "preview/gl_context.h"
+#include "preview/preview_renderer.h"
+#include "scene/scene_parser.h"
+#include "tracer/image_output.h"
+#include "tracer/pipeline.h"
+
+namespace gt::tools {
+namespace fs = std::filesystem;
+
+void addPreviewCommand(CLI::App& app, PreviewOptions& o) {
+  CLI::App* preview = app.add_subcommand(
+      "preview", "Show a scene in the OpenGL preview (ray-cast glyph impostors, SSAO)");
+  preview->add_option("scene", o.scene, "Scene file (TOML)")->required()->check(CLI::ExistingFile);
+  preview->add_option("--offscreen", o.offscreen,
+                      "Render one frame headless (EGL) to this image instead of opening a window");
+  preview->add_option("--width", o.width, "Shorthand for --set output.width=W")
+      ->check(CLI::PositiveNumber);
+  preview->add_option("--height", o.height, "Shorthand for --set output.height=H")
+      ->check(CLI::PositiveNumber);
+  preview
+      ->add_option("--supersample", o.supersample,
+                   "Offscreen: render K × K samples per pixel and box-filter them (default 2)")
+      ->check(CLI::Range(1, 8));
+  preview->add_option("--set", o.sets, "Override a scene key: --set camera.fov=30 (repeatable)");
+  preview->add_flag("--quiet", o.quiet, "No progress or summary on stderr");
+}
+
+int runPreview(const PreviewOptions& o) {
+  try {
+    std::vector<scene::Override> overrides;
+    for (const std::string& s : o.sets) overrides.push_back(scene::parseOverride(s));
+    if (o.width) overrides.push_back({"output.width", std::to_string(*o.width)});
+    if (o.height) overrides.push_back({"output.height", std::to_string(*o.height)});
+    scene::Scene scene = scene::loadScene(o.scene, overrides);
+    if (o.offscreen.empty()) {
+      std::fprintf(stderr,
+                   "glyphtrace: error: preview: the interactive window is not built yet; "
+                   "allowed: --offscreen OUT.png\n");
+      return 2;
+    }
+    scene.output.file = fs::absolute(o.offscreen);
+    const fs::path outputPath = scene.output.file;
+    tracer::checkOutputWritable(outputPath);
+    tracer::resolvePixelType(tracer::formatForPath(outputPath), scene.output.pixelType);
+
+    tracer::PreparedFrame frame = tracer::prepareFrame(scene);
+    const preview::HeadlessContext gl;
+    preview::PreviewRenderer renderer;
+    renderer.setFrame(frame);
+    renderer.render(frame.resolved, frame.resolved.output.width, frame.resolved.output.height,
+                    o.supersample);
+    const preview::PreviewImage image = renderer.read();
+    tracer::ImageMetadata metadata = tracer::metadataFor(frame);
+    metadata.extra.emplace_back("renderer", "preview (" + gl.description() + ")");
+    tracer::writeImage(outputPath, preview::toFilm(image),
+                       {frame.resolved.output.pixelType, frame.resolved.output.transparent},
+                       metadata);
+    if (!o.quiet) {
+      std::fprintf(stderr, "glyphtrace: preview of %zu glyphs (%zu bytes each on the GPU) on %s\n",
+                   frame.glyphs.count(), renderer.gpuBytesPerGlyph(), gl.description().c_str());
+      std::fprintf(stderr, "glyphtrace: wrote %s\n", outputPath.c_str());
+    }
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "glyphtrace: error: %s\n", e.what());
+  }
+  return 1;
+}
+
+}  // namespace gt::tools
