@@ -43,3 +43,14 @@ if(GLYPHTRACE_BUILD_TESTS)
   add_test(NAME bench_context_quick COMMAND bench_context --quick)
   set_tests_properties(bench_context_quick PROPERTIES LABELS bench TIMEOUT 120)
 endif()
+
+add_executable(bench_preview bench_preview.cpp)
+target_link_libraries(bench_preview PRIVATE gt_preview)
+
+# A CI-sized run (a few seconds at 320x180 on llvmpipe): it fails when a frame draws no glyph,
+# when two renders of one frame differ, or when a glyph takes more than 32 bytes on the GPU.
+# docs/performance.md has the 1080p figures ("GL preview (llvmpipe)").
+if(GLYPHTRACE_BUILD_TESTS)
+  add_test(NAME bench_preview_quick COMMAND bench_preview --quick)
+  set_tests_properties(bench_preview_quick PROPERTIES LABELS bench TIMEOUT 120)
+endif()

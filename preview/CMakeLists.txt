@@ -10,7 +10,14 @@ set(GT_GLSL_SOURCES
   preview/shaders/glyph.vert
   preview/shaders/glyph.frag
   preview/shaders/fullscreen.vert
-  preview/shaders/composite.frag)
+  preview/shaders/composite.frag
+  preview/shaders/ssao_common.glsl
+  preview/shaders/ssao_depth.frag
+  preview/shaders/ssao_thesis.frag
+  preview/shaders/ssao_hemisphere.frag
+  preview/shaders/ssao_blur.frag
+  preview/shaders/context.vert
+  preview/shaders/context.frag)
 set(GT_GLSL_HEADER ${CMAKE_BINARY_DIR}/generated/preview/glsl_sources.h)
 list(TRANSFORM GT_GLSL_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/ OUTPUT_VARIABLE GT_GLSL_PATHS)
 # A ';' would split the command line: the script gets the list joined by ','.
@@ -23,7 +30,17 @@ add_custom_command(
   COMMENT "Embedding the preview's GLSL")
 
 add_library(gt_preview STATIC
-  gl_context.cpp gl_program.cpp glyph_buffer.cpp preview_renderer.cpp image_metrics.cpp
+  gl_context.cpp gl_program.cpp glyph_buffer.cpp preview_renderer.cpp image_metrics.cpp context_renderer.cpp
   ${GT_GLSL_HEADER})
 target_include_directories(gt_preview PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(gt_preview PUBLIC gt_tracer PRIVATE PkgConfig::EPOXY)
+# SSAO, and `glyphtrace compare`'s SSAO-versus-true-AO report (OpenImageIO for its labels).
+target_sources(gt_preview PRIVATE ssao_pass.cpp occlusion_compare.cpp)
+target_link_libraries(gt_preview PRIVATE OpenImageIO::OpenImageIO)
+
+# The interactive window (preview/window.h): GLFW and Dear ImGui (Debian's static libimgui.a,
+# which holds the GLFW and OpenGL 3 backends); only `glyphtrace preview` links it.
+find_package(glfw3 REQUIRED)
+pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
+add_library(gt_preview_window STATIC window.cpp window_model.cpp)
+target_link_libraries(gt_preview_window PUBLIC gt_preview PRIVATE glfw PkgConfig::IMGUI PkgConfig::EPOXY)

@@ -58,7 +58,10 @@ HeadlessContext::~HeadlessContext() {
   auto* display = static_cast<EGLDisplay>(display_);
   eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
   eglDestroyContext(display, static_cast<EGLContext>(context_));
-  eglTerminate(display);
+  // No eglTerminate: the display is one per process, shared by every HeadlessContext (a second
+  // context's display would be terminated under it), and terminating it dlclose()s Mesa's
+  // driver, whose globals then go unscanned, so LeakSanitizer reports the driver's live
+  // allocations after any draw (112 bytes in 2 callocs, llvmpipe) and the ASan tests fail.
 }
 
 std::string HeadlessContext::description() const {

@@ -13,10 +13,12 @@
 #include <glm/trigonometric.hpp>
 
 #include "materials/colormap.h"
+#include "preview/context_renderer.h"
 #include "preview/gl_context.h"
 #include "preview/gl_program.h"
 #include "preview/glsl_sources.h"
 #include "preview/glyph_buffer.h"
+#include "preview/ssao_pass.h"
 #include "tracer/embree_scene.h"
 #include "tracer/integrator.h"
 
@@ -85,12 +87,34 @@ void setVec3(const GlProgram& p, const char* name, const glm::vec3& v) {
   glUniform3f(p.uniform(name), v.x, v.y, v.z);
 }
 
+// The context program with the frame's camera and lighting.
+void useContextProgram(const ContextRenderer& context, const PreviewView& view,
+                       const tracer::ShadingSettings& shading) {
+  const GlProgram& p = context.program();
+  glUseProgram(p.id());
+  glUniformMatrix4fv(p.uniform("uWorldToClip"), 1, GL_FALSE, glm::value_ptr(view.worldToClip));
+  setVec3(p, "uEye", view.eye);
+  setVec3(p, "uForward", view.forward);
+  setVec3(p, "uRight", view.right);
+  setVec3(p, "uUp", view.up);
+  glUniform1i(p.uniform("uOrthographic"), view.orthographic ? 1 : 0);
+  glUniform1f(p.uniform("uAmbient"), shading.ambient);
+  setVec3(p, "uLightDirection", shading.lightDirection);
+  glUniform1f(p.uniform("uLightIntensity"), shading.lightIntensity);
+  glUniform1i(p.uniform("uAttenuation"), shading.attenuation.enabled ? 1 : 0);
+  glUniform3f(p.uniform("uAttenuationRange"),
+              static_cast<float>(shading.attenuation.start.value_or(0.0)),
+              static_cast<float>(shading.attenuation.end.value_or(1.0)),
+              static_cast<float>(shading.attenuation.minimum));
+}
+
 }  // namespace
 
 float boundingRadius(const tracer::GlyphGeometryParams& p, float size, float magnitude) {
   switch (p.shape) {
     case scene::GlyphShape::Twig:
-      return 0.5f * p.twigLengthScale * magnitude + size * p.twigRadiusRatio;
+      // The tube runs from the centre to centre + length·v: its far end's ball.
+      return std::abs(p.twigLengthScale * magnitude) + size * std::max(p.twigRadiusRatio, 0.0f);
     case scene::GlyphShape::Arrow: {
       const float reach = p.arrowBaseAtCentre ? 2.0f : 1.0f;
       const float across = std::max(p.arrowShaftRatio, p.arrowHeadRadiusRatio);
@@ -102,9 +126,10 @@ float boundingRadius(const tracer::GlyphGeometryParams& p, float size, float mag
     }
     case scene::GlyphShape::Square:
       return size * std::numbers::sqrt2_v<float>;
-    case scene::GlyphShape::Sphere:
     case scene::GlyphShape::Ellipsoid:
-    case scene::GlyphShape::Comet:
+      return size * std::max(1.0f, p.ellipsoidRatio);  // a zero vector: a sphere of the minor
+    case scene::GlyphShape::Sphere:
+    case scene::GlyphShape::Comet:  // tip and tail end at ±size, the body within
       break;
   }
   return size;
@@ -205,12 +230,16 @@ PreviewRenderer::PreviewRenderer() {
                                   std::vector<ShaderPiece>{{"preview/shaders/composite.frag",
                                                             glsl::preview_shaders_composite_frag}});
   glGenVertexArrays(1, &emptyVertexArray_);
+  context_ = std::make_unique<ContextRenderer>();
+  ssao_ = std::make_unique<SsaoPass>();
   checkGl("creating the preview renderer");
 }
 
 PreviewRenderer::~PreviewRenderer() {
   targets_.reset();
   glyphs_.reset();
+  context_.reset();
+  ssao_.reset();
   glDeleteVertexArrays(1, &emptyVertexArray_);
 }
 
@@ -237,6 +266,16 @@ void PreviewRenderer::setFrame(const tracer::PreparedFrame& frame) {
     lower_ = glm::min(lower_, g.center[i] - r);
     upper_ = glm::max(upper_, g.center[i] + r);
   }
+  context_->upload(frame.context);
+  for (const tracer::ContextObject& o : frame.context) {
+    for (const ContextVertex& v : contextTriangles(o)) {
+      if (!std::isfinite(v.position.x) || !std::isfinite(v.position.y) ||
+          !std::isfinite(v.position.z))
+        continue;
+      lower_ = glm::min(lower_, v.position);
+      upper_ = glm::max(upper_, v.position);
+    }
+  }
 }
 
 void PreviewRenderer::resize(int width, int height) {
@@ -261,6 +300,8 @@ void PreviewRenderer::resize(int width, int height) {
   glGenFramebuffers(1, &t.finalFramebuffer);
   glBindFramebuffer(GL_FRAMEBUFFER, t.finalFramebuffer);
   glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, t.finalColor, 0);
+  // The glyphs' depth, to test semi-transparent context objects against (never written).
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, t.depth, 0);
   requireComplete("final");
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   width_ = width;
@@ -324,15 +365,21 @@ void PreviewRenderer::render(const scene::Scene& resolved, int imageWidth, int i
   glUniform1f(g.uniform("uTriglyphTaper"), params.triglyphTaper);
   glUniform1f(g.uniform("uTwigLengthScale"), params.twigLengthScale);
   glUniform1f(g.uniform("uTwigRadiusRatio"), params.twigRadiusRatio);
+  // Squares face the camera as the tracer's SquareTraits::make has them face it.
+  glUniform1i(g.uniform("uSquareFacesDirection"), params.squaresFaceDirection ? 1 : 0);
+  setVec3(g, "uSquareEye", params.eye);
+  setVec3(g, "uSquareTowardsViewer", params.towardsViewer);
+  setVec3(g, "uSquareCameraUp", params.cameraUp);
   // Halos: the same shell as the tracer's (tracer/embree_scene.cpp haloScale).
   glUniform1i(g.uniform("uHalo"), params.halo ? 1 : 0);
   glUniform1f(g.uniform("uHaloScale"),
               params.halo && !params.haloInPixels ? 1.0f + params.haloWidth : 1.0f);
   glUniform1f(g.uniform("uHaloPixels"),
               params.halo && params.haloInPixels ? params.haloWidth : 0.0f);
-  // World units per pixel: per unit distance (perspective) or flat (orthographic), for the
-  // viewport actually drawn (the tracer's uses output.height).
-  glUniform1f(g.uniform("uPixelFootprint"), 2.0f * view_.halfHeight / static_cast<float>(height));
+  // World units per pixel: per unit distance (perspective) or flat (orthographic), of the
+  // tracer's image (output.height), so that a halo `width` pixels wide in the tracer's image
+  // is as wide a fraction of the preview's, at any preview size or supersampling.
+  glUniform1f(g.uniform("uPixelFootprint"), params.pixelFootprint);
   glUniform1i(g.uniform("uSoftHalo"), shading.softHalo ? 1 : 0);
   setVec3(g, "uHaloColor", shading.haloColor);
 
@@ -369,19 +416,14 @@ void PreviewRenderer::render(const scene::Scene& resolved, int imageWidth, int i
               static_cast<float>(shading.attenuation.end.value_or(1.0)),
               static_cast<float>(shading.attenuation.minimum));
   if (glyphs_) glyphs_->draw();
+  useContextProgram(*context_, view_, shading);
+  context_->draw(false);
   checkGl("drawing the glyphs");
 
-  // --- occlusion term: open everywhere until an SSAO pass writes it
+  // --- occlusion term: SSAO's visibility (1 = open, as the tracer's AO AOV), or 1 when off
   glDisable(GL_DEPTH_TEST);
-  {
-    unsigned fb = 0;
-    glGenFramebuffers(1, &fb);
-    glBindFramebuffer(GL_FRAMEBUFFER, fb);
-    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, t.visibility, 0);
-    const float one[] = {1.0f, 1.0f, 1.0f, 1.0f};
-    glClearBufferfv(GL_COLOR, 0, one);
-    glDeleteFramebuffers(1, &fb);
-  }
+  ssao_->run(ssaoParametersFor(resolved, view_), view_, {t.normalDepth, t.ambient, width, height},
+             t.visibility);
 
   // --- composite
   glBindFramebuffer(GL_FRAMEBUFFER, t.finalFramebuffer);
@@ -404,6 +446,19 @@ void PreviewRenderer::render(const scene::Scene& resolved, int imageWidth, int i
   glDrawArrays(GL_TRIANGLES, 0, 3);
   glBindVertexArray(0);
   glActiveTexture(GL_TEXTURE0);
+  if (context_->hasTransparent()) {
+    // Semi-transparent context objects over the composite, premultiplied, behind the glyphs
+    // they should be behind; unsorted and without SSAO.
+    glEnable(GL_DEPTH_TEST);
+    glDepthMask(GL_FALSE);
+    glEnable(GL_BLEND);
+    glBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+    useContextProgram(*context_, view_, shading);
+    context_->draw(true);
+    glDisable(GL_BLEND);
+    glDepthMask(GL_TRUE);
+    glDisable(GL_DEPTH_TEST);
+  }
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   checkGl("compositing the preview");
 }

@@ -7,7 +7,8 @@
 // Camera::generateRay at the pixel centre, so a world point lands on the same pixel in both.
 //
 // Passes: glyphs → G-buffer (ambient part, direct part, normal + linear depth, depth);
-// occlusion (1 = open; filled by the SSAO pass, or 1 when it is off); composite.
+// occlusion (1 = open; filled by the SSAO pass, preview/ssao_pass.h, or 1 when it is off);
+// composite.
 //
 //   preview::HeadlessContext gl;
 //   preview::PreviewRenderer renderer;
@@ -31,8 +32,10 @@
 
 namespace gt::preview {
 
+class ContextRenderer;
 class GlProgram;
 class GlyphBuffer;
+class SsaoPass;
 
 // The tracer's camera as GL matrices and vectors, for a viewport of width × height.
 struct PreviewView {
@@ -95,6 +98,8 @@ class PreviewRenderer {
   std::unique_ptr<GlProgram> glyphProgram_;
   std::unique_ptr<GlProgram> compositeProgram_;
   std::unique_ptr<GlyphBuffer> glyphs_;
+  std::unique_ptr<ContextRenderer> context_;
+  std::unique_ptr<SsaoPass> ssao_;
   std::unique_ptr<Targets> targets_;
   unsigned emptyVertexArray_ = 0;
   glm::vec3 lower_{0.0f}, upper_{0.0f};

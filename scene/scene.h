@@ -475,6 +475,48 @@ struct LightingSettings {
   bool operator==(const LightingSettings&) const = default;
 };
 
+// [preview.ssao]: the GL preview's screen-space ambient occlusion (preview/preview_renderer.h),
+// which stands in for the tracer's ray-traced AO. Either method writes the same term as the
+// tracer's AO AOV: visibility in [0, 1], 1 = open, before lighting (lighting.ao.strength and
+// mode are applied afterwards, as in the tracer). It runs only where the tracer would trace AO
+// (lighting.ao.samples > 0).
+//   thesis:     §3.7 / §5.5.1 after Luft et al. 2006: the linear depth in [near, far] is blurred
+//               over `blur_radius` (world units at the pixel's depth: the kernel shrinks with
+//               depth, §3.7), Δ = blurred − depth, occlusion = clamp((s · max(−Δ, 0))², 0, 1) with
+//               s = exaggeration (§5.5.1); tap positions are offset by Gaussian noise of up to
+//               `noise` texels (§5.5.1).
+//   hemisphere: rays in the normal-oriented hemisphere, cosine-weighted like the tracer's, marched
+//               through the depth buffer up to `radius`; a step more than `bias` and less than
+//               `thickness` behind the visible surface at its pixel is blocked.
+enum class SsaoMethod { Thesis, Hemisphere };
+struct SsaoSettings {
+  bool enabled = true;
+  SsaoMethod method = SsaoMethod::Hemisphere;
+  int samples = 16;                 // hemisphere: directions; thesis: blur taps
+  std::optional<double> radius;     // hemisphere, world units; default lighting.ao.distance
+  std::optional<double> bias;       // hemisphere, world units; default kSsaoBiasPerRadius × radius
+  std::optional<double> thickness;  // hemisphere, world units; default kSsaoThicknessPerSize × size
+  std::optional<double> blurRadius;  // thesis, world units; default the glyph size
+  double exaggeration = 12.0;  // thesis: s of §5.5.1's (Δ · s)², Δ in units of far − near
+  double noise = 1.0;          // thesis: tap offsets of up to this many texels (§5.5.1)
+  std::optional<double> nearPlane;  // thesis: the occlusion pass's own near/far (§3.7, §5.5.1);
+  std::optional<double> farPlane;   // default: the preview's planes, fitted to the glyphs
+
+  bool operator==(const SsaoSettings&) const = default;
+};
+inline constexpr double kSsaoBiasPerRadius = 0.02;
+// How thick a surface in the depth buffer is taken to be, in glyph sizes: fitted on
+// examples/quake.toml and basin.toml against the tracer (`glyphtrace compare`: RMSE 0.080 and
+// 0.060 at 1.5; 0.109 and 0.066 at 1; 0.084 and 0.067 at 2).
+inline constexpr double kSsaoThicknessPerSize = 1.5;
+
+// [preview]: settings of the GL preview only; the tracer ignores them.
+struct PreviewSettings {
+  SsaoSettings ssao;
+
+  bool operator==(const PreviewSettings&) const = default;
+};
+
 struct Scene {
   int format = kSceneFormatVersion;
   std::uint64_t seed = 0;
@@ -486,6 +528,7 @@ struct Scene {
   ContextSettings context;
   ColorbarSettings colorbar;
   LightingSettings lighting;
+  PreviewSettings preview;
 
   std::filesystem::path sourcePath;  // the scene file; empty for scenes built in code
   std::string sourceText;            // its bytes, for the SHA-256 in image metadata

@@ -163,6 +163,10 @@ constexpr std::array kAoModeNames{
     EnumName<AoMode>{"darken", AoMode::Darken},
     EnumName<AoMode>{"lighten", AoMode::Lighten},
 };
+constexpr std::array kSsaoMethodNames{
+    EnumName<SsaoMethod>{"thesis", SsaoMethod::Thesis},
+    EnumName<SsaoMethod>{"hemisphere", SsaoMethod::Hemisphere},
+};
 constexpr std::array kOrientationMetricNames{
     EnumName<OrientationMetric>{"spherical", OrientationMetric::Spherical},
     EnumName<OrientationMetric>{"angle", OrientationMetric::Angle},
@@ -1580,6 +1584,33 @@ void readLighting(TableReader r, LightingSettings& l) {
   r.finish();
 }
 
+constexpr IntRange kSsaoSamples{1, 256};
+// Noise offsets of more than a few texels smear the occlusion instead of dithering it.
+constexpr double kMaxSsaoNoise = 4.0;
+
+void readPreview(TableReader r, PreviewSettings& p) {
+  TableReader ssao = r.table("ssao");
+  SsaoSettings& a = p.ssao;
+  a.enabled = ssao.boolean("enabled", a.enabled);
+  a.method = ssao.choice("method", kSsaoMethodNames, a.method);
+  a.samples = ssao.integer("samples", kSsaoSamples, a.samples);
+  a.radius = ssao.optionalNumber("radius", kPositive);
+  a.bias = ssao.optionalNumber("bias", atLeast(0.0));
+  a.thickness = ssao.optionalNumber("thickness", kPositive);
+  a.blurRadius = ssao.optionalNumber("blur_radius", kPositive);
+  a.exaggeration = ssao.number("exaggeration", kPositive, a.exaggeration);
+  a.noise = ssao.number("noise", closed(0.0, kMaxSsaoNoise), a.noise);
+  a.nearPlane = ssao.optionalNumber("near", atLeast(0.0));
+  a.farPlane = ssao.optionalNumber("far", kPositive);
+  if (a.nearPlane && a.farPlane && !(*a.nearPlane < *a.farPlane))
+    ssao.fail(
+        ssao.node("far"), ssao.fullKey("far"),
+        "far " + formatNumber(*a.farPlane) + " is not beyond near " + formatNumber(*a.nearPlane),
+        allowed("near < far"));
+  ssao.finish();
+  r.finish();
+}
+
 Scene readScene(TableReader r, const fs::path& baseDir) {
   Scene s;
   s.format = r.integer("format", IntRange{kSceneFormatVersion, kSceneFormatVersion}, s.format);
@@ -1598,6 +1629,7 @@ Scene readScene(TableReader r, const fs::path& baseDir) {
            allowed("\"frame\"; or give magnitude_max and color_range for a steady scale"));
   }
   readLighting(r.table("lighting"), s.lighting);
+  readPreview(r.table("preview"), s.preview);
   r.finish();
   return s;
 }
@@ -1813,6 +1845,22 @@ toml::table writeLighting(const LightingSettings& l) {
                      {"attenuation", writeDepthCue(l.attenuation)}};
 }
 
+toml::table writePreview(const PreviewSettings& p) {
+  const SsaoSettings& a = p.ssao;
+  toml::table ssao{{"enabled", a.enabled},
+                   {"method", nameOf(kSsaoMethodNames, a.method)},
+                   {"samples", a.samples},
+                   {"exaggeration", a.exaggeration},
+                   {"noise", a.noise}};
+  setIf(ssao, "radius", a.radius);
+  setIf(ssao, "bias", a.bias);
+  setIf(ssao, "thickness", a.thickness);
+  setIf(ssao, "blur_radius", a.blurRadius);
+  setIf(ssao, "near", a.nearPlane);
+  setIf(ssao, "far", a.farPlane);
+  return toml::table{{"ssao", std::move(ssao)}};
+}
+
 void setRange(toml::table& t, const std::optional<glm::dvec2>& range) {
   if (range) t.insert_or_assign("color_range", toArray(*range));
 }
@@ -1971,7 +2019,8 @@ std::string toToml(const Scene& scene) {
                    {"glyphs", writeGlyphs(scene.glyphs)},
                    {"context", writeContext(scene.context)},
                    {"colorbar", writeColorbar(scene.colorbar)},
-                   {"lighting", writeLighting(scene.lighting)}};
+                   {"lighting", writeLighting(scene.lighting)},
+                   {"preview", writePreview(scene.preview)}};
   // Basic strings only: toml++ 3.3 writes literal and multi-line strings that do not read back
   // (parsing drops a leading newline, and a ''' inside ends the string early).
   constexpr toml::format_flags kFlags =

@@ -33,3 +33,8 @@ gt_add_test(test_colorbar SOURCES test_colorbar.cpp LIBS gt_tracer OpenImageIO::
 gt_add_test(test_context SOURCES test_context.cpp LIBS gt_tracer)
 gt_add_test(test_context_render SOURCES test_context_render.cpp LIBS gt_tracer OpenImageIO::OpenImageIO)
 gt_add_test(test_preview SOURCES test_preview.cpp LIBS gt_preview)
+gt_add_test(test_compare SOURCES test_compare.cpp LIBS gt_preview)
+add_dependencies(test_compare glyphtrace)
+gt_add_test(test_preview_context SOURCES test_preview_context.cpp LIBS gt_preview)
+gt_add_test(test_preview_window SOURCES test_preview_window.cpp LIBS gt_preview_window)
+add_dependencies(test_preview_window glyphtrace)

@@ -1,19 +1,38 @@
 // The GL preview against the tracer, headless through EGL on whatever GL the machine has
-// (llvmpipe here): the same camera (a world point on the same pixel), and the same picture with
-// AO off (SSIM against the tracer's render of the same scene).
+// (llvmpipe here):
+//   - the same camera (a world point on the same pixel);
+//   - GLSL twins against their C++: the textures (gtTextureColor against
+//     materials::textureColor) and the shapes (gtIntersectGlyph, as glyph.frag calls it with
+//     halos, against the tracer's own EmbreeScene holding the same glyph), evaluated in a
+//     fragment shader into RGBA32F targets;
+//   - the same picture with AO off: SSIM against the tracer's render of the same scene, for
+//     every shape with every texture, with hard and soft halos, perspective and orthographic.
 #include <gtest/gtest.h>
 
+#include <epoxy/gl.h>
+
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <iterator>
+#include <limits>
 #include <memory>
 #include <random>
+#include <string>
+#include <vector>
 
 #include <glm/geometric.hpp>
 
+#include "geometry/frame.h"
+#include "materials/textures.h"
 #include "preview/gl_context.h"
+#include "preview/gl_program.h"
+#include "preview/glsl_sources.h"
 #include "preview/glyph_buffer.h"
 #include "preview/image_metrics.h"
 #include "preview/preview_renderer.h"
 #include "tracer/camera.h"
+#include "tracer/embree_scene.h"
 #include "tracer/pipeline.h"
 
 namespace gt::preview {
@@ -24,6 +43,32 @@ HeadlessContext& gl() {
   static HeadlessContext context;
   return context;
 }
+
+// One renderer too: llvmpipe compiles a program's shaders again for each new renderer.
+PreviewRenderer& renderer() {
+  gl();
+  static PreviewRenderer r;
+  return r;
+}
+
+const char* shapeName(scene::GlyphShape shape) {
+  static const char* const names[] = {"sphere",   "ellipsoid", "comet", "arrow",
+                                      "triglyph", "square",    "twig"};
+  return names[static_cast<int>(shape)];
+}
+
+const char* textureName(scene::Texture texture) {
+  static const char* const names[] = {"flat", "diffuse", "dipole", "cross", "rings"};
+  return names[static_cast<int>(texture)];
+}
+
+constexpr scene::GlyphShape kShapes[] = {scene::GlyphShape::Sphere,   scene::GlyphShape::Ellipsoid,
+                                         scene::GlyphShape::Comet,    scene::GlyphShape::Arrow,
+                                         scene::GlyphShape::Triglyph, scene::GlyphShape::Square,
+                                         scene::GlyphShape::Twig};
+constexpr scene::Texture kTextures[] = {scene::Texture::Flat, scene::Texture::Diffuse,
+                                        scene::Texture::Dipole, scene::Texture::Cross,
+                                        scene::Texture::Rings};
 
 scene::Scene smallQuake(scene::GlyphShape shape, scene::Texture texture, int size = 512) {
   scene::Scene s;
@@ -46,14 +91,13 @@ struct Pair {
 };
 
 Pair renderBoth(const scene::Scene& s) {
-  gl();
   const tracer::PreparedFrame frame = tracer::prepareFrame(s);
-  PreviewRenderer renderer;
-  renderer.setFrame(frame);
+  PreviewRenderer& r = renderer();
+  r.setFrame(frame);
   // Both box-filtered with 16 samples per pixel: the preview on a 4 × 4 grid, the tracer at
   // random positions, so what is left is their difference, not aliasing.
-  renderer.render(frame.resolved, s.output.width, s.output.height, 4);
-  const PreviewImage image = renderer.read();
+  r.render(frame.resolved, s.output.width, s.output.height, 4);
+  const PreviewImage image = r.read();
   tracer::RenderControl control;
   const tracer::RenderResult traced = tracer::renderFrame(frame, control);
   std::vector<glm::vec4> rgba;
@@ -61,6 +105,449 @@ Pair renderBoth(const scene::Scene& s) {
     for (int x = 0; x < s.output.width; ++x) rgba.push_back(traced.film->at(x, y).rgba);
   return {luminanceOf(image.rgba, image.width, image.height),
           luminanceOf(rgba, s.output.width, s.output.height)};
+}
+
+// --- GLSL evaluated in a fragment shader, one output texel per input texel
+
+// A program of preview/shaders/fullscreen.vert and `pieces` + `main` as the fragment shader.
+std::unique_ptr<GlProgram> fragmentProgram(std::vector<ShaderPiece> pieces, const char* main) {
+  pieces.push_back({"tests/test_preview.cpp", main});
+  return std::make_unique<GlProgram>(
+      std::vector<ShaderPiece>{
+          {"preview/shaders/fullscreen.vert", glsl::preview_shaders_fullscreen_vert}},
+      pieces);
+}
+
+unsigned floatTexture(int width, int height, const std::vector<glm::vec4>& texels) {
+  unsigned t = 0;
+  glGenTextures(1, &t);
+  glBindTexture(GL_TEXTURE_2D, t);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, width, height, 0, GL_RGBA, GL_FLOAT,
+               texels.empty() ? nullptr : texels.data());
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  return t;
+}
+
+// Runs `program` over a width × height grid: `inputs` bound to samplers uInput0.., the
+// fragment's outputs 0..outputs−1 read back as RGBA32F, row-major from the bottom row.
+std::vector<std::vector<glm::vec4>> evaluate(const GlProgram& program, int width, int height,
+                                             const std::vector<std::vector<glm::vec4>>& inputs,
+                                             int outputs) {
+  std::vector<unsigned> in, out;
+  for (std::size_t i = 0; i < inputs.size(); ++i) {
+    glActiveTexture(GL_TEXTURE0 + static_cast<GLenum>(i));
+    in.push_back(floatTexture(width, height, inputs[i]));
+    const std::string name = "uInput" + std::to_string(i);
+    glUniform1i(program.uniform(name.c_str()), static_cast<int>(i));
+  }
+  // The outputs are made on a unit of their own, so no input is unbound by them.
+  glActiveTexture(GL_TEXTURE0 + static_cast<GLenum>(inputs.size()));
+  unsigned fb = 0, vao = 0;
+  glGenFramebuffers(1, &fb);
+  glBindFramebuffer(GL_FRAMEBUFFER, fb);
+  std::vector<GLenum> buffers;
+  for (int i = 0; i < outputs; ++i) {
+    out.push_back(floatTexture(width, height, {}));
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0 + i, GL_TEXTURE_2D, out.back(), 0);
+    buffers.push_back(GL_COLOR_ATTACHMENT0 + i);
+  }
+  glDrawBuffers(outputs, buffers.data());
+  EXPECT_EQ(glCheckFramebufferStatus(GL_FRAMEBUFFER), GLenum(GL_FRAMEBUFFER_COMPLETE));
+  glViewport(0, 0, width, height);
+  glDisable(GL_DEPTH_TEST);
+  glDisable(GL_BLEND);
+  glGenVertexArrays(1, &vao);
+  glBindVertexArray(vao);
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  glBindVertexArray(0);
+  std::vector<std::vector<glm::vec4>> result(outputs);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  for (int i = 0; i < outputs; ++i) {
+    result[i].resize(static_cast<std::size_t>(width) * height);
+    glReadBuffer(GL_COLOR_ATTACHMENT0 + i);
+    glReadPixels(0, 0, width, height, GL_RGBA, GL_FLOAT, result[i].data());
+  }
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  glActiveTexture(GL_TEXTURE0);
+  glDeleteVertexArrays(1, &vao);
+  glDeleteFramebuffers(1, &fb);
+  glDeleteTextures(static_cast<GLsizei>(in.size()), in.data());
+  glDeleteTextures(static_cast<GLsizei>(out.size()), out.data());
+  checkGl("evaluating GLSL in the test");
+  return result;
+}
+
+void setVec3(const GlProgram& p, const std::string& name, const glm::vec3& v) {
+  glUniform3f(p.uniform(name.c_str()), v.x, v.y, v.z);
+}
+
+// The texture uniforms as PreviewRenderer::render sets them.
+void setTextureUniforms(const GlProgram& g, const materials::TextureParams& tp) {
+  glUniform1f(g.uniform("uDipole.exponent"), tp.dipole.exponent);
+  glUniform1f(g.uniform("uDipole.ka"), tp.dipole.ka);
+  glUniform1f(g.uniform("uDipole.kd"), tp.dipole.kd);
+  glUniform1f(g.uniform("uDipole.ks"), tp.dipole.ks);
+  glUniform1f(g.uniform("uCross.armAngle"), tp.cross.armAngle);
+  glUniform1f(g.uniform("uCross.armScale"), tp.cross.armScale);
+  setVec3(g, "uCross.armLift", tp.cross.armLift);
+  glUniform1f(g.uniform("uCross.spotAngle"), tp.cross.spotAngle);
+  setVec3(g, "uCross.spotColor", tp.cross.spotColor);
+  glUniform1i(g.uniform("uRings.count"), static_cast<int>(tp.rings.count));
+  setVec3(g, "uRings.color", tp.rings.color);
+  for (std::size_t i = 0; i < materials::kMaxRings; ++i) {
+    const auto finite = [](float x) { return std::isfinite(x) ? x : (x > 0.0f ? 1e30f : -1e30f); };
+    const std::string name = "uRings.intervals[" + std::to_string(i) + "]";
+    glUniform2f(g.uniform(name.c_str()), finite(tp.rings.intervals[i].lo),
+                finite(tp.rings.intervals[i].hi));
+  }
+}
+
+constexpr const char* kTextureMain = R"glsl(
+uniform sampler2D uInput0;  // n
+uniform sampler2D uInput1;  // v
+uniform sampler2D uInput2;  // tangent
+uniform sampler2D uInput3;  // bitangent
+uniform sampler2D uInput4;  // base colour
+uniform int uKind;
+uniform GtDipoleParams uDipole;
+uniform GtCrossParams uCross;
+uniform GtRingParams uRings;
+out vec4 outColor;
+void main() {
+  ivec2 p = ivec2(gl_FragCoord.xy);
+  outColor = vec4(gtTextureColor(uKind, uDipole, uCross, uRings, texelFetch(uInput0, p, 0).xyz,
+                                 texelFetch(uInput1, p, 0).xyz, texelFetch(uInput2, p, 0).xyz,
+                                 texelFetch(uInput3, p, 0).xyz, texelFetch(uInput4, p, 0).xyz),
+                  1.0);
+}
+)glsl";
+
+glm::vec3 randomUnit(std::mt19937& rng) {
+  std::normal_distribution<float> g(0.0f, 1.0f);
+  for (;;) {
+    const glm::vec3 v(g(rng), g(rng), g(rng));
+    const float l = glm::length(v);
+    if (l > 1e-3f) return v / l;
+  }
+}
+
+// Where a texture's output jumps, a difference of an ulp in the inputs (GLSL's atan, cos and
+// dot against the C++'s) may land on the other side: samples this close to a jump are left
+// out of the comparison (and counted).
+constexpr float kNearJump = 1e-5f;
+// GLSL's pow (the dipole's |v·n|^100) is not the C++'s to the last ulp.
+constexpr float kTextureTolerance = 2e-5f;
+
+bool nearJump(materials::TextureKind kind, const materials::TextureParams& tp, const glm::vec3& n,
+              const glm::vec3& v, const glm::vec3& t, const glm::vec3& b) {
+  if (glm::dot(v, v) == 0.0f) return false;
+  const float x = glm::dot(v, n);
+  const auto near = [](float a, float b) { return std::abs(a - b) < kNearJump; };
+  if (kind == materials::TextureKind::Cross) {
+    if (near(x, 0.0f) || near(x, -std::cos(tp.cross.spotAngle))) return true;
+    const float py = std::abs(glm::dot(n, t)), pz = std::abs(glm::dot(n, b));
+    const float m = std::max(py, pz);
+    // At the pole itself (projections of a few ulps) both take the arms' tip; just off it, the
+    // rounding of the projections is a large part of them and their angle means little.
+    if (m <= 0.5f * materials::detail::kPoleProjection) return false;
+    if (m < 1e-3f) return true;
+    return near(std::atan2(std::min(py, pz), m), tp.cross.armAngle);
+  }
+  if (kind == materials::TextureKind::Rings) {
+    for (std::size_t i = 0; i < tp.rings.count; ++i)
+      if (near(x, tp.rings.intervals[i].lo) || near(x, tp.rings.intervals[i].hi)) return true;
+  }
+  return false;
+}
+
+TEST(Preview, TexturesMatchTheirCppTwins) {
+  gl();
+  const auto program =
+      fragmentProgram({{"materials/textures.glsl", glsl::materials_textures_glsl}}, kTextureMain);
+  glUseProgram(program->id());
+  // Rows: glyph directions (the zero vector, the axes both ways, random ones); columns:
+  // texture directions (the pole, the tail pole, the arms, the equator, their neighbours, and
+  // random ones).
+  constexpr int kWidth = 96, kHeight = 48;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> u(-0.25f, 1.25f);  // base colours, some out of [0, 1]
+  std::vector<glm::vec4> ns, vs, ts, bs, bases;
+  for (int y = 0; y < kHeight; ++y) {
+    glm::vec3 v(0.0f);
+    if (y >= 1 && y <= 6) v[(y - 1) / 2] = (y % 2 == 1) ? 1.0f : -1.0f;
+    if (y > 6) v = randomUnit(rng);
+    geometry::Frame frame{glm::vec3(0.0f), glm::vec3(0.0f), v};
+    if (glm::dot(v, v) > 0.0f) frame = geometry::frameAround(v);
+    const glm::vec3 other = glm::dot(v, v) > 0.0f ? v : glm::vec3(0.0f, 0.0f, 1.0f);
+    for (int x = 0; x < kWidth; ++x) {
+      glm::vec3 n;
+      const float a = 0.02f * static_cast<float>(x);
+      switch (x % 8) {
+        case 0:
+          n = other;
+          break;
+        case 1:
+          n = -other;
+          break;
+        case 2:
+          n = glm::normalize(0.3f * other + frame.tangent);
+          break;
+        case 3:
+          n = glm::normalize(other * std::cos(a) + frame.bitangent * std::sin(a));
+          break;
+        case 4:
+          n = glm::normalize(-other * std::cos(a) + frame.tangent * std::sin(a));
+          break;
+        default:
+          n = randomUnit(rng);
+          break;
+      }
+      if (glm::dot(n, n) == 0.0f) n = randomUnit(rng);
+      ns.emplace_back(n, 0.0f);
+      vs.emplace_back(v, 0.0f);
+      ts.emplace_back(frame.tangent, 0.0f);
+      bs.emplace_back(frame.bitangent, 0.0f);
+      bases.emplace_back(u(rng), u(rng), u(rng), 0.0f);
+    }
+  }
+  materials::TextureParams wide;  // every parameter off its default
+  wide.dipole = materials::kEllipsoidDipole;
+  wide.cross.armAngle = 0.3f;
+  wide.cross.armScale = 0.3f;
+  wide.cross.armLift = {0.9f, 0.5f, 0.7f};
+  wide.cross.spotAngle = 1.1f;
+  wide.cross.spotColor = {0.2f, 0.1f, 0.4f};
+  wide.rings.count = 4;
+  wide.rings.intervals = {{{-std::numeric_limits<float>::infinity(), -0.8f},
+                           {-0.3f, -0.1f},
+                           {0.2f, 0.21f},
+                           {0.5f, 0.9f}}};
+  wide.rings.color = {0.8f, 0.3f, 0.1f};
+  const materials::TextureParams defaults;  // the sphere's dipole, the thesis's cross and rings
+  for (const materials::TextureParams* tp :
+       {&defaults, static_cast<const materials::TextureParams*>(&wide)}) {
+    setTextureUniforms(*program, *tp);
+    for (int k = 0; k <= static_cast<int>(materials::TextureKind::Rings); ++k) {
+      const auto kind = static_cast<materials::TextureKind>(k);
+      glUniform1i(program->uniform("uKind"), k);
+      const std::vector<glm::vec4> got =
+          evaluate(*program, kWidth, kHeight, {ns, vs, ts, bs, bases}, 1)[0];
+      float worst = 0.0f;
+      int skipped = 0, differing = 0;
+      for (std::size_t i = 0; i < got.size(); ++i) {
+        const glm::vec3 n(ns[i]), v(vs[i]), t(ts[i]), b(bs[i]), base(bases[i]);
+        if (nearJump(kind, *tp, n, v, t, b)) {
+          ++skipped;
+          continue;
+        }
+        const glm::vec3 want = materials::textureColor(kind, *tp, n, v, t, b, base);
+        const float error = glm::length(glm::vec3(got[i]) - want);
+        worst = std::max(worst, error);
+        if (error > kTextureTolerance && differing++ < 5)
+          ADD_FAILURE() << "texture " << k << " sample " << i << ": GLSL (" << got[i].r << ", "
+                        << got[i].g << ", " << got[i].b << "), C++ (" << want.r << ", " << want.g
+                        << ", " << want.b << ")";
+      }
+      std::printf(
+          "texture %d (%s parameters): largest difference %.3g over %zu samples, %d near "
+          "a jump left out\n",
+          k, tp == &wide ? "changed" : "default", worst, got.size() - skipped, skipped);
+      EXPECT_EQ(differing, 0) << "texture " << k;
+      EXPECT_LT(skipped, static_cast<int>(got.size()) / 50) << "texture " << k;
+    }
+  }
+}
+
+// --- the shapes: gtIntersectGlyph against the tracer's own kernels
+
+// The shape uniforms as PreviewRenderer::render sets them.
+void setShapeUniforms(const GlProgram& g, const tracer::GlyphGeometryParams& p) {
+  glUniform1i(g.uniform("uShape"), static_cast<int>(p.shape));
+  glUniform1f(g.uniform("uEllipsoidRatio"), p.ellipsoidRatio);
+  glUniform1f(g.uniform("uCometHeadRatio"), p.cometHeadRatio);
+  glUniform1f(g.uniform("uArrowShaftRatio"), p.arrowShaftRatio);
+  glUniform1f(g.uniform("uArrowHeadLengthRatio"), p.arrowHeadLengthRatio);
+  glUniform1f(g.uniform("uArrowHeadRadiusRatio"), p.arrowHeadRadiusRatio);
+  glUniform1i(g.uniform("uArrowBaseAtCentre"), p.arrowBaseAtCentre ? 1 : 0);
+  glUniform1f(g.uniform("uTriglyphRadiusRatio"), p.triglyphRadiusRatio);
+  glUniform1f(g.uniform("uTriglyphTaper"), p.triglyphTaper);
+  glUniform1f(g.uniform("uTwigLengthScale"), p.twigLengthScale);
+  glUniform1f(g.uniform("uTwigRadiusRatio"), p.twigRadiusRatio);
+  glUniform1i(g.uniform("uSquareFacesDirection"), p.squaresFaceDirection ? 1 : 0);
+  setVec3(g, "uSquareEye", p.eye);
+  setVec3(g, "uSquareTowardsViewer", p.towardsViewer);
+  setVec3(g, "uSquareCameraUp", p.cameraUp);
+}
+
+// glyph.frag's use of the shapes: the glyph, else its halo (scale uHaloScale).
+constexpr const char* kShapeMain = R"glsl(
+uniform sampler2D uInput0;  // ray origin
+uniform sampler2D uInput1;  // ray direction (unit)
+uniform int uShape;
+uniform vec3 uCenter;
+uniform vec3 uDirection;
+uniform float uSize;
+uniform float uMagnitude;
+uniform bool uHalo;
+uniform float uHaloScale;
+// t, 1 on the glyph / 2 on its halo / 0, edge, gtBoundingRadius
+layout(location = 0) out vec4 outHit;
+layout(location = 1) out vec4 outNormal;
+layout(location = 2) out vec4 outTexDir;
+void main() {
+  ivec2 p = ivec2(gl_FragCoord.xy);
+  vec3 ro = texelFetch(uInput0, p, 0).xyz, rd = texelFetch(uInput1, p, 0).xyz;
+  GtHit hit;
+  float kind = 0.0;
+  if (gtIntersectGlyph(uShape, uCenter, uDirection, uSize, uMagnitude, 1.0, ro, rd, 0.0, hit)) {
+    kind = 1.0;
+  } else if (uHalo && gtIntersectGlyph(uShape, uCenter, uDirection, uSize, uMagnitude,
+                                       uHaloScale, ro, rd, 0.0, hit)) {
+    kind = 2.0;
+  }
+  outHit = vec4(kind > 0.0 ? hit.t : 0.0, kind, kind > 0.0 ? min(hit.edge, 1e30) : 0.0,
+                gtBoundingRadius(uShape, uSize, uMagnitude));
+  outNormal = vec4(kind > 0.0 ? hit.normal : vec3(0.0), 0.0);
+  outTexDir = vec4(kind > 0.0 ? hit.texDir : vec3(0.0), 0.0);
+}
+)glsl";
+
+struct TwinStats {
+  int rays = 0, hits = 0, hitDisagreements = 0, radiusDisagreements = 0, normalDisagreements = 0,
+      texDirDisagreements = 0, edgeDisagreements = 0;
+  float worstT = 0.0f;  // |Δt| / (size + 1e-5 t)
+};
+
+// One glyph of `shape` seen by a kGrid × kGrid bundle of rays through the square around its
+// bounding ball (grown by the halo), from `distance` × that radius away (perspective) or along
+// parallel rays (orthographic), in the GLSL and in a one-glyph EmbreeScene.
+constexpr int kGrid = 48;
+
+void compareShape(const GlProgram& program, tracer::GlyphGeometryParams params,
+                  const glm::vec3& center, const glm::vec3& direction, float size, float magnitude,
+                  const glm::vec3& towardsEye, float distance, bool orthographic,
+                  TwinStats& stats) {
+  scene::GlyphSet glyphs;
+  glyphs.push(center, direction, magnitude, size);
+  const glm::vec3 axis = glyphs.directionOf(0);
+  const float reach = boundingRadius(params, size, magnitude) * (1.0f + params.haloWidth);
+  const glm::vec3 eye = center + distance * reach * towardsEye;
+  const geometry::Frame frame = geometry::frameAround(towardsEye);
+  // Squares face the eye in perspective, the view direction in orthographic views: the other
+  // one is set off to the side, so that a square facing the wrong one is seen.
+  params.eye = orthographic ? eye + 2.0f * reach * frame.tangent : eye;
+  params.towardsViewer =
+      orthographic ? towardsEye : glm::normalize(towardsEye + 0.5f * frame.bitangent);
+  params.squaresFaceDirection = orthographic;
+  params.orthographic = orthographic;
+  std::vector<glm::vec4> origins, directions;
+  for (int y = 0; y < kGrid; ++y)
+    for (int x = 0; x < kGrid; ++x) {
+      const float a = (2.0f * (static_cast<float>(x) + 0.5f) / kGrid - 1.0f) * 1.05f * reach;
+      const float b = (2.0f * (static_cast<float>(y) + 0.5f) / kGrid - 1.0f) * 1.05f * reach;
+      const glm::vec3 onPlane = center + a * frame.tangent + b * frame.bitangent;
+      const glm::vec3 origin = orthographic ? onPlane + distance * reach * towardsEye : eye;
+      const glm::vec3 dir = orthographic ? -towardsEye : glm::normalize(onPlane - eye);
+      origins.emplace_back(origin, 0.0f);
+      directions.emplace_back(dir, 0.0f);
+    }
+  setShapeUniforms(program, params);
+  setVec3(program, "uCenter", center);
+  setVec3(program, "uDirection", axis);
+  glUniform1f(program.uniform("uSize"), size);
+  glUniform1f(program.uniform("uMagnitude"), magnitude);
+  glUniform1i(program.uniform("uHalo"), params.halo ? 1 : 0);
+  glUniform1f(program.uniform("uHaloScale"), 1.0f + params.haloWidth);
+  const auto got = evaluate(program, kGrid, kGrid, {origins, directions}, 3);
+
+  // The billboard's ball (glyph.vert) is the C++ one (PreviewRenderer's depth range).
+  const float radius = boundingRadius(params, size, magnitude);
+  for (const glm::vec4& texel : got[0])
+    if (!(std::abs(texel.w - radius) <= 1e-6f * radius)) ++stats.radiusDisagreements;
+
+  const tracer::EmbreeScene scene(glyphs, params, 1);
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  for (std::size_t i = 0; i < origins.size(); ++i) {
+    ++stats.rays;
+    const geometry::Ray ray{glm::vec3(origins[i]), glm::vec3(directions[i])};
+    const auto want = scene.intersect(ray, 0.0f, kInf);
+    const float kind = got[0][i].y;
+    const float wantKind = want ? (want->halo ? 2.0f : 1.0f) : 0.0f;
+    if (kind != wantKind) {
+      ++stats.hitDisagreements;
+      continue;
+    }
+    if (!want) continue;
+    ++stats.hits;
+    const float t = got[0][i].x;
+    stats.worstT = std::max(stats.worstT, std::abs(t - want->t) / (size + 1e-5f * want->t));
+    const glm::vec3 p = ray.origin + want->t * ray.direction;
+    if (glm::length(glm::vec3(got[1][i]) - want->normal) > 1e-3f) ++stats.normalDisagreements;
+    if (!want->halo) {
+      const glm::vec3 texDir = scene.textureDirection(0, p, want->normal);
+      if (glm::length(glm::vec3(got[2][i]) - texDir) > 1e-3f) ++stats.texDirDisagreements;
+      const float edge = std::min(scene.edgeDistance(0, p), 1e30f);
+      if (std::abs(got[0][i].z - edge) > 1e-4f * std::max(1.0f, edge)) ++stats.edgeDisagreements;
+    }
+  }
+}
+
+TEST(Preview, ShapesMatchTheTracersKernels) {
+  gl();
+  const auto program = fragmentProgram(
+      {{"preview/shaders/shapes.glsl", glsl::preview_shaders_shapes_glsl}}, kShapeMain);
+  glUseProgram(program->id());
+  std::mt19937 rng(5);
+  for (const scene::GlyphShape shape : kShapes) {
+    tracer::GlyphGeometryParams params;
+    params.shape = shape;
+    params.cameraUp = {0.0f, 0.3f, 1.0f};
+    params.twigLengthScale = 1.5f;
+    params.halo = shape != scene::GlyphShape::Twig;  // as tracer::geometryParamsFor has it
+    params.haloWidth = 0.2f;
+    params.arrowBaseAtCentre = shape == scene::GlyphShape::Arrow && rng() % 2 == 0;
+    TwinStats stats;
+    // Glyphs: ordinary; tiny and far from the origin; huge; a zero vector; straight up and
+    // down (the frames' sign cases); each from near and far, perspective and orthographic.
+    struct Glyph {
+      glm::vec3 center, direction;
+      float size, magnitude;
+    };
+    const Glyph glyphs[] = {{{0.3f, -0.2f, 0.1f}, randomUnit(rng), 0.5f, 1.0f},
+                            {{1000.0f, 2000.0f, -500.0f}, randomUnit(rng), 0.01f, 0.3f},
+                            {{50.0f, 5.0f, 5.0f}, randomUnit(rng), 100.0f, 2.0f},
+                            {{1.0f, 2.0f, 3.0f}, glm::vec3(0.0f), 0.7f, 0.0f},
+                            {{-1.0f, 0.0f, 2.0f}, {0.0f, 0.0f, 1.0f}, 0.4f, 1.0f},
+                            {{2.0f, -1.0f, 0.5f}, {0.0f, 0.0f, -1.0f}, 0.4f, 0.5f}};
+    for (const Glyph& g : glyphs) {
+      // The last glyph is seen along the camera's up, where a square takes the axes of
+      // frameAround instead.
+      const bool alongUp = &g == &glyphs[std::size(glyphs) - 1];
+      for (const float distance : {3.0f, 400.0f}) {
+        for (const bool orthographic : {false, true}) {
+          const glm::vec3 towardsEye = alongUp ? glm::normalize(params.cameraUp) : randomUnit(rng);
+          compareShape(*program, params, g.center, g.direction, g.size, g.magnitude, towardsEye,
+                       distance, orthographic, stats);
+        }
+      }
+    }
+    std::printf(
+        "%-9s %d rays, %d hits: disagreeing hit/halo/miss %d, normals %d, texture "
+        "directions %d, edges %d, bounding radii %d; largest |dt| %.2g of the size\n",
+        shapeName(shape), stats.rays, stats.hits, stats.hitDisagreements, stats.normalDisagreements,
+        stats.texDirDisagreements, stats.edgeDisagreements, stats.radiusDisagreements,
+        stats.worstT);
+    EXPECT_EQ(stats.radiusDisagreements, 0) << shapeName(shape);
+    EXPECT_GT(stats.hits, stats.rays / 100) << shapeName(shape);  // arrows: 2-9 %
+    // Rounding may flip a ray grazing a silhouette, or a point on an edge between two faces.
+    EXPECT_LE(stats.hitDisagreements, stats.rays / 500) << shapeName(shape);
+    EXPECT_LE(stats.normalDisagreements, stats.hits / 200) << shapeName(shape);
+    EXPECT_LE(stats.texDirDisagreements, stats.hits / 200) << shapeName(shape);
+    EXPECT_LE(stats.edgeDisagreements, stats.hits / 200) << shapeName(shape);
+    // Near a silhouette the root's square root magnifies the rounding of the discriminant.
+    EXPECT_LT(stats.worstT, 5e-3f) << shapeName(shape);
+  }
 }
 
 TEST(Preview, GlyphInstancesAreAtMost32Bytes) {
@@ -72,6 +559,32 @@ TEST(Preview, GlyphInstancesAreAtMost32Bytes) {
   EXPECT_EQ(records[0].center, glm::vec3(1, 2, 3));
   EXPECT_EQ(records[0].direction, set.direction[0]);
   EXPECT_EQ(records[0].color, 0x80402010u);
+}
+
+TEST(Preview, BoundingRadiusHoldsEveryShape) {
+  // The farthest point of each shape, from its C++ Bounds(): no corner of the box of a glyph
+  // along each world axis reaches beyond the ball (boxes are exact per axis; the ball must
+  // hold the box's extent along every axis, a necessary condition that catches a short ball).
+  std::mt19937 rng(7);
+  for (const scene::GlyphShape shape : kShapes) {
+    tracer::GlyphGeometryParams params;
+    params.shape = shape;
+    params.twigLengthScale = 1.7f;
+    params.arrowBaseAtCentre = true;
+    params.triglyphTaper = 1.6f;
+    for (int k = 0; k < 50; ++k) {
+      scene::GlyphSet glyphs;
+      const glm::vec3 centre(1.0f, 2.0f, 3.0f);
+      glyphs.push(centre, k == 0 ? glm::vec3(0.0f) : randomUnit(rng), 0.8f, 0.6f);
+      const tracer::EmbreeScene scene(glyphs, params, 1);
+      const geometry::Bounds3 box = scene.bounds();
+      const float r = boundingRadius(params, 0.6f, 0.8f);
+      for (int axis = 0; axis < 3; ++axis) {
+        EXPECT_LE(box.upper[axis] - centre[axis], r * 1.0001f) << shapeName(shape);
+        EXPECT_LE(centre[axis] - box.lower[axis], r * 1.0001f) << shapeName(shape);
+      }
+    }
+  }
 }
 
 TEST(Preview, WorldPointsLandOnTheTracersPixels) {
@@ -102,18 +615,67 @@ TEST(Preview, WorldPointsLandOnTheTracersPixels) {
   }
 }
 
-TEST(Preview, MatchesTheTracerWithAoOff) {
-  for (const auto shape : {scene::GlyphShape::Sphere, scene::GlyphShape::Ellipsoid}) {
-    for (const auto texture :
-         {scene::Texture::Flat, scene::Texture::Diffuse, scene::Texture::Dipole,
-          scene::Texture::Cross, scene::Texture::Rings}) {
-      const Pair p = renderBoth(smallQuake(shape, texture));
-      const double s = ssim(p.preview, p.traced);
-      EXPECT_GE(s, 0.95) << "shape " << static_cast<int>(shape) << " texture "
-                         << static_cast<int>(texture);
-    }
+// --- the same picture as the tracer, for every shape
+
+// The image size of the SSIM comparisons: 256² keeps the 60 renders of the suite within a
+// minute on llvmpipe; the quake grid's 480 glyphs are still 15-25 pixels across.
+constexpr int kCompareSize = 192;
+
+struct Variant {
+  scene::Texture texture;
+  scene::Projection projection;
+  scene::HaloStyle halo;
+  scene::HaloUnits units;
+};
+
+class PreviewShape : public ::testing::TestWithParam<scene::GlyphShape> {};
+
+TEST_P(PreviewShape, MatchesTheTracerWithAoOff) {
+  const scene::GlyphShape shape = GetParam();
+  using P = scene::Projection;
+  using H = scene::HaloStyle;
+  using U = scene::HaloUnits;
+  std::vector<Variant> variants;
+  // Every texture in perspective...
+  for (const scene::Texture texture : kTextures)
+    variants.push_back({texture, P::Perspective, H::None, U::Size});
+  // ... and halos, hard and soft, in both projections (squares turn to face the orthographic
+  // camera), in size and in pixel units. Twigs have none (tracer::geometryParamsFor): they
+  // get the orthographic camera alone.
+  if (shape != scene::GlyphShape::Twig) {
+    variants.push_back({scene::Texture::Dipole, P::Perspective, H::Hard, U::Size});
+    variants.push_back({scene::Texture::Rings, P::Perspective, H::Soft, U::Pixels});
+    variants.push_back({scene::Texture::Cross, P::Orthographic, H::Hard, U::Pixels});
+    variants.push_back({scene::Texture::Diffuse, P::Orthographic, H::Soft, U::Size});
+  } else {
+    variants.push_back({scene::Texture::Rings, P::Orthographic, H::None, U::Size});
   }
+  double lowest = 1.0;
+  for (const Variant& v : variants) {
+    scene::Scene s = smallQuake(shape, v.texture, kCompareSize);
+    s.camera.projection = v.projection;
+    s.glyphs.halo.style = v.halo;
+    s.glyphs.halo.units = v.units;
+    s.glyphs.halo.width = v.units == U::Pixels ? 2.0 : 0.2;
+    s.glyphs.halo.color = {0.9, 0.1, 0.1};  // unlike the background and the glyphs
+    const Pair p = renderBoth(s);
+    const double value = ssim(p.preview, p.traced);
+    lowest = std::min(lowest, value);
+    const char* halo = v.halo == H::None ? "none" : (v.halo == H::Hard ? "hard" : "soft");
+    std::printf("SSIM %-9s %-8s %-12s halo %-4s %-6s %.4f\n", shapeName(shape),
+                textureName(v.texture),
+                v.projection == P::Perspective ? "perspective" : "orthographic", halo,
+                v.halo == H::None ? "" : (v.units == U::Size ? "size" : "pixels"), value);
+    EXPECT_GE(value, 0.95) << shapeName(shape) << " " << textureName(v.texture) << " halo " << halo;
+  }
+  std::printf("SSIM %-9s lowest %.4f over %zu variants\n", shapeName(shape), lowest,
+              variants.size());
 }
+
+INSTANTIATE_TEST_SUITE_P(EveryShape, PreviewShape, ::testing::ValuesIn(kShapes),
+                         [](const ::testing::TestParamInfo<scene::GlyphShape>& info) {
+                           return std::string(shapeName(info.param));
+                         });
 
 }  // namespace
 }  // namespace gt::preview

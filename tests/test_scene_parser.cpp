@@ -121,6 +121,19 @@ strength = 0.5
 direction = [1, 2, 3]
 intensity = 2
 shadows = true
+
+[preview.ssao]
+enabled = false
+method = "thesis"
+samples = 24
+radius = 90
+bias = 1.5
+thickness = 40
+blur_radius = 30
+exaggeration = 20
+noise = 0.5
+near = 100
+far = 9000
 )";
 
 TEST(SceneParser, FullSceneParsesEveryKey) {
@@ -190,6 +203,19 @@ TEST(SceneParser, FullSceneParsesEveryKey) {
   EXPECT_EQ(s.lighting.light.intensity, 2.0);
   EXPECT_TRUE(s.lighting.light.shadows);
 
+  const SsaoSettings& ssao = s.preview.ssao;
+  EXPECT_FALSE(ssao.enabled);
+  EXPECT_EQ(ssao.method, SsaoMethod::Thesis);
+  EXPECT_EQ(ssao.samples, 24);
+  EXPECT_EQ(ssao.radius, 90.0);
+  EXPECT_EQ(ssao.bias, 1.5);
+  EXPECT_EQ(ssao.thickness, 40.0);
+  EXPECT_EQ(ssao.blurRadius, 30.0);
+  EXPECT_EQ(ssao.exaggeration, 20.0);
+  EXPECT_EQ(ssao.noise, 0.5);
+  EXPECT_EQ(ssao.nearPlane, 100.0);
+  EXPECT_EQ(ssao.farPlane, 9000.0);
+
   EXPECT_EQ(s.sourceText, kFullScene);
 }
 
@@ -256,14 +282,15 @@ TEST(SceneErrors, UnknownKeysInNestedTables) {
   EXPECT_TRUE(contains(
       errorOf("top = 1\n"),
       "t.toml:1:1: top: unknown key; the top level takes: format, seed, "
-      "[output], [camera], [data], [filters], [glyphs], [context], [colorbar], [lighting]"));
+      "[output], [camera], [data], [filters], [glyphs], [context], [colorbar], [lighting], "
+      "[preview]"));
 }
 
 TEST(SceneErrors, UnknownTables) {
   EXPECT_EQ(errorOf("[outptu]\nwidth = 3\n"),
             "t.toml:1:2: outptu: unknown table (did you mean 'output'?); the top level takes: "
             "format, seed, [output], [camera], [data], [filters], [glyphs], [context], [colorbar], "
-            "[lighting]");
+            "[lighting], [preview]");
   EXPECT_TRUE(contains(errorOf("[glyphs]\nshape = \"sphere\"\n[glyphs.dipol]\nka = 1\n"),
                        "t.toml:3:9: glyphs.dipol: unknown table (did you mean 'dipole'?); "
                        "[glyphs] takes: shape,"));
@@ -575,6 +602,32 @@ TEST(SceneErrors, ColorRangeMustIncrease) {
             "allowed: [lo, hi] with lo < hi");
   EXPECT_TRUE(contains(errorOf("[glyphs]\ncolor_range = [1]\n"),
                        "expected an array of 2 numbers, found array of 1 element"));
+}
+
+TEST(SceneErrors, SsaoKeysAreChecked) {
+  EXPECT_EQ(errorOf("[preview.ssao]\nmethod = \"luft\"\n"),
+            "t.toml:2:10: preview.ssao.method: \"luft\" is not one of the choices; allowed: "
+            "\"thesis\", \"hemisphere\"");
+  EXPECT_EQ(errorOf("[preview.ssao]\nsamples = 0\n"),
+            "t.toml:2:11: preview.ssao.samples: 0 is out of range; allowed: [1, 256]");
+  EXPECT_EQ(errorOf("[preview.ssao]\nradius = 0\n"),
+            "t.toml:2:10: preview.ssao.radius: 0 is out of range; allowed: > 0");
+  EXPECT_EQ(errorOf("[preview.ssao]\nbias = -1\n"),
+            "t.toml:2:8: preview.ssao.bias: -1 is out of range; allowed: >= 0");
+  EXPECT_EQ(errorOf("[preview.ssao]\nthickness = 0\n"),
+            "t.toml:2:13: preview.ssao.thickness: 0 is out of range; allowed: > 0");
+  EXPECT_EQ(errorOf("[preview.ssao]\nnoise = 5\n"),
+            "t.toml:2:9: preview.ssao.noise: 5 is out of range; allowed: [0, 4]");
+  EXPECT_EQ(errorOf("[preview.ssao]\nnear = 10\nfar = 5\n"),
+            "t.toml:3:7: preview.ssao.far: far 5 is not beyond near 10; allowed: near < far");
+  EXPECT_TRUE(contains(errorOf("[preview.ssao]\nradiu = 3\n"),
+                       "t.toml:2:1: preview.ssao.radiu: unknown key (did you mean 'radius'?); "
+                       "[preview.ssao] takes: enabled, method, samples, radius, bias, "
+                       "thickness, blur_radius, exaggeration, noise, near, far"));
+  EXPECT_TRUE(contains(errorOf("[preview]\nwindow = 3\n"),
+                       "preview.window: unknown key; [preview] takes: [preview.ssao]"));
+  const Scene s = parseScene("", kName, {parseOverride("preview.ssao.method=thesis")});
+  EXPECT_EQ(s.preview.ssao.method, SsaoMethod::Thesis);
 }
 
 TEST(SceneErrors, LightDirectionMustBeNonzero) {
@@ -1017,6 +1070,19 @@ class RandomScene {
     l.light.direction = vec3(-1.0, 1.0);
     l.light.intensity = real(0.0, 16.0);
     l.light.shadows = coin();
+
+    SsaoSettings& a = s.preview.ssao;
+    a.enabled = coin();
+    a.method = pick(std::array{SsaoMethod::Thesis, SsaoMethod::Hemisphere});
+    a.samples = integer(1, 256);
+    if (coin()) a.radius = real(1e-3, 1e4);
+    if (coin()) a.bias = real(0.0, 10.0);
+    if (coin()) a.thickness = real(1e-3, 1e4);
+    if (coin()) a.blurRadius = real(1e-3, 1e4);
+    a.exaggeration = real(1e-3, 1e3);
+    a.noise = real(0.0, 4.0);
+    if (coin()) a.nearPlane = real(0.0, 1e3);
+    if (coin()) a.farPlane = real(1e3 + 1.0, 1e5);
     return s;
   }
 

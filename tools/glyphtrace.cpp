@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 
 #include "glyphtrace/version.h"
+#include "tools/compare_command.h"
 #include "tools/gallery_command.h"
 #include "tools/preview_command.h"
 #include "tools/render_command.h"
@@ -18,6 +19,8 @@ int main(int argc, char** argv) {
   gt::tools::addGalleryCommand(app, gallery);
   gt::tools::PreviewOptions preview;
   gt::tools::addPreviewCommand(app, preview);
+  gt::tools::CompareOptions compare;
+  gt::tools::addCompareCommand(app, compare);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -28,5 +31,6 @@ int main(int argc, char** argv) {
   if (app.got_subcommand("render")) return gt::tools::runRender(render);
   if (app.got_subcommand("gallery")) return gt::tools::runGallery(gallery);
   if (app.got_subcommand("preview")) return gt::tools::runPreview(preview);
+  if (app.got_subcommand("compare")) return gt::tools::runCompare(compare);
   return 2;
 }

@@ -5,6 +5,7 @@
 
 #include "preview/gl_context.h"
 #include "preview/preview_renderer.h"
+#include "preview/window.h"
 #include "scene/scene_parser.h"
 #include "tracer/image_output.h"
 #include "tracer/pipeline.h"
@@ -38,10 +39,10 @@ int runPreview(const PreviewOptions& o) {
     if (o.height) overrides.push_back({"output.height", std::to_string(*o.height)});
     scene::Scene scene = scene::loadScene(o.scene, overrides);
     if (o.offscreen.empty()) {
-      std::fprintf(stderr,
-                   "glyphtrace: error: preview: the interactive window is not built yet; "
-                   "allowed: --offscreen OUT.png\n");
-      return 2;
+      preview::WindowOptions window;
+      window.sceneFile = fs::absolute(o.scene);
+      window.quiet = o.quiet;
+      return preview::runWindow(scene, window);
     }
     scene.output.file = fs::absolute(o.offscreen);
     const fs::path outputPath = scene.output.file;

@@ -13,6 +13,20 @@ flat in float vMagnitude;
 flat in float vSize;
 flat in vec4 vColor;
 flat in float vHaloScale;
+flat in uint vInstance;
+
+// A partly opaque glyph covers a fraction `opacity` of the samples, chosen by a hash of
+// (sample position, glyph), the GPU twin of the tracer's transparency coin: with supersampling
+// the pixel's average tends to the blend, and depth testing and SSAO keep working (screen-door
+// transparency; docs/preview.md).
+uint gtHash(uint x) {
+  x ^= x >> 16;
+  x *= 0x7feb352du;
+  x ^= x >> 15;
+  x *= 0x846ca68bu;
+  x ^= x >> 16;
+  return x;
+}
 
 uniform vec2 uViewport;  // pixels
 uniform vec3 uEye;
@@ -79,6 +93,11 @@ void main() {
       discard;
     }
     onHalo = true;
+  }
+  if (vColor.a < 1.0) {
+    uvec2 pixel = uvec2(gl_FragCoord.xy);
+    uint h = gtHash(pixel.x ^ gtHash(pixel.y ^ gtHash(vInstance)));
+    if (float(h >> 8) * (1.0 / 16777216.0) >= vColor.a) discard;
   }
   vec3 p = ro + hit.t * rd;
   vec3 n = dot(hit.normal, rd) > 0.0 ? -hit.normal : hit.normal;

@@ -24,6 +24,7 @@ flat out float vMagnitude;
 flat out float vSize;
 flat out vec4 vColor;
 flat out float vHaloScale;
+flat out uint vInstance;
 
 // scene::decodeDirection (octahedral, 16 + 16 bits).
 vec3 gtDecodeDirection(uint code) {
@@ -53,6 +54,7 @@ vec4 gtUnpackColor(uint code) {
 
 void main() {
   vCenter = aCenter;
+  vInstance = uint(gl_InstanceID);
   vDirection = gtDecodeDirection(aDirection);
   vMagnitude = aMagnitude;
   vSize = aSize;

@@ -1,0 +1,92 @@
+#include "tools/compare_command.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <stdexcept>
+
+#include "preview/gl_context.h"
+#include "preview/occlusion_compare.h"
+#include "scene/scene_parser.h"
+#include "tracer/image_output.h"
+#include "tracer/pipeline.h"
+
+namespace gt::tools {
+namespace fs = std::filesystem;
+
+void addCompareCommand(CLI::App& app, CompareOptions& o) {
+  CLI::App* compare = app.add_subcommand(
+      "compare", "Compare the preview's SSAO with the tracer's true AO: one figure and metrics");
+  compare->add_option("scene", o.scene, "Scene file (TOML)")->required()->check(CLI::ExistingFile);
+  compare
+      ->add_option("-o,--output", o.output,
+                   "The figure: preview | traced | SSAO | true AO | SSAO - true (.png, .tif, .exr)")
+      ->required();
+  compare->add_option("--json", o.json, "Also write the metrics to this JSON file");
+  compare->add_option("--width", o.width, "Shorthand for --set output.width=W")
+      ->check(CLI::PositiveNumber);
+  compare->add_option("--height", o.height, "Shorthand for --set output.height=H")
+      ->check(CLI::PositiveNumber);
+  compare
+      ->add_option("--supersample", o.supersample,
+                   "The preview's K x K samples per pixel, box-filtered (default 2)")
+      ->check(CLI::Range(1, 8));
+  compare->add_option("--bins", o.bins, "Depth bins of the error (default 8)")
+      ->check(CLI::Range(1, 1000));
+  compare->add_option("--threads", o.threads, "Tracer threads (0 = all cores)")
+      ->check(CLI::NonNegativeNumber);
+  compare->add_option("--set", o.sets,
+                      "Override a scene key: --set preview.ssao.method=thesis (repeatable)");
+  compare->add_flag("--quiet", o.quiet, "No metrics on stdout, no summary on stderr");
+}
+
+int runCompare(const CompareOptions& o) {
+  try {
+    // Both renderers box-filter, so what differs is the occlusion, not the pixel filters;
+    // --set output.filter=... still wins.
+    std::vector<scene::Override> overrides{{"output.filter", "\"box\""},
+                                           {"output.filter_radius", "0.5"}};
+    for (const std::string& s : o.sets) overrides.push_back(scene::parseOverride(s));
+    if (o.width) overrides.push_back({"output.width", std::to_string(*o.width)});
+    if (o.height) overrides.push_back({"output.height", std::to_string(*o.height)});
+    scene::Scene scene = scene::loadScene(o.scene, overrides);
+    if (scene.lighting.ao.samples == 0)
+      throw std::invalid_argument(
+          "compare: lighting.ao.samples = 0 turns AO off, so there is no true AO to compare "
+          "with; allowed: lighting.ao.samples >= 1, e.g. --set lighting.ao.samples=16");
+    const fs::path figurePath = fs::absolute(o.output);
+    tracer::checkOutputWritable(figurePath);
+    const scene::PixelType pixelType =
+        tracer::resolvePixelType(tracer::formatForPath(figurePath), scene::PixelType::Auto);
+    if (!o.json.empty()) tracer::checkFileWritable(fs::absolute(o.json));
+    scene.output.file = figurePath;
+
+    const tracer::PreparedFrame frame = tracer::prepareFrame(scene);
+    const preview::HeadlessContext gl;
+    tracer::RenderControl control;
+    control.threads = o.threads;
+    const preview::OcclusionRenders renders =
+        preview::renderOcclusionPair(frame, o.supersample, control);
+    preview::OcclusionMetrics metrics = preview::compareOcclusion(renders, o.bins);
+    metrics.scene = o.scene;
+    const preview::ComparisonFigure figure = preview::comparisonFigure(renders, metrics);
+
+    tracer::ImageMetadata metadata = tracer::metadataFor(frame);
+    metadata.extra.emplace_back("renderer",
+                                "compare: preview (" + gl.description() + ") against the tracer");
+    tracer::writeImage(figurePath, *figure.film, {pixelType, false}, metadata);
+    if (!o.json.empty()) tracer::writeTextFile(fs::absolute(o.json), preview::toJson(metrics));
+    if (!o.quiet) {
+      std::fputs(preview::summaryText(metrics).c_str(), stdout);
+      for (const std::string& w : figure.warnings)
+        std::fprintf(stderr, "glyphtrace: warning: %s\n", w.c_str());
+      std::fprintf(stderr, "glyphtrace: wrote %s\n", figurePath.c_str());
+      if (!o.json.empty()) std::fprintf(stderr, "glyphtrace: wrote %s\n", o.json.c_str());
+    }
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "glyphtrace: error: %s\n", e.what());
+  }
+  return 1;
+}
+
+}  // namespace gt::tools

@@ -1,0 +1,30 @@
+// `glyphtrace compare`: the preview's SSAO against the tracer's true AO on one scene, as one
+// figure (preview/occlusion_compare.h) and metrics (stdout, and JSON with --json).
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+namespace gt::tools {
+
+struct CompareOptions {
+  std::string scene;
+  std::string output;  // the figure
+  std::string json;    // the metrics, when given
+  std::optional<int> width, height;
+  int supersample = 2;
+  int bins = 8;
+  int threads = 0;
+  std::vector<std::string> sets;
+  bool quiet = false;
+};
+
+void addCompareCommand(CLI::App& app, CompareOptions& options);
+
+// Exit codes: 0 success, 1 bad input (scene, output paths, AO off) or a failed render.
+int runCompare(const CompareOptions& options);
+
+}  // namespace gt::tools
