@@ -672,6 +672,29 @@ TEST_P(PreviewShape, MatchesTheTracerWithAoOff) {
               variants.size());
 }
 
+// The issue's size, 512 × 512: every shape once, with the texture that shows the most detail
+// (dipole: a sign-dependent pattern) and a hard halo where the shape has one. The full matrix of
+// textures and halos runs at kCompareSize above; this checks that nothing changes at the
+// resolution users preview at. Release only: under ASan the 14 renders take minutes.
+TEST(PreviewShapes, MatchTheTracerAt512) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "minutes under ASan; the Release suite runs it";
+#endif
+  constexpr int kIssueSize = 512;
+  for (const scene::GlyphShape shape : kShapes) {
+    scene::Scene s = smallQuake(shape, scene::Texture::Dipole, kIssueSize);
+    if (shape != scene::GlyphShape::Twig) {
+      s.glyphs.halo.style = scene::HaloStyle::Hard;
+      s.glyphs.halo.width = 0.2;
+      s.glyphs.halo.color = {0.9, 0.1, 0.1};
+    }
+    const Pair p = renderBoth(s);
+    const double value = ssim(p.preview, p.traced);
+    std::printf("SSIM at 512: %-9s %.4f\n", shapeName(shape), value);
+    EXPECT_GE(value, 0.95) << shapeName(shape);
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(EveryShape, PreviewShape, ::testing::ValuesIn(kShapes),
                          [](const ::testing::TestParamInfo<scene::GlyphShape>& info) {
                            return std::string(shapeName(info.param));
