@@ -45,6 +45,14 @@ find_package(glm REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(OpenSSL REQUIRED)
+find_package(ZLIB REQUIRED)
+# Distributed rendering (tracer/distributed.h): on when MPI is found, and an MPI-free build
+# still renders everything on one machine.
+find_package(MPI COMPONENTS CXX QUIET)
+option(GLYPHTRACE_MPI "Distributed rendering over MPI" ${MPI_CXX_FOUND})
+if(GLYPHTRACE_MPI AND NOT MPI_CXX_FOUND)
+  message(FATAL_ERROR "GLYPHTRACE_MPI is ON but no MPI was found (Debian: libopenmpi-dev)")
+endif()
 
 configure_file(cmake/version.h.in ${CMAKE_BINARY_DIR}/generated/glyphtrace/version.h @ONLY)
 

@@ -3,6 +3,7 @@ add_library(gt_scene STATIC
   scene_parser.cpp
   data_source.cpp
   file_series.cpp
+  data_files.cpp
   time_series.cpp
   filter_chain.cpp
   raw_reader.cpp

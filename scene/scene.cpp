@@ -20,4 +20,19 @@ DipoleSettings defaultDipole(GlyphShape shape) {
   return {.exponent = 100.0, .ka = 0.7, .kd = 0.4, .ks = 0.6};
 }
 
+std::optional<double> unitsPerInch(HaloUnits units) {
+  switch (units) {
+    case HaloUnits::Millimetres:
+      return kMillimetresPerInch;
+    case HaloUnits::Points:
+      return kPointsPerInch;
+    case HaloUnits::Inches:
+      return 1.0;
+    case HaloUnits::Size:
+    case HaloUnits::Pixels:
+      break;
+  }
+  return std::nullopt;
+}
+
 }  // namespace gt::scene

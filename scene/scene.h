@@ -24,17 +24,29 @@ inline constexpr int kSceneFormatVersion = 1;
 enum class PixelFilter { Box, Tent, Gaussian, Mitchell, BlackmanHarris };
 enum class PixelType { Auto, UInt8, UInt16, Half, Float };
 
+// Physical units on the print (output.print, output.dpi, halo widths in mm, pt or in).
+inline constexpr double kMillimetresPerInch = 25.4;  // exact: the international inch
+inline constexpr double kMillimetresPerCentimetre = 10.0;
+inline constexpr double kPointsPerInch = 72.0;  // the PostScript (desktop publishing) point
+
 struct OutputSettings {
   std::filesystem::path file = "out.png";  // relative paths resolve against the scene file
-  int width = 1920;
+  int width = 1920;                        // pixels; output.print resolves to these
   int height = 1080;
+  // Dots per inch of the print: set by output.print (which also gives width and height) or by
+  // output.dpi. It turns physical units (halo widths in mm) into pixels and is the resolution
+  // the image records; unset, the image has no physical size.
+  std::optional<double> dpi;
   int samples = 16;  // camera samples per pixel
   PixelFilter filter = PixelFilter::Gaussian;
   double filterRadius = 1.5;             // half-width in pixels
   glm::dvec3 background{1.0, 1.0, 1.0};  // sRGB-encoded components in [0, 1]
   bool transparent = false;              // write alpha; background then has alpha 0
   PixelType pixelType = PixelType::Auto;
-  int tileSize = 32;  // scheduling only: never changes the image
+  int tileSize = 32;  // scheduling only: never changes the pixels (a tiled file's tile layout)
+  // A tiled TIFF or EXR: tiles stream to the file as they finish, so memory stays bounded for
+  // images of any size (tracer/image_output.h). PNG has no tiles.
+  bool tiled = false;
 
   bool operator==(const OutputSettings&) const = default;
 };
@@ -267,10 +279,14 @@ struct TwigSettings {
 
 // Halos (§2.2.3): dark outlines as ray-traced silhouette shells.
 enum class HaloStyle { None, Hard, Soft };
-enum class HaloUnits { Size, Pixels };
+// Size: a fraction of the glyph size; Pixels: pixels of the image; Millimetres, Points, Inches:
+// a length on the print, which needs output.dpi (the parser makes sure it is set).
+enum class HaloUnits { Size, Pixels, Millimetres, Points, Inches };
+// Units per inch of a physical halo unit; nullopt for Size and Pixels.
+std::optional<double> unitsPerInch(HaloUnits units);
 struct HaloSettings {
   HaloStyle style = HaloStyle::None;
-  double width = 0.15;  // a fraction of the glyph size, or pixels at the output resolution
+  double width = 0.15;  // in `units`
   HaloUnits units = HaloUnits::Size;
   glm::dvec3 color{0.0, 0.0, 0.0};  // sRGB
   bool castsAo = false;

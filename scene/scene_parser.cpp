@@ -100,6 +100,9 @@ constexpr std::array kHaloStyleNames{
 constexpr std::array kHaloUnitNames{
     EnumName<HaloUnits>{"size", HaloUnits::Size},
     EnumName<HaloUnits>{"pixels", HaloUnits::Pixels},
+    EnumName<HaloUnits>{"mm", HaloUnits::Millimetres},
+    EnumName<HaloUnits>{"pt", HaloUnits::Points},
+    EnumName<HaloUnits>{"in", HaloUnits::Inches},
 };
 constexpr std::array kArrowBaseNames{
     EnumName<ArrowBase>{"centred", ArrowBase::Centred},
@@ -803,6 +806,9 @@ class TableReader {
 
 // ------------------------------------------------------------------------------ sections
 
+// Pixels per side, for output.width/height and what output.print resolves to. 65536 already
+// takes a 40,000 x 30,000 wall print; the product is not bounded here (the film indexes pixels
+// with 64 bits), so whether a size fits in memory is the renderer's question, not the file's.
 constexpr IntRange kImageSize{1, 65536};
 constexpr IntRange kCameraSamples{1, 65536};
 constexpr IntRange kTileSize{1, 4096};
@@ -828,6 +834,128 @@ std::string lowercase(std::string s) {
   return s;
 }
 
+std::string_view trim(std::string_view s) {
+  constexpr std::string_view kSpace = " \t\r\n";
+  const std::size_t begin = s.find_first_not_of(kSpace);
+  if (begin == std::string_view::npos) return {};
+  return s.substr(begin, s.find_last_not_of(kSpace) - begin + 1);
+}
+
+// ------------------------------------------------------------------------------ print size
+
+// Units of output.print's lengths, by how many of them make an inch.
+struct LengthUnit {
+  std::string_view name;
+  double perInch;
+};
+constexpr std::array kLengthUnits{
+    LengthUnit{"cm", kMillimetresPerInch / kMillimetresPerCentimetre},
+    LengthUnit{"mm", kMillimetresPerInch},
+    LengthUnit{"in", 1.0},
+};
+// From a fax's 1 dpi up past any printer or scanner (2400-4800 dpi) with room to spare, while a
+// slipped digit (300000) is still caught.
+constexpr Interval kDpiRange = closed(1.0, 10000.0);
+
+const std::string& lengthAllowed() {
+  static const std::string text =
+      allowed("a positive number followed by a unit, " +
+              join(kLengthUnits, [](const LengthUnit& u) { return quote(u.name); }) +
+              ", e.g. \"120cm\" or \"12.5 mm\"");
+  return text;
+}
+
+// A required length of [output.print] ("120cm", "12.5 mm", "10in"), in inches.
+double printLength(const TableReader& print, std::string_view key, const std::string& text) {
+  const toml::node* at = print.node(key);
+  const std::string full = print.fullKey(key);
+  const std::string_view trimmed = trim(text);
+  double value = 0.0;
+  const char* const begin = trimmed.data();
+  const char* const end = begin + trimmed.size();
+  const auto [numberEnd, error] = std::from_chars(begin, end, value);
+  if (error == std::errc::invalid_argument || numberEnd == begin)
+    print.fail(at, full, quote(text) + " does not start with a number", lengthAllowed());
+  if (error == std::errc::result_out_of_range || !std::isfinite(value))
+    print.fail(at, full, quote(text) + " is not a finite length", lengthAllowed());
+  const std::string_view unitName = trim(std::string_view(numberEnd, end));
+  if (unitName.empty()) print.fail(at, full, quote(text) + " has no unit", lengthAllowed());
+  const auto unit = std::ranges::find(kLengthUnits, unitName, &LengthUnit::name);
+  // No "did you mean": every two-letter unit is within two edits of any other.
+  if (unit == kLengthUnits.end())
+    print.fail(at, full,
+               "unit " + quote(unitName) + " of " + quote(text) + " is not one of the units",
+               lengthAllowed());
+  if (!(value > 0.0)) print.fail(at, full, quote(text) + " is not positive", lengthAllowed());
+  return value / unit->perInch;
+}
+
+// One side of the print in pixels: round(length in inches × dpi), within kImageSize.
+int printPixels(const TableReader& print, std::string_view key, const std::string& text,
+                double inches, double dpi) {
+  const double pixels = std::round(inches * dpi);
+  if (!(pixels >= static_cast<double>(kImageSize.lo) &&
+        pixels <= static_cast<double>(kImageSize.hi)))
+    print.fail(print.node(key), print.fullKey(key),
+               quote(text) + " at " + formatNumber(dpi) + " dpi is " + formatNumber(pixels) +
+                   " pixels, outside the image-size limit",
+               allowed(kImageSize.describe() + " pixels per side (length in inches x dpi)"));
+  return static_cast<int>(pixels);
+}
+
+// output.print = { width = "120cm", height = "80cm", dpi = 300 } sets width and height in
+// pixels, and output.dpi alone records the resolution of a size given in pixels. Either way
+// out.dpi holds the resolution; the print itself is not kept, since width, height and dpi say
+// all of it (and that is what toToml() writes back).
+void readPrintSize(TableReader& r, OutputSettings& out) {
+  TableReader print = r.table("print");
+  out.dpi = r.optionalNumber("dpi", kDpiRange);
+  if (print.raw() == nullptr) return;
+  const toml::node* printNode = r.node("print");
+  const std::string printKey = r.fullKey("print");
+  for (const std::string_view side : {"width", "height"})
+    if (const toml::node* pixels = r.node(side))
+      r.fail(pixels, r.fullKey(side), r.fullKey(side) + " and " + printKey + " are both given",
+             allowed("either " + r.fullKey("width") + " and " + r.fullKey("height") +
+                     " in pixels, or " + printKey + " (a physical size at a dpi)"));
+
+  // Each side is required; its text is checked where the pixels are known, below.
+  const auto side = [&](std::string_view key) {
+    const std::string text = print.string(key, "", lengthAllowed());
+    if (print.node(key) == nullptr)
+      r.fail(printNode, print.fullKey(key), printKey + " has no " + std::string(key),
+             lengthAllowed());
+    return std::pair{text, printLength(print, key, text)};
+  };
+  const auto [width, widthInches] = side("width");
+  const auto [height, heightInches] = side("height");
+  const std::optional<double> printDpi = print.optionalNumber("dpi", kDpiRange);
+  print.finish();
+
+  // Both resolutions: an error in the file; one given with --set wins over the file's, so a
+  // draft (--set output.dpi=50) needs no edit of the print.
+  if (printDpi && out.dpi) {
+    const bool outerSet = r.origins().fromOverride(*r.node("dpi"));
+    const bool innerSet = r.origins().fromOverride(*print.node("dpi"));
+    if (outerSet == innerSet)
+      r.fail(print.node("dpi"), print.fullKey("dpi"),
+             r.fullKey("dpi") + " and " + print.fullKey("dpi") + " are both given",
+             allowed("one of them; one given with --set wins over the other in the file"));
+    if (innerSet) out.dpi = printDpi;
+  } else if (printDpi) {
+    out.dpi = printDpi;
+  }
+  if (!out.dpi)
+    r.fail(printNode, print.fullKey("dpi"), printKey + " has no resolution",
+           allowed(print.fullKey("dpi") + " or " + r.fullKey("dpi") + ", in " +
+                   kDpiRange.describe() + " dots per inch"));
+  out.width = printPixels(print, "width", width, widthInches, *out.dpi);
+  out.height = printPixels(print, "height", height, heightInches, *out.dpi);
+}
+
+// libtiff's rule for tile edges (tracer::kTiffTileMultiple, checked here with the key's place).
+constexpr int kTiffTileMultiple = 16;
+
 void readOutput(TableReader r, OutputSettings& out, const fs::path& baseDir) {
   const std::string formats =
       join(kImageFormats, [](const ImageFormat& f) { return std::string(f.extension); });
@@ -842,6 +970,7 @@ void readOutput(TableReader r, OutputSettings& out, const fs::path& baseDir) {
 
   out.width = r.integer("width", kImageSize, out.width);
   out.height = r.integer("height", kImageSize, out.height);
+  readPrintSize(r, out);
   out.samples = r.integer("samples", kCameraSamples, out.samples);
   out.filter = r.choice("filter", kPixelFilterNames, out.filter);
   out.filterRadius = r.number("filter_radius", openClosed(0.0, kMaxFilterRadius), out.filterRadius);
@@ -849,6 +978,7 @@ void readOutput(TableReader r, OutputSettings& out, const fs::path& baseDir) {
   out.transparent = r.boolean("transparent", out.transparent);
   out.pixelType = r.choice("pixel_type", kPixelTypeNames, out.pixelType);
   out.tileSize = r.integer("tile_size", kTileSize, out.tileSize);
+  out.tiled = r.boolean("tiled", out.tiled);
 
   const std::string extension = lowercase(out.file.extension().string());
   const auto format = std::ranges::find(kImageFormats, extension, &ImageFormat::extension);
@@ -867,6 +997,16 @@ void readOutput(TableReader r, OutputSettings& out, const fs::path& baseDir) {
                std::string(format->extension) + " files",
            "allowed for " + std::string(format->extension) + ": \"auto\", " + names);
   }
+  if (out.tiled && extension == ".png")
+    r.fail(r.node("tiled"), r.fullKey("tiled"), "PNG files have no tiles",
+           allowed("a .tif, .tiff or .exr output, or tiled = false (PNG is written a strip of "
+                   "rows at a time)"));
+  if (out.tiled && (extension == ".tif" || extension == ".tiff") &&
+      out.tileSize % kTiffTileMultiple != 0)
+    r.fail(r.node("tile_size") != nullptr ? r.node("tile_size") : r.node("tiled"),
+           r.fullKey("tile_size"),
+           "a tiled TIFF's tiles are " + std::to_string(out.tileSize) + " pixels wide",
+           allowed("a multiple of " + std::to_string(kTiffTileMultiple) + " (16, 32, 64, ...)"));
   r.finish();
 }
 
@@ -1620,6 +1760,13 @@ Scene readScene(TableReader r, const fs::path& baseDir) {
   readData(r.table("data"), s.data, baseDir);
   readFilters(r.table("filters"), s.filters);
   readGlyphs(r.table("glyphs"), s.glyphs);
+  if (unitsPerInch(s.glyphs.halo.units) && !s.output.dpi) {
+    TableReader halo = r.table("glyphs").table("halo");
+    halo.fail(halo.node("units"), halo.fullKey("units"),
+              quote(nameOf(kHaloUnitNames, s.glyphs.halo.units)) +
+                  " is a length on the print, and the print has no resolution",
+              allowed("units \"size\" or \"pixels\"; or give output.dpi or output.print"));
+  }
   readContext(r.table("context"), s.context, baseDir);
   readColorbar(r.table("colorbar"), s.colorbar, baseDir);
   if (s.glyphs.autoRange == AutoRange::Series && s.data.source == DataSourceKind::Quake) {
@@ -1635,13 +1782,6 @@ Scene readScene(TableReader r, const fs::path& baseDir) {
 }
 
 // ------------------------------------------------------------------------------ overrides
-
-std::string_view trim(std::string_view s) {
-  constexpr std::string_view kSpace = " \t\r\n";
-  const std::size_t begin = s.find_first_not_of(kSpace);
-  if (begin == std::string_view::npos) return {};
-  return s.substr(begin, s.find_last_not_of(kSpace) - begin + 1);
-}
 
 std::string overrideLabel(const Override& o) {
   return "--set " + o.key + "=" + o.value;
@@ -1724,6 +1864,8 @@ toml::table writeOutput(const OutputSettings& out) {
   t.insert_or_assign("file", out.file.string());
   t.insert_or_assign("width", out.width);
   t.insert_or_assign("height", out.height);
+  // A print is written as what it resolved to, pixels and dpi, which reads back the same.
+  setIf(t, "dpi", out.dpi);
   t.insert_or_assign("samples", out.samples);
   t.insert_or_assign("filter", nameOf(kPixelFilterNames, out.filter));
   t.insert_or_assign("filter_radius", out.filterRadius);
@@ -1731,6 +1873,7 @@ toml::table writeOutput(const OutputSettings& out) {
   t.insert_or_assign("transparent", out.transparent);
   t.insert_or_assign("pixel_type", nameOf(kPixelTypeNames, out.pixelType));
   t.insert_or_assign("tile_size", out.tileSize);
+  t.insert_or_assign("tiled", out.tiled);
   return t;
 }
 

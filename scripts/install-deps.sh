@@ -13,6 +13,9 @@ packages=(
   libepoxy-dev libegl-dev libegl-mesa0 libgl1-mesa-dri  # the GL preview, headless on llvmpipe
   libglfw3-dev libimgui-dev                             # the preview's window and panels
   xvfb xauth xdotool                                    # its window test (tests/test_preview_window)
+  zlib1g-dev                                            # the render checkpoint (tracer/checkpoint.cpp)
+  openmpi-bin libopenmpi-dev                            # distributed rendering (tracer/distributed.cpp)
+  imagemagick                                           # `identify` reads back the DPI in tests
 )
 
 missing=()

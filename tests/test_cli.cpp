@@ -18,6 +18,7 @@
 #include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
 
+#include "cli_support.h"
 #include "glyphtrace/version.h"
 #include "tracer/sha256.h"
 
@@ -25,59 +26,16 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct RunResult {
-  int code;
-  std::string err;
-};
-
-std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-// Runs glyphtrace with `args`, capturing stderr (stdout goes to the same capture).
-RunResult glyphtrace(const std::string& args) {
-  const std::string cmd = std::string(GT_BINARY) + " " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (pipe != nullptr && std::fgets(buf.data(), buf.size(), pipe) != nullptr) out += buf.data();
-  const int status = pipe != nullptr ? pclose(pipe) : -1;
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
-
-class TempDir {
+using gt::test::glyphtrace;
+using gt::test::quote;
+using gt::test::readFile;
+using gt::test::RunResult;
+using gt::test::writeFile;
+// A scratch folder for one test.
+class TempDir : public gt::test::TempDir {
  public:
-  TempDir() {
-    std::string tmpl = (fs::temp_directory_path() / "glyphtrace-cli-XXXXXX").string();
-    path_ = mkdtemp(tmpl.data());
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  fs::path operator/(const std::string& name) const { return path_ / name; }
-  const fs::path& path() const { return path_; }
-  std::size_t fileCount() const {
-    return static_cast<std::size_t>(
-        std::distance(fs::directory_iterator(path_), fs::directory_iterator{}));
-  }
-
- private:
-  fs::path path_;
+  TempDir() : gt::test::TempDir("glyphtrace-cli") {}
 };
-
-void writeFile(const fs::path& p, const std::string& text) {
-  std::ofstream(p) << text;
-}
-
-std::string readFile(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 const std::string kExample = std::string(GT_EXAMPLES_DIR) + "/quake.toml";
 // A quick version of the example: small, few samples, same scene otherwise.
@@ -506,6 +464,8 @@ TEST(Cli, ProgressBarOnATerminal) {
   EXPECT_EQ(out.find("render: 100.0% ("), std::string::npos) << "plain lines on a terminal";
 }
 
+// Interrupted, a render leaves no image (partial or temporary), only its checkpoint
+// (tests/test_wall_prints.cpp resumes one).
 TEST(Cli, InterruptLeavesNoImage) {
   TempDir dir;
   const fs::path out = dir / "big.png";
@@ -524,7 +484,8 @@ TEST(Cli, InterruptLeavesNoImage) {
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 130);
   EXPECT_FALSE(fs::exists(out));
-  EXPECT_EQ(dir.fileCount(), 0u);
+  EXPECT_EQ(dir.fileCount(), 1u);
+  EXPECT_TRUE(fs::exists(dir / "big.png.gtcheckpoint"));
 }
 
 }  // namespace

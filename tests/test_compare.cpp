@@ -20,6 +20,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "cli_support.h"
 #include "preview/gl_context.h"
 #include "preview/occlusion_compare.h"
 #include "preview/preview_renderer.h"
@@ -401,42 +402,10 @@ class JsonReader {
   std::size_t i_ = 0;
 };
 
-struct RunResult {
-  int code;
-  std::string out;
-};
-
-std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-RunResult glyphtrace(const std::string& args) {
-  const std::string cmd = std::string(GT_BINARY) + " " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (pipe != nullptr && std::fgets(buf.data(), buf.size(), pipe) != nullptr) out += buf.data();
-  const int status = pipe != nullptr ? pclose(pipe) : -1;
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
-
-class TempDir {
- public:
-  TempDir() {
-    std::string tmpl = (fs::temp_directory_path() / "glyphtrace-compare-XXXXXX").string();
-    path_ = mkdtemp(tmpl.data());
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  fs::path operator/(const std::string& name) const { return path_ / name; }
-
- private:
-  fs::path path_;
-};
+using gt::test::glyphtrace;
+using gt::test::quote;
+using gt::test::RunResult;
+using TempDir = gt::test::TempDir;
 
 TEST(CompareCli, WritesTheFigureAndJsonWithEveryField) {
   TempDir dir;
@@ -445,8 +414,8 @@ TEST(CompareCli, WritesTheFigureAndJsonWithEveryField) {
       glyphtrace("compare " + quote(std::string(GT_EXAMPLES_DIR) + "/quake.toml") + " -o " +
                  quote(figure.string()) + " --json " + quote(json.string()) +
                  " --width 96 --height 64 --set output.samples=4 --set preview.ssao.method=thesis");
-  ASSERT_EQ(r.code, 0) << r.out;
-  EXPECT_NE(r.out.find("rmse"), std::string::npos) << r.out;
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("rmse"), std::string::npos) << r.err;
   EXPECT_TRUE(fs::exists(figure));
   ASSERT_TRUE(fs::exists(json));
   std::ifstream in(json);
@@ -485,17 +454,17 @@ TEST(CompareCli, ErrorsAreNamedAndExitOne) {
   const std::string scene = quote(std::string(GT_EXAMPLES_DIR) + "/quake.toml");
   const std::string out = " -o " + quote((dir / "r.png").string());
   RunResult r = glyphtrace("compare " + scene + out + " --set lighting.ao.samples=0");
-  EXPECT_EQ(r.code, 1) << r.out;
-  EXPECT_NE(r.out.find("glyphtrace: error: compare: lighting.ao.samples = 0"), std::string::npos)
-      << r.out;
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("glyphtrace: error: compare: lighting.ao.samples = 0"), std::string::npos)
+      << r.err;
   r = glyphtrace("compare " + scene + out + " --set preview.ssao.method=luft");
-  EXPECT_EQ(r.code, 1) << r.out;
-  EXPECT_NE(r.out.find("preview.ssao.method"), std::string::npos) << r.out;
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("preview.ssao.method"), std::string::npos) << r.err;
   r = glyphtrace("compare " + scene + " -o " + quote((dir / "r.jpg").string()));
-  EXPECT_EQ(r.code, 1) << r.out;
-  EXPECT_NE(r.out.find("unsupported image extension"), std::string::npos) << r.out;
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("unsupported image extension"), std::string::npos) << r.err;
   r = glyphtrace("compare " + scene + out + " --json " + quote((dir / "no/such/m.json").string()));
-  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_EQ(r.code, 1) << r.err;
   EXPECT_FALSE(fs::exists(dir / "r.png")) << "nothing written before the checks pass";
 }
 

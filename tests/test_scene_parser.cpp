@@ -256,8 +256,8 @@ TEST(SceneParser, IntegersAreAcceptedForFloatKeys) {
 TEST(SceneErrors, MisspeltKeySuggestsTheKeyAndListsTheTable) {
   EXPECT_EQ(errorOf("[output]\nwidth = 640\nsampels = 4\n"),
             "t.toml:3:1: output.sampels: unknown key (did you mean 'samples'?); [output] takes: "
-            "file, width, height, samples, filter, filter_radius, background, transparent, "
-            "pixel_type, tile_size");
+            "file, width, height, [output.print], dpi, samples, filter, filter_radius, "
+            "background, transparent, pixel_type, tile_size, tiled");
 }
 
 TEST(SceneErrors, SuggestionsUseDamerauLevenshteinWithinTwo) {
@@ -906,6 +906,7 @@ class RandomScene {
     o.pixelType = pick(kind.types);
     o.width = integer(1, 65536);
     o.height = integer(1, 65536);
+    if (coin()) o.dpi = real(1.0, 10000.0);
     o.samples = integer(1, 65536);
     o.filter = pick(std::array{PixelFilter::Box, PixelFilter::Tent, PixelFilter::Gaussian,
                                PixelFilter::Mitchell, PixelFilter::BlackmanHarris});
@@ -913,6 +914,9 @@ class RandomScene {
     o.background = vec3(0.0, 1.0);
     o.transparent = coin();
     o.tileSize = integer(1, 4096);
+    // Tiled files: TIFF tiles are multiples of 16 pixels, and PNG has none.
+    o.tiled = kind.extension != ".png" && coin();
+    if (o.tiled) o.tileSize = 16 * integer(1, 4096 / 16);
 
     CameraSettings& c = s.camera;
     c.projection = pick(std::array{Projection::Perspective, Projection::Orthographic});
@@ -1038,12 +1042,16 @@ class RandomScene {
     g.opacity = real(1e-3, 1.0);
     if (coin()) g.twig.lengthScale = real(1e-3, 1e3);
     g.twig.radiusRatio = real(1e-3, 1.0);
-    g.halo = {.style = pick(std::array{HaloStyle::None, HaloStyle::Hard, HaloStyle::Soft}),
-              .width = real(1e-3, 100.0),
-              .units = pick(std::array{HaloUnits::Size, HaloUnits::Pixels}),
-              .color = vec3(0.0, 1.0),
-              .castsAo = coin(),
-              .castsShadows = coin()};
+    g.halo = {
+        .style = pick(std::array{HaloStyle::None, HaloStyle::Hard, HaloStyle::Soft}),
+        .width = real(1e-3, 100.0),
+        // Lengths on the print need its resolution.
+        .units = o.dpi ? pick(std::array{HaloUnits::Size, HaloUnits::Pixels, HaloUnits::Millimetres,
+                                         HaloUnits::Points, HaloUnits::Inches})
+                       : pick(std::array{HaloUnits::Size, HaloUnits::Pixels}),
+        .color = vec3(0.0, 1.0),
+        .castsAo = coin(),
+        .castsShadows = coin()};
     g.triglyph = {
         .radiusRatio = real(1e-3, 1.0), .taper = real(1e-3, 4.0), .edgeWidth = real(0.0, 1.0)};
     g.visibilityTo = pick(

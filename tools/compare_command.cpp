@@ -73,7 +73,9 @@ int runCompare(const CompareOptions& o) {
     tracer::ImageMetadata metadata = tracer::metadataFor(frame);
     metadata.extra.emplace_back("renderer",
                                 "compare: preview (" + gl.description() + ") against the tracer");
-    tracer::writeImage(figurePath, *figure.film, {pixelType, false}, metadata);
+    tracer::OutputOptions output;
+    output.pixelType = pixelType;
+    tracer::writeImage(figurePath, *figure.film, output, metadata);
     if (!o.json.empty()) tracer::writeTextFile(fs::absolute(o.json), preview::toJson(metrics));
     if (!o.quiet) {
       std::fputs(preview::summaryText(metrics).c_str(), stdout);

@@ -8,6 +8,7 @@
 #include "tools/gallery_command.h"
 #include "tools/preview_command.h"
 #include "tools/render_command.h"
+#include "tools/verify_command.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"glyphtrace: ray-traced glyph renderings of vector fields"};
@@ -21,6 +22,8 @@ int main(int argc, char** argv) {
   gt::tools::addPreviewCommand(app, preview);
   gt::tools::CompareOptions compare;
   gt::tools::addCompareCommand(app, compare);
+  gt::tools::VerifyOptions verify;
+  gt::tools::addVerifyCommand(app, verify);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -32,5 +35,6 @@ int main(int argc, char** argv) {
   if (app.got_subcommand("gallery")) return gt::tools::runGallery(gallery);
   if (app.got_subcommand("preview")) return gt::tools::runPreview(preview);
   if (app.got_subcommand("compare")) return gt::tools::runCompare(compare);
+  if (app.got_subcommand("verify")) return gt::tools::runVerify(verify);
   return 2;
 }

@@ -58,9 +58,10 @@ int runPreview(const PreviewOptions& o) {
     const preview::PreviewImage image = renderer.read();
     tracer::ImageMetadata metadata = tracer::metadataFor(frame);
     metadata.extra.emplace_back("renderer", "preview (" + gl.description() + ")");
-    tracer::writeImage(outputPath, preview::toFilm(image),
-                       {frame.resolved.output.pixelType, frame.resolved.output.transparent},
-                       metadata);
+    tracer::OutputOptions output =
+        tracer::outputOptionsFor(frame.resolved, tracer::kWholeImageStrip);
+    output.tiled = false;  // a preview frame is screen-sized
+    tracer::writeImage(outputPath, preview::toFilm(image), output, metadata);
     if (!o.quiet) {
       std::fprintf(stderr, "glyphtrace: preview of %zu glyphs (%zu bytes each on the GPU) on %s\n",
                    frame.glyphs.count(), renderer.gpuBytesPerGlyph(), gl.description().c_str());

@@ -5,14 +5,17 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <stdexcept>
 
 #include "scene/field_reader.h"
 #include "scene/file_series.h"
 #include "scene/scene_parser.h"
 #include "tools/progress.h"
+#include "tracer/distributed.h"
 #include "tracer/image_output.h"
 #include "tracer/pipeline.h"
+#include "tracer/render_job.h"
 
 namespace gt::tools {
 namespace fs = std::filesystem;
@@ -56,7 +59,36 @@ std::int64_t frameNumber(const std::string& text, const std::string& whole) {
   return value;
 }
 
+// Running, not a zombie (a killed render whose parent has not reaped it writes nothing more).
+bool processAlive(const std::string& pid) {
+  std::ifstream stat(fs::path("/proc") / pid / "stat");
+  std::string line;
+  if (!std::getline(stat, line)) return false;
+  const std::size_t close = line.rfind(')');  // the command name may hold spaces and ')'
+  return close != std::string::npos && close + 2 < line.size() && line[close + 2] != 'Z';
+}
+
+// A render killed outright (SIGKILL, OOM) leaves its temporary image behind: remove those whose
+// process is gone, so a resumed render does not leave it lying beside the new one.
+void removeStaleTemporaries(const fs::path& output) {
+  const fs::path dir = output.parent_path().empty() ? fs::path(".") : output.parent_path();
+  const std::string prefix = "." + output.stem().string() + ".tmp-";
+  const std::string ext = output.extension().string();
+  std::error_code ec;
+  for (const fs::directory_entry& e : fs::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind(prefix, 0) != 0 || e.path().extension().string() != ext) continue;
+    const std::string pid = name.substr(prefix.size(), name.size() - prefix.size() - ext.size());
+    if (pid.empty() || pid.find_first_not_of("0123456789") != std::string::npos) continue;
+    if (processAlive(pid)) continue;  // still being written
+    fs::remove(e.path(), ec);
+  }
+}
+
 }  // namespace
+
+// One rank's share of a render (all of it without MPI); defined after runRender.
+int renderOnRank(const RenderOptions& o, tracer::MpiSession* mpi, int rank, int ranks, bool quiet);
 
 FrameRange parseFrameRange(const std::string& text) {
   std::vector<std::string> parts;
@@ -124,9 +156,46 @@ void addRenderCommand(CLI::App& app, RenderOptions& o) {
       ->type_name("X,Y");
   render->add_option("--sample", o.sample, "Debug: with --pixel, render only this sample index")
       ->check(CLI::NonNegativeNumber);
+  render->add_flag("--resume", o.resume,
+                   "Continue an interrupted render from its checkpoint (OUT.gtcheckpoint); the "
+                   "image is byte-identical to an uninterrupted one. With --frames, frames "
+                   "already written are skipped");
+  render->add_flag("--no-checkpoint", o.noCheckpoint,
+                   "Keep no checkpoint of finished tiles (an interrupted render starts over)");
+  render
+      ->add_option("--tile-cache", o.tileCache,
+                   "Memory for finished tiles waiting to be written (default 256MiB)")
+      ->type_name("SIZE");
+  render
+      ->add_option("--max-memory", o.maxMemory,
+                   "Refuse a render estimated to need more than this (default: the memory "
+                   "available)")
+      ->type_name("SIZE");
 }
 
 int runRender(const RenderOptions& o) {
+  // Under mpirun every rank runs this; rank 0 alone prints, checkpoints and writes a still.
+  std::optional<tracer::MpiSession> mpi;
+  int rank = 0;
+  int ranks = 1;
+  try {
+    if (tracer::launchedByMpi()) {
+      mpi.emplace(nullptr, nullptr);
+      rank = mpi->rank();
+      ranks = mpi->size();
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "glyphtrace: error: %s\n", e.what());
+    return 1;
+  }
+  const bool quiet = o.quiet || rank != 0;
+  const int code = renderOnRank(o, mpi ? &*mpi : nullptr, rank, ranks, quiet);
+  // A failed rank would leave the others waiting for it: end them all.
+  if (code == 1 && ranks > 1) mpi->abort(code);
+  return code;
+}
+
+int renderOnRank(const RenderOptions& o, tracer::MpiSession* mpi, int rank, int ranks, bool quiet) {
   try {
     scene::Scene scene = scene::loadScene(o.scene, overridesFrom(o));
     if (!o.output.empty()) scene.output.file = fs::absolute(o.output);
@@ -165,11 +234,27 @@ int runRender(const RenderOptions& o) {
       if (control.onlyPixel) throw std::invalid_argument("--pixel renders one still, not --frames");
     }
 
+    tracer::FileRenderOptions fileOptionsBase;
+    fileOptionsBase.resume = o.resume;
+    fileOptionsBase.checkpoint = !o.noCheckpoint && !control.onlyPixel;
+    if (o.resume && o.noCheckpoint)
+      throw std::invalid_argument("--resume needs the checkpoint that --no-checkpoint turns off");
+    if (o.resume && control.onlyPixel)
+      throw std::invalid_argument("--resume continues a whole image, not --pixel");
+    fileOptionsBase.identity = tracer::binaryIdentity();
+    if (!o.tileCache.empty())
+      fileOptionsBase.tileCacheBytes = tracer::parseByteSize(o.tileCache, "--tile-cache");
+    if (!o.maxMemory.empty())
+      fileOptionsBase.maxMemory = tracer::parseByteSize(o.maxMemory, "--max-memory");
+
     std::signal(SIGINT, onSignal);
     std::signal(SIGTERM, onSignal);
     tracer::FrameSequence sequence(scene);
     const std::size_t count = frames ? frames->count() : 1;
     for (std::size_t index = 0; index < count; ++index) {
+      // Animations: rank r renders frames r, r + N, ...; a still is shared tile by tile.
+      if (frames && index % static_cast<std::size_t>(ranks) != static_cast<std::size_t>(rank))
+        continue;
       fs::path framePath = outputPath;
       tracer::PreparedFrame frame;
       if (frames) {
@@ -180,13 +265,13 @@ int runRender(const RenderOptions& o) {
         frame = sequence.prepare(timestep);
         // The frame's own file, so its provenance is exactly that of the still rendered there.
         frame.resolved.output.file = framePath;
-        if (!o.quiet)
+        if (!quiet)
           std::fprintf(stderr, "glyphtrace: frame %zu of %zu: timestep %lld\n", index + 1, count,
                        static_cast<long long>(timestep));
       } else {
         frame = sequence.prepare();
       }
-      if (!o.quiet) {
+      if (!quiet) {
         std::fprintf(stderr, "glyphtrace: %zu glyphs from %zu data points at t = %g\n",
                      frame.glyphs.count(), frame.stats.count, frame.resolved.data.time);
       }
@@ -196,12 +281,43 @@ int runRender(const RenderOptions& o) {
                      frame.report.skippedNonFinite);
       }
 
-      ProgressReporter reporter(o.quiet, stderr);
+      if (!frames && ranks > 1 && rank != 0) {
+        tracer::renderTilesForRankZero(frame, control, framePath, *mpi);
+        continue;
+      }
+      std::unique_ptr<tracer::TileServer> server;
+      if (!frames && ranks > 1) server = tracer::makeMpiTileServer(*mpi);
+
+      ProgressReporter reporter(quiet, stderr);
       control.progress = [&](const tracer::RenderProgress& p) { reporter.update(p); };
       control.cancel = &gCancel;
-      const tracer::RenderResult result = tracer::renderFrame(frame, control);
+      tracer::FileRenderOptions fileOptions = fileOptionsBase;
+      const fs::path checkpointPath = tracer::Checkpoint::pathFor(framePath);
+      if (o.resume && frames && !fs::exists(checkpointPath)) {
+        if (fs::exists(framePath)) {
+          if (!quiet)
+            std::fprintf(stderr, "glyphtrace: %s is already rendered; skipped\n",
+                         framePath.c_str());
+          continue;
+        }
+        fileOptions.resume = false;  // this frame never started: render it afresh
+      }
+      removeStaleTemporaries(framePath);
+      const tracer::FileRenderResult result =
+          tracer::renderToFile(frame, control, framePath, fileOptions, server.get());
+      if (result.resumedTiles > 0 && !quiet)
+        std::fprintf(stderr, "glyphtrace: resumed: %zu of %zu tiles from %s\n", result.resumedTiles,
+                     result.tiles, result.checkpoint.c_str());
       if (result.stats.cancelled) {
-        std::fprintf(stderr, "glyphtrace: interrupted; no image written for this frame\n");
+        if (fileOptions.checkpoint || fileOptions.resume) {
+          std::fprintf(stderr,
+                       "glyphtrace: interrupted; the finished tiles are kept in %s\n"
+                       "glyphtrace: continue with: glyphtrace render %s --resume (and the same "
+                       "options)\n",
+                       result.checkpoint.c_str(), o.scene.c_str());
+        } else {
+          std::fprintf(stderr, "glyphtrace: interrupted; no image written for this frame\n");
+        }
         return 130;
       }
       reporter.finish(result.stats);
@@ -209,18 +325,17 @@ int runRender(const RenderOptions& o) {
         std::fprintf(stderr, "glyphtrace: warning: colorbar: %s\n", w.c_str());
       if (frame.resolved.colorbar.svg) {
         tracer::writeTextFile(*frame.resolved.colorbar.svg, tracer::colorbarSvgFor(frame));
-        if (!o.quiet)
+        if (!quiet)
           std::fprintf(stderr, "glyphtrace: wrote %s\n", frame.resolved.colorbar.svg->c_str());
       }
-      tracer::writeImage(framePath, *result.film,
-                         {frame.resolved.output.pixelType, frame.resolved.output.transparent},
-                         tracer::metadataFor(frame));
-      if (!o.quiet) std::fprintf(stderr, "glyphtrace: wrote %s\n", framePath.c_str());
+      if (!quiet) std::fprintf(stderr, "glyphtrace: wrote %s\n", framePath.c_str());
     }
     return 0;
   } catch (const scene::SceneError& e) {
     std::fprintf(stderr, "glyphtrace: error: %s\n", e.what());
   } catch (const scene::DataError& e) {
+    std::fprintf(stderr, "glyphtrace: error: %s\n", e.what());
+  } catch (const tracer::CheckpointError& e) {
     std::fprintf(stderr, "glyphtrace: error: %s\n", e.what());
   } catch (const tracer::OutputError& e) {
     std::fprintf(stderr, "glyphtrace: error: %s\n", e.what());

@@ -21,7 +21,11 @@ struct RenderOptions {
   bool quiet = false;
   std::string pixel;  // "X,Y": render only this pixel (debugging)
   std::optional<int> sample;
-  std::string frames;  // "A:B[:STEP]": render timesteps A to B (inclusive) into a numbered series
+  std::string frames;   // "A:B[:STEP]": render timesteps A to B (inclusive) into a numbered series
+  bool resume = false;  // continue from the checkpoint beside the output
+  bool noCheckpoint = false;  // keep no checkpoint (short renders, read-only folders)
+  std::string tileCache;      // "256MiB": finished tiles waiting to be written
+  std::string maxMemory;      // "8GiB": refuse renders estimated to need more
 };
 
 // A parsed --frames A:B[:STEP]: timesteps first, first + step, ... up to last.

@@ -522,6 +522,12 @@ GlyphGeometryParams geometryParamsFor(const scene::Scene& resolved) {
   p.halo = g.halo.style != scene::HaloStyle::None && g.shape != scene::GlyphShape::Twig;
   p.haloWidth = static_cast<float>(g.halo.width);
   p.haloInPixels = g.halo.units == scene::HaloUnits::Pixels;
+  if (const std::optional<double> perInch = scene::unitsPerInch(g.halo.units)) {
+    // A width on the print is a pixel width at the print's resolution, so the outline keeps
+    // its millimetres at any dpi. The parser rejects physical units without output.dpi.
+    p.haloInPixels = true;
+    p.haloWidth = static_cast<float>(g.halo.width / *perInch * resolved.output.dpi.value());
+  }
   p.orthographic = cam.projection == scene::Projection::Orthographic;
   const auto height = static_cast<float>(resolved.output.height);
   p.pixelFootprint =

@@ -11,16 +11,26 @@
 // EXR files also carry Z (depth along the view axis), N.x N.y N.z (normal), AO (visibility,
 // 1 = unoccluded) and id (32-bit unsigned glyph index, 4294967295 = -1 for background).
 // Every file carries glyphtrace:version, glyphtrace:scene_sha256, glyphtrace:scene (the fully
-// resolved scene as TOML) and glyphtrace:seed; TIFF, which keeps no free-form attributes,
-// carries the same block in its ImageDescription tag.
+// resolved scene as TOML) and glyphtrace:seed, and each ImageMetadata::extra pair as
+// glyphtrace:<key>; TIFF, which keeps no free-form attributes, carries the same block in its
+// ImageDescription tag ("key = value" lines, then "--- resolved scene ---" and the TOML).
+// tracer::metadataFor adds glyphtrace:data_files when the frame reads data files
+// (scene/data_files.h): one "<sha256 hex>  <absolute path>" line per file, as sha256sum prints
+// them (in ImageDescription the lines after the first follow "data_files = " unprefixed).
+// `glyphtrace verify` (tools/verify_command.h) checks them and re-renders the image.
 #pragma once
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
+#include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
+
+#include <OpenImageIO/typedesc.h>
 
 #include "scene/scene.h"
 #include "tracer/film.h"
@@ -36,6 +46,8 @@ enum class ImageFormat { Png, Tiff, Exr };
 
 // Throws OutputError naming the path and the supported extensions.
 ImageFormat formatForPath(const std::filesystem::path& path);
+// The OIIO type of a resolved pixel type (Auto resolves first: resolvePixelType).
+OIIO::TypeDesc oiioType(scene::PixelType type);
 // Throws OutputError when the pixel type does not suit the format, naming the allowed types.
 scene::PixelType resolvePixelType(ImageFormat format, scene::PixelType requested);
 // Fails early (before rendering) when the output cannot be written: missing folder, a folder
@@ -50,13 +62,72 @@ struct ImageMetadata {
   std::string resolvedScene;
   std::uint64_t seed = 0;
   std::vector<std::pair<std::string, std::string>> extra;
+  // The file's DateTime (seconds since 1970, UTC). Not the clock: the same inputs must give the
+  // same bytes (a resumed or distributed render equals a plain one), so it is the time of the
+  // inputs (tracer::inputTimestamp). Unset: TIFF's writer puts the current time.
+  std::optional<std::int64_t> timestamp;
 };
+
+// libtiff's rule for tile edges.
+inline constexpr int kTiffTileMultiple = 16;
+// writeImage's unit for a whole film: strips this many rows high (a scanline file's rows, or
+// the file tile edge of a tiled one unless options.tileSize says otherwise).
+inline constexpr int kWholeImageStrip = 64;
 
 struct OutputOptions {
   scene::PixelType pixelType = scene::PixelType::Auto;
   bool transparent = false;
+  // A tiled TIFF or EXR, whose tiles are the renderer's (tileSize square; TIFF needs a multiple
+  // of kTiffTileMultiple). PNG cannot be tiled.
+  bool tiled = false;
+  int tileSize = kWholeImageStrip;
+  std::optional<double> dpi;  // written as XResolution / YResolution (TIFF tags, PNG pHYs)
 };
 
+// Streams an image to a temporary file beside `path` as its tiles arrive, and renames the file
+// into place in finish(). Tiles come from the renderer's grid (tileSize square, row-major), in
+// any order and from any thread. A tiled file writes each tile once every tile before it is
+// written; a scanline file writes a strip of rows once its last tile is in. So the memory held
+// is that of the tiles (or strips) that wait for an earlier one, never the image. A writer
+// thread does the encoding work of OIIO (compression) and the disk writes.
+// Destroyed without finish() (an error, an interrupt), it removes the temporary file.
+class ImageWriter final : public TileSink {
+ public:
+  ImageWriter(const std::filesystem::path& path, int width, int height, int tileSize,
+              const OutputOptions& options, const ImageMetadata& metadata);
+  ~ImageWriter() override;
+  ImageWriter(const ImageWriter&) = delete;
+  ImageWriter& operator=(const ImageWriter&) = delete;
+
+  // Throws OutputError once a write has failed, so the render stops.
+  void consume(const TileBuffer& tile) override;
+  // A tile already in the file's encoding (encodeForFile's bytes, e.g. from a checkpoint).
+  void consumeEncoded(const TileRect& rect, std::vector<unsigned char> bytes);
+  // Called with each tile's encoded bytes as consume() makes them (on the caller's thread,
+  // before the tile is queued for writing): the checkpoint keeps them. Set before any tile.
+  void onEncoded(std::function<void(const TileRect&, const std::vector<unsigned char>&)> callback);
+  // Waits for every tile to be written, closes and renames; throws OutputError.
+  void finish();
+  // Called (on the writer thread) after each write with the first tile index still needed:
+  // the tile queue's window (tracer/tile_queue.h) follows it.
+  void onRetire(std::function<void(std::size_t firstNeeded)> callback);
+
+  std::size_t pixelBytes() const;         // bytes per pixel in the file, uncompressed
+  std::size_t peakBufferedBytes() const;  // the most tile / strip bytes held at once
+
+ private:
+  void abandon();
+  struct State;
+  std::unique_ptr<State> state_;
+};
+
+// The bytes `tile` takes in an image at `path` written with `options`: each pixel's channels as
+// the file stores them (OIIO's native layout), row-major over the tile's own rectangle. What
+// `glyphtrace verify` compares with a file's pixels, read natively.
+std::vector<unsigned char> encodeForFile(const std::filesystem::path& path,
+                                         const OutputOptions& options, const TileBuffer& tile);
+
+// A whole film through ImageWriter.
 void writeImage(const std::filesystem::path& path, const ImageFilm& film,
                 const OutputOptions& options, const ImageMetadata& metadata);
 

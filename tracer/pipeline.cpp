@@ -1,12 +1,19 @@
 #include "tracer/pipeline.h"
 
+#include <sys/stat.h>
+
 #include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <mutex>
 
 #include <glm/geometric.hpp>
 #include <glm/trigonometric.hpp>
 
 #include "glyphtrace/version.h"
 #include "materials/colormap.h"
+#include "scene/data_files.h"
 #include "scene/data_source.h"
 #include "scene/scene_parser.h"
 #include "tracer/camera.h"
@@ -180,46 +187,150 @@ std::string colorbarSvgFor(const PreparedFrame& frame) {
                      s.output.width, s.output.height);
 }
 
+struct FrameRenderer::Parts {
+  Parts(const PreparedFrame& frame, const RenderControl& control)
+      : legend(legendFor(frame.resolved)),
+        embree(frame.glyphs, geometryParamsFor(frame.resolved), control.threads, frame.context),
+        camera(frame.resolved.camera, frame.resolved.output.width, frame.resolved.output.height),
+        sampler(frame.resolved.seed),
+        integrator(embree, shadingSettingsFor(frame.resolved), sampler),
+        filter(frame.resolved.output.filter,
+               static_cast<float>(frame.resolved.output.filterRadius)),
+        renderer(camera, integrator, filter, sampler, settingsFor(frame.resolved, control)) {}
+  static std::optional<ColorbarRaster> legendFor(const scene::Scene& s) {
+    const std::optional<ColorbarSpec> spec = colorbarSpecFor(s);
+    if (!spec) return std::nullopt;
+    const glm::dvec2 range = s.glyphs.colorRange.value_or(glm::dvec2(0.0, 1.0));
+    return rasterizeColorbar(*spec, materials::Colormap::byName(s.glyphs.colormap), range.x,
+                             range.y, s.output.width, s.output.height);
+  }
+  static RenderSettings settingsFor(const scene::Scene& s, const RenderControl& control) {
+    RenderSettings settings;
+    settings.width = s.output.width;
+    settings.height = s.output.height;
+    settings.samples = s.output.samples;
+    settings.tileSize = control.tileSize.value_or(s.output.tileSize);
+    settings.threads = control.threads;
+    settings.onlyPixel = control.onlyPixel;
+    settings.onlySample = control.onlySample;
+    settings.aovs = control.aovs;
+    return settings;
+  }
+
+  // Legend first: a bad font fails before the BVH is built, not after.
+  std::optional<ColorbarRaster> legend;
+  EmbreeScene embree;
+  Camera camera;
+  Sampler sampler;
+  Integrator integrator;
+  PixelFilter filter;
+  Renderer renderer;
+  std::unique_ptr<ColorbarSink> legendSink;
+  int tileSize = 0;
+};
+
+FrameRenderer::FrameRenderer(const PreparedFrame& frame, const RenderControl& control)
+    : parts_(std::make_unique<Parts>(frame, control)) {
+  parts_->tileSize = control.tileSize.value_or(frame.resolved.output.tileSize);
+}
+FrameRenderer::~FrameRenderer() = default;
+const Renderer& FrameRenderer::renderer() const {
+  return parts_->renderer;
+}
+double FrameRenderer::bvhSeconds() const {
+  return parts_->embree.buildSeconds();
+}
+int FrameRenderer::tileSize() const {
+  return parts_->tileSize;
+}
+const std::vector<std::string>& FrameRenderer::warnings() const {
+  static const std::vector<std::string> none;
+  return parts_->legend ? parts_->legend->warnings : none;
+}
+TileSink& FrameRenderer::sinkFor(TileSink& next) {
+  if (!parts_->legend) return next;
+  parts_->legendSink = std::make_unique<ColorbarSink>(next, *parts_->legend);
+  return *parts_->legendSink;
+}
+
+OutputOptions outputOptionsFor(const scene::Scene& resolved, int tileSize) {
+  OutputOptions o;
+  o.pixelType = resolved.output.pixelType;
+  o.transparent = resolved.output.transparent;
+  o.tileSize = tileSize;
+  o.tiled = resolved.output.tiled;
+  o.dpi = resolved.output.dpi;
+  return o;
+}
+
 RenderResult renderFrame(const PreparedFrame& frame, const RenderControl& control) {
   const scene::Scene& s = frame.resolved;
-  const EmbreeScene embree(frame.glyphs, geometryParamsFor(s), control.threads, frame.context);
-  const Camera camera(s.camera, s.output.width, s.output.height);
-  const Sampler sampler(s.seed);
-  const Integrator integrator(embree, shadingSettingsFor(s), sampler);
-  const PixelFilter filter(s.output.filter, static_cast<float>(s.output.filterRadius));
-  RenderSettings settings;
-  settings.width = s.output.width;
-  settings.height = s.output.height;
-  settings.samples = s.output.samples;
-  settings.tileSize = control.tileSize.value_or(s.output.tileSize);
-  settings.threads = control.threads;
-  settings.onlyPixel = control.onlyPixel;
-  settings.onlySample = control.onlySample;
-  const Renderer renderer(camera, integrator, filter, sampler, settings);
-
+  FrameRenderer parts(frame, control);
   RenderResult result;
   result.film = std::make_unique<ImageFilm>(s.output.width, s.output.height);
-  result.bvhSeconds = embree.buildSeconds();
-  if (const std::optional<ColorbarSpec> legend = colorbarSpecFor(s)) {
-    const glm::dvec2 range = s.glyphs.colorRange.value_or(glm::dvec2(0.0, 1.0));
-    const ColorbarRaster raster =
-        rasterizeColorbar(*legend, materials::Colormap::byName(s.glyphs.colormap), range.x, range.y,
-                          s.output.width, s.output.height);
-    result.warnings = raster.warnings;
-    ColorbarSink sink(*result.film, raster);
-    result.stats = renderer.render(sink, control.progress, control.cancel);
-  } else {
-    result.stats = renderer.render(*result.film, control.progress, control.cancel);
-  }
+  result.bvhSeconds = parts.bvhSeconds();
+  result.warnings = parts.warnings();
+  result.stats =
+      parts.renderer().render(parts.sinkFor(*result.film), control.progress, control.cancel);
   return result;
+}
+
+std::optional<std::int64_t> inputTimestamp(const scene::Scene& scene,
+                                           const std::vector<std::filesystem::path>& files) {
+  if (const char* epoch = std::getenv("SOURCE_DATE_EPOCH"); epoch != nullptr && *epoch != 0) {
+    char* end = nullptr;
+    const long long seconds = std::strtoll(epoch, &end, 10);
+    if (end != nullptr && *end == 0 && seconds >= 0) return seconds;
+  }
+  std::optional<std::int64_t> newest;
+  auto consider = [&](const std::filesystem::path& p) {
+    struct stat st {};
+    if (p.empty() || ::stat(p.c_str(), &st) != 0) return;
+    newest = std::max<std::int64_t>(newest.value_or(0), st.st_mtime);
+  };
+  consider(scene.sourcePath);
+  for (const std::filesystem::path& f : files) consider(f);
+  return newest;
 }
 
 ImageMetadata metadataFor(const PreparedFrame& frame) {
   ImageMetadata m;
+  const std::vector<std::filesystem::path> dataFiles = scene::dataFilesOf(frame.resolved);
+  m.timestamp = inputTimestamp(frame.resolved, dataFiles);
   m.version = kVersion;
   m.sceneSha256 = sha256Hex(frame.resolved.sourceText);
   m.resolvedScene = scene::toToml(frame.resolved);
   m.seed = frame.resolved.seed;
+  // The data files' hashes, one "<sha256>  <path>" line each (sha256sum's format, so
+  // `sha256sum -c` reads it too), for `glyphtrace verify`. A --frames run hashes the same files
+  // for many frames (a displacement reads timesteps 0 to k), so each file is hashed once per
+  // process while its size and modification time stay the same.
+  struct Hashed {
+    std::uintmax_t size;
+    std::filesystem::file_time_type modified;
+    std::string hex;
+  };
+  static std::mutex cacheMutex;
+  static std::map<std::filesystem::path, Hashed> cache;
+  std::string lines;
+  for (const std::filesystem::path& file : dataFiles) {
+    const std::uintmax_t size = std::filesystem::file_size(file);
+    const std::filesystem::file_time_type modified = std::filesystem::last_write_time(file);
+    std::string hex;
+    {
+      const std::lock_guard lock(cacheMutex);
+      if (const auto it = cache.find(file);
+          it != cache.end() && it->second.size == size && it->second.modified == modified)
+        hex = it->second.hex;
+    }
+    if (hex.empty()) {
+      hex = sha256FileHex(file);
+      const std::lock_guard lock(cacheMutex);
+      cache[file] = {size, modified, hex};
+    }
+    lines.append(lines.empty() ? "" : "\n").append(hex).append("  ").append(file.string());
+  }
+  if (!lines.empty()) m.extra.emplace_back("data_files", lines);
   return m;
 }
 

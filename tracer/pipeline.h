@@ -61,6 +61,7 @@ struct RenderControl {
   std::optional<int> tileSize;  // overrides output.tile_size (scheduling only)
   std::optional<glm::ivec2> onlyPixel;
   std::optional<int> onlySample;
+  bool aovs = true;  // depth, normal and id (RenderSettings::aovs): EXR files only
   std::function<void(const RenderProgress&)> progress;
   const std::atomic<bool>* cancel = nullptr;
 };
@@ -76,12 +77,39 @@ struct RenderResult {
 // Throws scene::SceneError when the glyphs have one constant colour (nothing to explain).
 std::optional<ColorbarSpec> colorbarSpecFor(const scene::Scene& resolved);
 
+// Everything one frame's render needs, built once: the Embree scene, camera, integrator and
+// renderer, and the rasterised legend. Shared by renderFrame (an image in memory), renderToFile
+// (tracer/render_job.h, streamed to disk) and the MPI ranks.
+class FrameRenderer {
+ public:
+  FrameRenderer(const PreparedFrame& frame, const RenderControl& control);
+  ~FrameRenderer();
+  const Renderer& renderer() const;
+  // The sink that tiles pass through on their way to `next`: the legend composited, if any.
+  TileSink& sinkFor(TileSink& next);
+  double bvhSeconds() const;
+  const std::vector<std::string>& warnings() const;
+  int tileSize() const;
+
+ private:
+  struct Parts;
+  std::unique_ptr<Parts> parts_;
+};
+
+// The image file's layout from the resolved scene: pixel type, alpha, tiles, resolution.
+OutputOptions outputOptionsFor(const scene::Scene& resolved, int tileSize);
+
 // Renders the frame; with [colorbar], the legend is rasterised first (so a bad font fails
 // before the render) and composited into each tile as it leaves the renderer.
 RenderResult renderFrame(const PreparedFrame& frame, const RenderControl& control);
 
 // The legend as SVG, for [colorbar] svg = "...", laid out as for the frame's image size.
 std::string colorbarSvgFor(const PreparedFrame& frame);
+
+// The image's DateTime: $SOURCE_DATE_EPOCH when set (the reproducible-builds convention), else
+// the newest modification time of the scene file and `files`; nullopt when none can be read.
+std::optional<std::int64_t> inputTimestamp(const scene::Scene& scene,
+                                           const std::vector<std::filesystem::path>& files = {});
 
 // Provenance for the image file: version, scene hash, resolved scene and seed.
 ImageMetadata metadataFor(const PreparedFrame& frame);

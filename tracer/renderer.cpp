@@ -1,11 +1,12 @@
 #include "tracer/renderer.h"
 
+#include <algorithm>
 #include <chrono>
+#include <exception>
 #include <limits>
 #include <mutex>
+#include <thread>
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
@@ -58,8 +59,11 @@ PixelResult Renderer::renderPixel(int x, int y, std::uint64_t* rays,
 
   // AOVs come from the ray through the pixel centre: an id or a depth cannot be averaged.
   const geometry::Ray centreRay = camera_.generateRay(centre);
-  const auto hit = integrator_.sceneHit(centreRay);
-  ++traced;
+  std::optional<TraceHit> hit;
+  if (settings_.aovs) {
+    hit = integrator_.sceneHit(centreRay);
+    ++traced;
+  }
   if (hit) {
     const glm::vec3 p = centreRay.origin + hit->t * centreRay.direction;
     result.depth = camera_.depth(p);
@@ -74,61 +78,93 @@ PixelResult Renderer::renderPixel(int x, int y, std::uint64_t* rays,
   return result;
 }
 
+std::vector<TileRect> Renderer::tiles() const {
+  return makeTiles(settings_.width, settings_.height, settings_.tileSize);
+}
+
+int Renderer::workerCount() const {
+  if (settings_.threads > 0) return settings_.threads;
+  return std::max(1, tbb::this_task_arena::max_concurrency());
+}
+
+TileBuffer Renderer::renderTile(const TileRect& rect, std::uint64_t* rays) const {
+  TileBuffer buffer{rect, {}};
+  buffer.pixels.resize(static_cast<std::size_t>(rect.area()));
+  for (int y = rect.y0; y < rect.y1; ++y) {
+    for (int x = rect.x0; x < rect.x1; ++x) {
+      PixelResult& out =
+          buffer.pixels[static_cast<std::size_t>(y - rect.y0) * rect.width() + (x - rect.x0)];
+      if (settings_.onlyPixel && *settings_.onlyPixel != glm::ivec2(x, y)) {
+        out = PixelResult{glm::vec4(0.0f), std::numeric_limits<float>::infinity(), glm::vec3(0.0f),
+                          1.0f, kBackgroundId};
+        continue;
+      }
+      out = renderPixel(x, y, rays, settings_.onlySample);
+    }
+  }
+  return buffer;
+}
+
 RenderStats Renderer::render(TileSink& sink,
                              const std::function<void(const RenderProgress&)>& progress,
                              const std::atomic<bool>* cancel) const {
+  RenderJob job;
+  job.sink = &sink;
+  job.progress = progress;
+  job.cancel = cancel;
+  return render(job);
+}
+
+RenderStats Renderer::render(const RenderJob& job) const {
   const auto start = std::chrono::steady_clock::now();
-  const std::vector<TileRect> tiles =
-      makeTiles(settings_.width, settings_.height, settings_.tileSize);
+  const std::vector<TileRect> rects = tiles();
+  TileQueue ownQueue(rects.size());
+  TileQueue& queue = job.queue != nullptr ? *job.queue : ownQueue;
   std::atomic<std::uint64_t> totalRays{0};
   std::atomic<std::size_t> tilesDone{0};
   std::atomic<bool> stopped{false};
   std::mutex progressMutex;
+  std::exception_ptr failure;
+  std::mutex failureMutex;
 
-  const int threads = settings_.threads > 0 ? settings_.threads : tbb::task_arena::automatic;
-  tbb::task_arena arena(threads);
-  arena.execute([&] {
-    tbb::parallel_for(
-        tbb::blocked_range<std::size_t>(0, tiles.size(), 1),
-        [&](const tbb::blocked_range<std::size_t>& range) {
-          for (std::size_t t = range.begin(); t != range.end(); ++t) {
-            if (cancel != nullptr && cancel->load(std::memory_order_relaxed)) {
-              stopped = true;
-              return;
-            }
-            const TileRect& rect = tiles[t];
-            TileBuffer buffer{rect, {}};
-            buffer.pixels.resize(static_cast<std::size_t>(rect.area()));
-            std::uint64_t rays = 0;
-            for (int y = rect.y0; y < rect.y1; ++y) {
-              for (int x = rect.x0; x < rect.x1; ++x) {
-                PixelResult& out =
-                    buffer.pixels[static_cast<std::size_t>(y - rect.y0) * rect.width() +
-                                  (x - rect.x0)];
-                if (settings_.onlyPixel && *settings_.onlyPixel != glm::ivec2(x, y)) {
-                  out = PixelResult{glm::vec4(0.0f), std::numeric_limits<float>::infinity(),
-                                    glm::vec3(0.0f), 1.0f, kBackgroundId};
-                  continue;
-                }
-                out = renderPixel(x, y, &rays, settings_.onlySample);
-              }
-            }
-            sink.consume(buffer);
-            totalRays += rays;
-            const std::size_t done = ++tilesDone;
-            if (progress) {
-              std::lock_guard lock(progressMutex);
-              progress({done, tiles.size(), totalRays.load()});
-            }
-          }
-        },
-        tbb::simple_partitioner());
-  });
+  auto work = [&] {
+    try {
+      while (true) {
+        if (job.cancel != nullptr && job.cancel->load(std::memory_order_relaxed)) {
+          stopped = true;
+          queue.close();
+          return;
+        }
+        const std::optional<std::size_t> t = queue.next();
+        if (!t) return;
+        std::uint64_t rays = 0;
+        if (!job.skip || !job.skip(*t)) job.sink->consume(renderTile(rects[*t], &rays));
+        totalRays += rays;
+        const std::size_t done = ++tilesDone;
+        if (job.progress) {
+          std::lock_guard lock(progressMutex);
+          job.progress({done, rects.size(), totalRays.load()});
+        }
+      }
+    } catch (...) {
+      std::lock_guard lock(failureMutex);
+      if (!failure) failure = std::current_exception();
+      queue.close();
+    }
+  };
+  // Plain threads, not TBB tasks: a worker may block in the queue while the window is full,
+  // and a blocked TBB worker could be the one another task is waiting to be scheduled on.
+  std::vector<std::thread> workers;
+  const int count = workerCount();
+  for (int i = 1; i < count; ++i) workers.emplace_back(work);
+  work();
+  for (std::thread& w : workers) w.join();
+  if (failure) std::rethrow_exception(failure);
 
   RenderStats stats;
   stats.rays = totalRays.load();
   stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  stats.cancelled = stopped.load() || (cancel != nullptr && cancel->load());
+  stats.cancelled = stopped.load() || (job.cancel != nullptr && job.cancel->load());
   return stats;
 }
 
