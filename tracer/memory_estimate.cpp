@@ -17,9 +17,6 @@ namespace gt::tracer {
 namespace {
 
 constexpr std::size_t kCheckpointIndexBytesPerTile = sizeof(std::int64_t) + sizeof(std::uint32_t);
-// A scanline file holds the strip being filled and, at most, the next one started early by the
-// workers running ahead.
-constexpr std::size_t kScanlineStripsHeld = 2;
 constexpr double kKiB = 1024.0;
 
 std::size_t fieldBytes(const scene::VectorField& f) {
@@ -59,10 +56,13 @@ std::string MemoryEstimate::describe() const {
 std::size_t imageBufferBytes(const ImageLayout& l) {
   const std::size_t tilePixels = static_cast<std::size_t>(l.tileSize) * l.tileSize;
   if (l.tiled) return l.windowTiles * tilePixels * l.filePixelBytes;
+  // Every strip the window reaches into may have started: a strip each tilesX tiles of the
+  // window, and the one being written.
+  const std::size_t tilesX = static_cast<std::size_t>((l.width + l.tileSize - 1) / l.tileSize);
+  const std::size_t tilesY = static_cast<std::size_t>((l.height + l.tileSize - 1) / l.tileSize);
   const std::size_t strip = static_cast<std::size_t>(l.width) * l.tileSize * l.filePixelBytes;
-  const std::size_t stripsHeld =
-      std::min<std::size_t>(kScanlineStripsHeld, (l.height + l.tileSize - 1) / l.tileSize);
-  return strip * stripsHeld;
+  const std::size_t reached = (l.windowTiles + tilesX - 1) / std::max<std::size_t>(tilesX, 1) + 1;
+  return strip * std::min(reached, tilesY);
 }
 
 MemoryEstimate estimateMemory(const PreparedFrame& frame, const ImageLayout& l) {
@@ -152,6 +152,7 @@ void checkMemory(const MemoryEstimate& e, const PreparedFrame& frame, const Imag
   if (!l.tiled && other < budget) {
     ImageLayout tiled = l;
     tiled.tiled = true;
+    // The smallest window that keeps the workers busy (tracer/render_job.cpp).
     tiled.windowTiles = std::max<std::size_t>(2 * static_cast<std::size_t>(l.threads), 4);
     const std::size_t small = imageBufferBytes(tiled);
     if (other + small <= budget)

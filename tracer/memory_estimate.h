@@ -6,7 +6,7 @@
 // |-------------|--------------------------------------------------------------------------|
 // | data        | the frame's field and glyph set, already resident (exact)                |
 // | bvh         | kBvhPeakBytesPerGlyph per glyph (twice with halos), per triangle, segment|
-// | image       | tiled: the tile window; scanline: strips of the tiles' height            |
+// | image       | tiled: the tile window; scanline: every strip the window reaches into    |
 // | workers     | one tile of PixelResults per worker thread                               |
 // | checkpoint  | its tile index, 12 bytes per tile                                        |
 //
