@@ -275,7 +275,7 @@ RenderResult renderFrame(const PreparedFrame& frame, const RenderControl& contro
   return result;
 }
 
-std::optional<std::int64_t> inputTimestamp(const scene::Scene& scene,
+std::int64_t inputTimestamp(const scene::Scene& scene,
                                            const std::vector<std::filesystem::path>& files) {
   if (const char* epoch = std::getenv("SOURCE_DATE_EPOCH"); epoch != nullptr && *epoch != 0) {
     char* end = nullptr;
@@ -290,7 +290,8 @@ std::optional<std::int64_t> inputTimestamp(const scene::Scene& scene,
   };
   consider(scene.sourcePath);
   for (const std::filesystem::path& f : files) consider(f);
-  return newest;
+  // A scene built in code from no file has no time of its own: the epoch, never the clock.
+  return newest.value_or(0);
 }
 
 ImageMetadata metadataFor(const PreparedFrame& frame) {
