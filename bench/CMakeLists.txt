@@ -54,3 +54,19 @@ if(GLYPHTRACE_BUILD_TESTS)
   add_test(NAME bench_preview_quick COMMAND bench_preview --quick)
   set_tests_properties(bench_preview_quick PROPERTIES LABELS bench TIMEOUT 120)
 endif()
+
+add_executable(bench_print bench_print.cpp)
+target_link_libraries(bench_print PRIVATE gt_tracer)
+# The rss part runs the glyphtrace binary as a child: build it first and tell the benchmark where.
+add_dependencies(bench_print glyphtrace)
+target_compile_definitions(bench_print PRIVATE GT_GLYPHTRACE_BINARY="$<TARGET_FILE:glyphtrace>")
+
+# A CI-sized run (about 10 s: 1024² and 2048² prints, 1024² of tiles, a 75 x 38 x 10 TeraShake): it
+# fails when a child render fails, when its peak RSS exceeds the memory estimate or grows with the
+# image, when a streamed file's pixels differ from the whole film's, or when a TeraShake point
+# gives no glyph or its tiles change with the thread count. docs/performance.md has the full-size
+# figures ("Wall prints").
+if(GLYPHTRACE_BUILD_TESTS)
+  add_test(NAME bench_print_quick COMMAND bench_print --quick)
+  set_tests_properties(bench_print_quick PROPERTIES LABELS bench TIMEOUT 120)
+endif()
