@@ -276,7 +276,7 @@ RenderResult renderFrame(const PreparedFrame& frame, const RenderControl& contro
 }
 
 std::int64_t inputTimestamp(const scene::Scene& scene,
-                                           const std::vector<std::filesystem::path>& files) {
+                            const std::vector<std::filesystem::path>& files) {
   if (const char* epoch = std::getenv("SOURCE_DATE_EPOCH"); epoch != nullptr && *epoch != 0) {
     char* end = nullptr;
     const long long seconds = std::strtoll(epoch, &end, 10);

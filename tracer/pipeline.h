@@ -109,7 +109,7 @@ std::string colorbarSvgFor(const PreparedFrame& frame);
 // The image's DateTime: $SOURCE_DATE_EPOCH when set (the reproducible-builds convention), else
 // the newest modification time of the scene file and `files`; 0 (1970) when there are none.
 std::int64_t inputTimestamp(const scene::Scene& scene,
-                                           const std::vector<std::filesystem::path>& files = {});
+                            const std::vector<std::filesystem::path>& files = {});
 
 // Provenance for the image file: version, scene hash, resolved scene and seed.
 ImageMetadata metadataFor(const PreparedFrame& frame);
