@@ -87,6 +87,29 @@ void setVec3(const GlProgram& p, const char* name, const glm::vec3& v) {
   glUniform3f(p.uniform(name), v.x, v.y, v.z);
 }
 
+}  // namespace
+
+void setShapeUniforms(const GlProgram& program, const tracer::GlyphGeometryParams& p) {
+  glUniform1i(program.uniform("uShape"), static_cast<int>(p.shape));
+  glUniform1f(program.uniform("uEllipsoidRatio"), p.ellipsoidRatio);
+  glUniform1f(program.uniform("uCometHeadRatio"), p.cometHeadRatio);
+  glUniform1f(program.uniform("uArrowShaftRatio"), p.arrowShaftRatio);
+  glUniform1f(program.uniform("uArrowHeadLengthRatio"), p.arrowHeadLengthRatio);
+  glUniform1f(program.uniform("uArrowHeadRadiusRatio"), p.arrowHeadRadiusRatio);
+  glUniform1i(program.uniform("uArrowBaseAtCentre"), p.arrowBaseAtCentre ? 1 : 0);
+  glUniform1f(program.uniform("uTriglyphRadiusRatio"), p.triglyphRadiusRatio);
+  glUniform1f(program.uniform("uTriglyphTaper"), p.triglyphTaper);
+  glUniform1f(program.uniform("uTwigLengthScale"), p.twigLengthScale);
+  glUniform1f(program.uniform("uTwigRadiusRatio"), p.twigRadiusRatio);
+  // Squares face the camera as the tracer's SquareTraits::make has them face it.
+  glUniform1i(program.uniform("uSquareFacesDirection"), p.squaresFaceDirection ? 1 : 0);
+  setVec3(program, "uSquareEye", p.eye);
+  setVec3(program, "uSquareTowardsViewer", p.towardsViewer);
+  setVec3(program, "uSquareCameraUp", p.cameraUp);
+}
+
+namespace {
+
 // The context program with the frame's camera and lighting.
 void useContextProgram(const ContextRenderer& context, const PreviewView& view,
                        const tracer::ShadingSettings& shading) {
@@ -354,22 +377,7 @@ void PreviewRenderer::render(const scene::Scene& resolved, int imageWidth, int i
   glUniform1f(g.uniform("uHalfHeight"), view_.halfHeight);
   glUniform1i(g.uniform("uOrthographic"), view_.orthographic ? 1 : 0);
   glUniform2f(g.uniform("uViewport"), static_cast<float>(width), static_cast<float>(height));
-  glUniform1i(g.uniform("uShape"), static_cast<int>(params.shape));
-  glUniform1f(g.uniform("uEllipsoidRatio"), params.ellipsoidRatio);
-  glUniform1f(g.uniform("uCometHeadRatio"), params.cometHeadRatio);
-  glUniform1f(g.uniform("uArrowShaftRatio"), params.arrowShaftRatio);
-  glUniform1f(g.uniform("uArrowHeadLengthRatio"), params.arrowHeadLengthRatio);
-  glUniform1f(g.uniform("uArrowHeadRadiusRatio"), params.arrowHeadRadiusRatio);
-  glUniform1i(g.uniform("uArrowBaseAtCentre"), params.arrowBaseAtCentre ? 1 : 0);
-  glUniform1f(g.uniform("uTriglyphRadiusRatio"), params.triglyphRadiusRatio);
-  glUniform1f(g.uniform("uTriglyphTaper"), params.triglyphTaper);
-  glUniform1f(g.uniform("uTwigLengthScale"), params.twigLengthScale);
-  glUniform1f(g.uniform("uTwigRadiusRatio"), params.twigRadiusRatio);
-  // Squares face the camera as the tracer's SquareTraits::make has them face it.
-  glUniform1i(g.uniform("uSquareFacesDirection"), params.squaresFaceDirection ? 1 : 0);
-  setVec3(g, "uSquareEye", params.eye);
-  setVec3(g, "uSquareTowardsViewer", params.towardsViewer);
-  setVec3(g, "uSquareCameraUp", params.cameraUp);
+  setShapeUniforms(g, params);
   // Halos: the same shell as the tracer's (tracer/embree_scene.cpp haloScale).
   glUniform1i(g.uniform("uHalo"), params.halo ? 1 : 0);
   glUniform1f(g.uniform("uHaloScale"),

@@ -50,6 +50,11 @@ struct PreviewView {
 // gtBoundingRadius (preview/shaders/shapes.glsl), which sizes each billboard.
 float boundingRadius(const tracer::GlyphGeometryParams& params, float size, float magnitude);
 
+// Sets the shape uniforms of preview/shaders/shapes.glsl (uShape, the ratios, the squares'
+// facing) on the bound program `program` from the tracer's parameters: one place for the
+// renderer and the shape-twin tests.
+void setShapeUniforms(const GlProgram& program, const tracer::GlyphGeometryParams& params);
+
 // `lower`/`upper` bound what is drawn; the near and far planes are fitted to them (depth
 // precision), never cutting into them.
 PreviewView viewFor(const scene::Scene& resolved, int width, int height, const glm::vec3& lower,

@@ -361,25 +361,6 @@ TEST(Preview, TexturesMatchTheirCppTwins) {
 
 // --- the shapes: gtIntersectGlyph against the tracer's own kernels
 
-// The shape uniforms as PreviewRenderer::render sets them.
-void setShapeUniforms(const GlProgram& g, const tracer::GlyphGeometryParams& p) {
-  glUniform1i(g.uniform("uShape"), static_cast<int>(p.shape));
-  glUniform1f(g.uniform("uEllipsoidRatio"), p.ellipsoidRatio);
-  glUniform1f(g.uniform("uCometHeadRatio"), p.cometHeadRatio);
-  glUniform1f(g.uniform("uArrowShaftRatio"), p.arrowShaftRatio);
-  glUniform1f(g.uniform("uArrowHeadLengthRatio"), p.arrowHeadLengthRatio);
-  glUniform1f(g.uniform("uArrowHeadRadiusRatio"), p.arrowHeadRadiusRatio);
-  glUniform1i(g.uniform("uArrowBaseAtCentre"), p.arrowBaseAtCentre ? 1 : 0);
-  glUniform1f(g.uniform("uTriglyphRadiusRatio"), p.triglyphRadiusRatio);
-  glUniform1f(g.uniform("uTriglyphTaper"), p.triglyphTaper);
-  glUniform1f(g.uniform("uTwigLengthScale"), p.twigLengthScale);
-  glUniform1f(g.uniform("uTwigRadiusRatio"), p.twigRadiusRatio);
-  glUniform1i(g.uniform("uSquareFacesDirection"), p.squaresFaceDirection ? 1 : 0);
-  setVec3(g, "uSquareEye", p.eye);
-  setVec3(g, "uSquareTowardsViewer", p.towardsViewer);
-  setVec3(g, "uSquareCameraUp", p.cameraUp);
-}
-
 // glyph.frag's use of the shapes: the glyph, else its halo (scale uHaloScale).
 constexpr const char* kShapeMain = R"glsl(
 uniform sampler2D uInput0;  // ray origin
