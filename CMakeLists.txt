@@ -46,12 +46,18 @@ find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(OpenSSL REQUIRED)
 find_package(ZLIB REQUIRED)
-# Distributed rendering (tracer/distributed.h): on when MPI is found, and an MPI-free build
-# still renders everything on one machine.
-find_package(MPI COMPONENTS CXX QUIET)
-option(GLYPHTRACE_MPI "Distributed rendering over MPI" ${MPI_CXX_FOUND})
-if(GLYPHTRACE_MPI AND NOT MPI_CXX_FOUND)
-  message(FATAL_ERROR "GLYPHTRACE_MPI is ON but no MPI was found (Debian: libopenmpi-dev)")
+# Distributed rendering (tracer/distributed.h): on unless turned off, so that a missing MPI is
+# an error to fix (scripts/install-deps.sh) rather than a build that quietly lacks it and a test
+# suite that quietly skips it. An MPI-free build (-DGLYPHTRACE_MPI=OFF) still renders
+# everything on one machine.
+option(GLYPHTRACE_MPI "Distributed rendering over MPI" ON)
+if(GLYPHTRACE_MPI)
+  find_package(MPI COMPONENTS CXX QUIET)
+  if(NOT MPI_CXX_FOUND)
+    message(FATAL_ERROR "No MPI was found for distributed rendering (Debian: libopenmpi-dev "
+                        "openmpi-bin, or run scripts/install-deps.sh); -DGLYPHTRACE_MPI=OFF builds "
+                        "without it")
+  endif()
 endif()
 
 configure_file(cmake/version.h.in ${CMAKE_BINARY_DIR}/generated/glyphtrace/version.h @ONLY)

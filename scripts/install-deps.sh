@@ -1,11 +1,16 @@
 #!/usr/bin/env bash
 # Installs glyphtrace's build and test dependencies from Debian 12's own packages, but only
 # those that are missing, so it is cheap (and needs no network) on a machine that has them.
+# It starts from a minimal Debian 12 (debootstrap --variant=minbase) and installs with
+# --no-install-recommends, so every package that the README's commands need is named here:
+# scripts/fresh-root-check.sh (CI) proves it, and a test that needs a tool from this list fails
+# rather than skips when the tool is missing.
 set -euo pipefail
 
 packages=(
   g++ cmake make pkg-config
   libembree-dev libopenimageio-dev libopenexr-dev libtbb-dev libglm-dev
+  openimageio-tools  # libopenimageio-dev's CMake config names its binaries (/usr/bin/iconvert, ...)
   libtomlplusplus-dev libcli11-dev libgtest-dev libssl-dev
   libcgal-dev        # isosurface mesh processing (geometry/isosurface.cpp)
   fonts-dejavu-core  # colorbar text (tracer/colorbar.cpp)
@@ -16,6 +21,8 @@ packages=(
   zlib1g-dev                                            # the render checkpoint (tracer/checkpoint.cpp)
   openmpi-bin libopenmpi-dev                            # distributed rendering (tracer/distributed.cpp)
   imagemagick                                           # `identify` reads back the DPI in tests
+  python3                                               # the SVG legend test parses with Python's XML parser
+  bsdutils                                              # script(1): the progress-bar test's terminal
 )
 
 missing=()

@@ -446,7 +446,8 @@ TEST(Cli, PlainProgressLinesWhenNotATerminal) {
 
 // On a terminal the progress is a bar redrawn in place. `script` gives the child a pty.
 TEST(Cli, ProgressBarOnATerminal) {
-  if (std::system("command -v script >/dev/null 2>&1") != 0) GTEST_SKIP() << "no script(1)";
+  ASSERT_EQ(std::system("command -v script >/dev/null 2>&1"), 0)
+      << "no script(1) (Debian: bsdutils); run scripts/install-deps.sh";
   TempDir dir;
   const std::string inner = std::string(GT_BINARY) + " render " + quote(kExample) + " -o " +
                             quote((dir / "p.png").string()) +

@@ -471,7 +471,8 @@ TEST(ColorbarSvg, IsWellFormedWithAFullGradient) {
 }
 
 TEST(ColorbarSvg, ParsesWithPythonsXmlParser) {
-  if (!fs::exists("/usr/bin/python3")) GTEST_SKIP() << "/usr/bin/python3 not installed";
+  ASSERT_TRUE(fs::exists("/usr/bin/python3"))
+      << "/usr/bin/python3 not installed (Debian: python3); run scripts/install-deps.sh";
   for (const ColorbarOrientation o :
        {ColorbarOrientation::Vertical, ColorbarOrientation::Horizontal}) {
     ColorbarSpec spec = legendSpec();

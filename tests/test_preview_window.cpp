@@ -357,8 +357,9 @@ std::string readText(const fs::path& path) {
 }
 
 TEST(WindowUnderXvfb, LeftDragOrbitsAndCtrlSSavesTheCamera) {
-  if (!onPath("Xvfb") || !onPath("xdotool"))
-    GTEST_SKIP() << "needs Xvfb and xdotool (Debian: xvfb, xdotool)";
+  // Declared dependencies (scripts/install-deps.sh): missing ones fail, never skip.
+  ASSERT_TRUE(onPath("Xvfb") && onPath("xdotool"))
+      << "needs Xvfb and xdotool (Debian: xvfb, xdotool); run scripts/install-deps.sh";
   const TempDir dir;
   const VirtualDisplay display(dir.path);
   ASSERT_GE(display.number, 0) << "no Xvfb display could be started";
