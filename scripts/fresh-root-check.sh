@@ -72,7 +72,7 @@ if [ "${1:-}" = "--inside" ]; then
   mount_at() {  # mount_at TARGET mount-arguments...
     local target="$1"
     shift
-    mkdir -p "$target"
+    [ -e "$target" ] || mkdir -p "$target"
     mount "$@" "$target"
     mounted+=("$target")
   }
