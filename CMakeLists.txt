@@ -11,12 +11,16 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+# The static libraries are linked into the commands module (tools/command_line.h), a shared
+# object; -fno-semantic-interposition keeps PIC code as fast as the PIE code of an executable
+# (calls within the project are bound locally and inlined as before).
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 option(GLYPHTRACE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(GLYPHTRACE_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(GLYPHTRACE_BUILD_BENCH "Build the benchmark programs" ON)
 
-add_compile_options(-Wall -Wextra -Wpedantic)
+add_compile_options(-Wall -Wextra -Wpedantic -fno-semantic-interposition)
 if(GLYPHTRACE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)

@@ -43,3 +43,11 @@ add_dependencies(test_compare glyphtrace)
 gt_add_test(test_preview_context SOURCES test_preview_context.cpp LIBS gt_preview)
 gt_add_test(test_preview_window SOURCES test_preview_window.cpp LIBS gt_preview_window)
 add_dependencies(test_preview_window glyphtrace)
+
+# The installed layout works on its own (tools/command_line.h: the module is found relative to
+# the executable).
+add_test(NAME Install.RendersFromThePrefix
+  COMMAND ${CMAKE_COMMAND} -DBUILD=${CMAKE_BINARY_DIR} -DPREFIX=${CMAKE_CURRENT_BINARY_DIR}/install-check
+          -DSCENE=${PROJECT_SOURCE_DIR}/examples/quake.toml
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/install_check.cmake)
+set_tests_properties(Install.RendersFromThePrefix PROPERTIES TIMEOUT 300)

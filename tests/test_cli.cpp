@@ -80,6 +80,23 @@ TEST(Cli, VersionHelpAndUsage) {
   EXPECT_EQ(glyphtrace("frobnicate").code, 2);
 }
 
+// --version, --help and usage errors are answered by the command line alone: the commands
+// module, and the ~270 libraries of the image stack behind it, are never loaded
+// (tools/command_line.h). The dynamic loader's own log names every object it opens.
+TEST(Cli, VersionHelpAndUsageErrorsDoNotLoadTheRenderer) {
+  for (const char* args : {"--version", "--help", "render --help", "render", "frobnicate"}) {
+    const RunResult r = gt::test::run("LD_DEBUG=files " + std::string(GT_BINARY) + " " + args);
+    EXPECT_EQ(r.err.find("glyphtrace-commands"), std::string::npos) << args;
+    EXPECT_EQ(r.err.find("libOpenImageIO"), std::string::npos) << args;
+  }
+  // ... while a command to run does load it.
+  const RunResult render =
+      gt::test::run("LD_DEBUG=files " + std::string(GT_BINARY) + " render /nonexistent.toml");
+  EXPECT_EQ(render.code, 1);
+  EXPECT_NE(render.err.find("glyphtrace-commands"), std::string::npos);
+  EXPECT_NE(render.err.find("libOpenImageIO"), std::string::npos);
+}
+
 TEST(Cli, ErrorsNameTheProblemAndLeaveNoFile) {
   TempDir dir;
   const std::string out = " -o " + quote((dir / "out.png").string()) + " --quiet";
@@ -478,9 +495,22 @@ TEST(Cli, InterruptLeavesNoImage) {
           "--samples", "64", static_cast<char*>(nullptr));
     _exit(127);
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
-  kill(pid, SIGINT);
+  // Interrupt once the render is under way (its checkpoint exists), however slow the start on
+  // a loaded machine; a fixed delay raced the scene loading.
+  const fs::path checkpoint = dir / "big.png.gtcheckpoint";
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
   int status = 0;
+  bool exited = false;
+  while (!fs::exists(checkpoint) && std::chrono::steady_clock::now() < deadline) {
+    if (waitpid(pid, &status, WNOHANG) == pid) {
+      exited = true;
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ASSERT_FALSE(exited) << "the render ended before it could be interrupted";
+  ASSERT_TRUE(fs::exists(checkpoint)) << "the render did not start within two minutes";
+  kill(pid, SIGINT);
   waitpid(pid, &status, 0);
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 130);

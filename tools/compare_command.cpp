@@ -13,32 +13,6 @@
 namespace gt::tools {
 namespace fs = std::filesystem;
 
-void addCompareCommand(CLI::App& app, CompareOptions& o) {
-  CLI::App* compare = app.add_subcommand(
-      "compare", "Compare the preview's SSAO with the tracer's true AO: one figure and metrics");
-  compare->add_option("scene", o.scene, "Scene file (TOML)")->required()->check(CLI::ExistingFile);
-  compare
-      ->add_option("-o,--output", o.output,
-                   "The figure: preview | traced | SSAO | true AO | SSAO - true (.png, .tif, .exr)")
-      ->required();
-  compare->add_option("--json", o.json, "Also write the metrics to this JSON file");
-  compare->add_option("--width", o.width, "Shorthand for --set output.width=W")
-      ->check(CLI::PositiveNumber);
-  compare->add_option("--height", o.height, "Shorthand for --set output.height=H")
-      ->check(CLI::PositiveNumber);
-  compare
-      ->add_option("--supersample", o.supersample,
-                   "The preview's K x K samples per pixel, box-filtered (default 2)")
-      ->check(CLI::Range(1, 8));
-  compare->add_option("--bins", o.bins, "Depth bins of the error (default 8)")
-      ->check(CLI::Range(1, 1000));
-  compare->add_option("--threads", o.threads, "Tracer threads (0 = all cores)")
-      ->check(CLI::NonNegativeNumber);
-  compare->add_option("--set", o.sets,
-                      "Override a scene key: --set preview.ssao.method=thesis (repeatable)");
-  compare->add_flag("--quiet", o.quiet, "No metrics on stdout, no summary on stderr");
-}
-
 int runCompare(const CompareOptions& o) {
   try {
     // Both renderers box-filter, so what differs is the occlusion, not the pixel filters;

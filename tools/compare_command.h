@@ -6,8 +6,6 @@
 #include <string>
 #include <vector>
 
-#include <CLI/CLI.hpp>
-
 namespace gt::tools {
 
 struct CompareOptions {
@@ -21,8 +19,6 @@ struct CompareOptions {
   std::vector<std::string> sets;
   bool quiet = false;
 };
-
-void addCompareCommand(CLI::App& app, CompareOptions& options);
 
 // Exit codes: 0 success, 1 bad input (scene, output paths, AO off) or a failed render.
 int runCompare(const CompareOptions& options);

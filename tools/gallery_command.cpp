@@ -72,19 +72,6 @@ class CellSink final : public tracer::TileSink {
 
 }  // namespace
 
-void addGalleryCommand(CLI::App& app, GalleryOptions& o) {
-  CLI::App* g = app.add_subcommand(
-      "gallery", "Render every glyph shape (rows) x every texture (columns), with halos and AO");
-  g->add_option("-o,--output", o.output, "Output image")->capture_default_str();
-  g->add_option("--cell", o.cell, "Cell size in pixels")->check(CLI::Range(16, 4096));
-  g->add_option("--samples", o.samples, "Camera samples per pixel")->check(CLI::Range(1, 4096));
-  g->add_option("--ao-samples", o.aoSamples, "AO rays per camera sample")
-      ->check(CLI::Range(0, 4096));
-  g->add_option("--threads", o.threads, "Worker threads; 0 = all cores")
-      ->check(CLI::Range(0, 4096));
-  g->add_flag("-q,--quiet", o.quiet, "No progress output");
-}
-
 int runGallery(const GalleryOptions& o) {
   try {
     const std::filesystem::path out = std::filesystem::absolute(o.output);

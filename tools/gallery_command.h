@@ -5,8 +5,6 @@
 #include <optional>
 #include <string>
 
-#include <CLI/CLI.hpp>
-
 namespace gt::tools {
 
 struct GalleryOptions {
@@ -18,7 +16,6 @@ struct GalleryOptions {
   bool quiet = false;
 };
 
-void addGalleryCommand(CLI::App& app, GalleryOptions& options);
 int runGallery(const GalleryOptions& options);
 
 }  // namespace gt::tools

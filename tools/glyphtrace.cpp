@@ -1,40 +1,50 @@
 // glyphtrace: publication-quality ray-traced pictures of vector fields drawn as glyphs.
+//
+// This executable parses the command line and then loads the commands module that does the
+// work, so that --help, --version and usage errors cost no dynamic loading of the rendering
+// stack (tools/command_line.h says why).
+#include <dlfcn.h>
+
 #include <cstdio>
+#include <filesystem>
+#include <string>
+#include <system_error>
 
-#include <CLI/CLI.hpp>
+#include "tools/command_line.h"
 
-#include "glyphtrace/version.h"
-#include "tools/compare_command.h"
-#include "tools/gallery_command.h"
-#include "tools/preview_command.h"
-#include "tools/render_command.h"
-#include "tools/verify_command.h"
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path commandsModulePath() {
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  const fs::path bin = ec ? fs::path(".") : exe.parent_path();
+  return (bin / GT_COMMANDS_MODULE_DIR / gt::tools::kCommandsModuleName).lexically_normal();
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"glyphtrace: ray-traced glyph renderings of vector fields"};
-  app.set_version_flag("--version", std::string("glyphtrace ") + gt::kVersion);
-  app.require_subcommand(1);
-  gt::tools::RenderOptions render;
-  gt::tools::addRenderCommand(app, render);
-  gt::tools::GalleryOptions gallery;
-  gt::tools::addGalleryCommand(app, gallery);
-  gt::tools::PreviewOptions preview;
-  gt::tools::addPreviewCommand(app, preview);
-  gt::tools::CompareOptions compare;
-  gt::tools::addCompareCommand(app, compare);
-  gt::tools::VerifyOptions verify;
-  gt::tools::addVerifyCommand(app, verify);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    // Help and version are successes; every other parse failure is bad usage.
-    return code == 0 ? 0 : 2;
+  const gt::tools::ParsedCommandLine parsed = gt::tools::parseCommandLine(argc, argv);
+  if (!parsed.command) return parsed.exitCode;
+
+  const fs::path module = commandsModulePath();
+  // RTLD_GLOBAL: OpenMPI loads its own components with dlopen, and they resolve libmpi's
+  // symbols through the global scope.
+  void* handle = dlopen(module.c_str(), RTLD_NOW | RTLD_GLOBAL);
+  if (handle == nullptr) {
+    std::fprintf(stderr, "glyphtrace: error: cannot load the commands module %s: %s\n",
+                 module.c_str(), dlerror());
+    return 1;
   }
-  if (app.got_subcommand("render")) return gt::tools::runRender(render);
-  if (app.got_subcommand("gallery")) return gt::tools::runGallery(gallery);
-  if (app.got_subcommand("preview")) return gt::tools::runPreview(preview);
-  if (app.got_subcommand("compare")) return gt::tools::runCompare(compare);
-  if (app.got_subcommand("verify")) return gt::tools::runVerify(verify);
-  return 2;
+  using RunCommand = int (*)(const gt::tools::Command*);
+  auto* run = reinterpret_cast<RunCommand>(dlsym(handle, gt::tools::kRunCommandSymbol));
+  if (run == nullptr) {
+    std::fprintf(stderr, "glyphtrace: error: %s has no %s: %s\n", module.c_str(),
+                 gt::tools::kRunCommandSymbol, dlerror());
+    return 1;
+  }
+  // The module stays loaded until exit: its threads and static objects outlive this call.
+  return run(&*parsed.command);
 }

@@ -13,24 +13,6 @@
 namespace gt::tools {
 namespace fs = std::filesystem;
 
-void addPreviewCommand(CLI::App& app, PreviewOptions& o) {
-  CLI::App* preview = app.add_subcommand(
-      "preview", "Show a scene in the OpenGL preview (ray-cast glyph impostors, SSAO)");
-  preview->add_option("scene", o.scene, "Scene file (TOML)")->required()->check(CLI::ExistingFile);
-  preview->add_option("--offscreen", o.offscreen,
-                      "Render one frame headless (EGL) to this image instead of opening a window");
-  preview->add_option("--width", o.width, "Shorthand for --set output.width=W")
-      ->check(CLI::PositiveNumber);
-  preview->add_option("--height", o.height, "Shorthand for --set output.height=H")
-      ->check(CLI::PositiveNumber);
-  preview
-      ->add_option("--supersample", o.supersample,
-                   "Offscreen: render K × K samples per pixel and box-filter them (default 2)")
-      ->check(CLI::Range(1, 8));
-  preview->add_option("--set", o.sets, "Override a scene key: --set camera.fov=30 (repeatable)");
-  preview->add_flag("--quiet", o.quiet, "No progress or summary on stderr");
-}
-
 int runPreview(const PreviewOptions& o) {
   try {
     std::vector<scene::Override> overrides;

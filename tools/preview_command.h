@@ -7,8 +7,6 @@
 #include <string>
 #include <vector>
 
-#include <CLI/CLI.hpp>
-
 namespace gt::tools {
 
 struct PreviewOptions {
@@ -19,8 +17,6 @@ struct PreviewOptions {
   std::vector<std::string> sets;
   bool quiet = false;
 };
-
-void addPreviewCommand(CLI::App& app, PreviewOptions& options);
 
 // Exit codes: 0 success, 1 bad input or a GL failure (named), 2 bad usage.
 int runPreview(const PreviewOptions& options);

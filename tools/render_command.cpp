@@ -8,6 +8,8 @@
 #include <fstream>
 #include <stdexcept>
 
+#include <CLI/CLI.hpp>
+
 #include "scene/field_reader.h"
 #include "scene/file_series.h"
 #include "scene/scene_parser.h"
@@ -125,52 +127,6 @@ std::string frameFileName(const std::string& pattern, std::int64_t timestep) {
                                 " has no frame number; allowed: a printf pattern such as "
                                 "out_%04d.png (the number is the timestep)");
   return parsed.format(timestep);
-}
-
-void addRenderCommand(CLI::App& app, RenderOptions& o) {
-  CLI::App* render = app.add_subcommand("render", "Ray-trace a scene file to an image");
-  render->add_option("SCENE", o.scene, "Scene file (TOML)")->required();
-  render->add_option("-o,--output", o.output,
-                     "Output image (.png, .tif, .tiff, .exr); default: output.file of the scene");
-  render->add_option("--width", o.width, "Image width in pixels (output.width)")
-      ->check(CLI::Range(1, 65536));
-  render->add_option("--height", o.height, "Image height in pixels (output.height)")
-      ->check(CLI::Range(1, 65536));
-  render->add_option("--samples", o.samples, "Camera samples per pixel (output.samples)")
-      ->check(CLI::Range(1, 65536));
-  render
-      ->add_option("--threads", o.threads,
-                   "Worker threads; 0 = all cores (never changes the image)")
-      ->check(CLI::Range(0, 4096));
-  render->add_option("--tile-size", o.tileSize, "Tile edge in pixels (never changes the image)")
-      ->check(CLI::Range(1, 4096));
-  render->add_option("--set", o.sets, "Override a scene key: --set camera.fov=30 (repeatable)")
-      ->type_name("KEY=VALUE");
-  render
-      ->add_option("--frames", o.frames,
-                   "Render timesteps A to B (every STEP-th) to -o out_%04d.png; each frame is "
-                   "the still of its timestep")
-      ->type_name("A:B[:STEP]");
-  render->add_flag("-q,--quiet", o.quiet, "No progress output");
-  render->add_option("--pixel", o.pixel, "Debug: render only pixel X,Y (others stay empty)")
-      ->type_name("X,Y");
-  render->add_option("--sample", o.sample, "Debug: with --pixel, render only this sample index")
-      ->check(CLI::NonNegativeNumber);
-  render->add_flag("--resume", o.resume,
-                   "Continue an interrupted render from its checkpoint (OUT.gtcheckpoint); the "
-                   "image is byte-identical to an uninterrupted one. With --frames, frames "
-                   "already written are skipped");
-  render->add_flag("--no-checkpoint", o.noCheckpoint,
-                   "Keep no checkpoint of finished tiles (an interrupted render starts over)");
-  render
-      ->add_option("--tile-cache", o.tileCache,
-                   "Memory for finished tiles waiting to be written (default 256MiB)")
-      ->type_name("SIZE");
-  render
-      ->add_option("--max-memory", o.maxMemory,
-                   "Refuse a render estimated to need more than this (default: the memory "
-                   "available)")
-      ->type_name("SIZE");
 }
 
 int runRender(const RenderOptions& o) {

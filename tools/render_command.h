@@ -7,8 +7,6 @@
 #include <string>
 #include <vector>
 
-#include <CLI/CLI.hpp>
-
 namespace gt::tools {
 
 struct RenderOptions {
@@ -40,8 +38,6 @@ FrameRange parseFrameRange(const std::string& text);
 // `pattern` with its one printf integer conversion filled in by `timestep`; throws
 // std::invalid_argument when the pattern has no conversion or more than one.
 std::string frameFileName(const std::string& pattern, std::int64_t timestep);
-
-void addRenderCommand(CLI::App& app, RenderOptions& options);
 
 // Exit codes: 0 success, 1 bad input (scene, data, output path) or failed render, 130 cancelled.
 int runRender(const RenderOptions& options);

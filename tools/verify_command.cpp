@@ -52,7 +52,6 @@ constexpr std::string_view kHashSeparator = "  ";
 // The renderer may run this many rows of tiles ahead of the comparison (the row being compared
 // and the next), so workers seldom wait, and memory holds two rows of tiles, never the image.
 constexpr std::size_t kTileRowsInFlight = 2;
-constexpr int kMaxThreads = 4096;  // as glyphtrace render allows
 // Significant digits that tell neighbouring 8- and 16-bit codes apart (1/65535 ≈ 1.5e-5).
 constexpr int kIntegerCodeDigits = 7;
 constexpr std::size_t kValueText = 64;  // room for any value printed above
@@ -569,35 +568,6 @@ tracer::RenderStats renderChosen(const tracer::Renderer& renderer,
 }
 
 }  // namespace
-
-void addVerifyCommand(CLI::App& app, VerifyOptions& o) {
-  CLI::App* verify = app.add_subcommand(
-      "verify",
-      "Check an image against its provenance: the SHA-256 of its data files, then a re-render "
-      "of every tile (or --sample K of them) compared byte for byte with the file");
-  verify->footer(
-      "Exit status: 0 identical; 1 differs (a pixel, the image size or format, a data file "
-      "missing or changed) or bad input (not a glyphtrace image, unreadable); 2 bad usage.");
-  verify->add_option("IMAGE", o.image, "An image glyphtrace render wrote (.png, .tif, .tiff, .exr)")
-      ->required()
-      ->check(CLI::ExistingFile);
-  CLI::Option* sample =
-      verify
-          ->add_option("--sample", o.sample,
-                       "Re-render only K tiles, drawn at random (default: every tile)")
-          ->type_name("K")
-          ->check(CLI::PositiveNumber);
-  verify
-      ->add_option("--seed", o.seed,
-                   "Seed that draws the --sample tiles (default: random, and printed)")
-      ->type_name("S")
-      ->needs(sample);
-  verify
-      ->add_option("--threads", o.threads,
-                   "Worker threads; 0 = all cores (never changes the image)")
-      ->check(CLI::Range(0, kMaxThreads));
-  verify->add_flag("-q,--quiet", o.quiet, "Print only the verdict, no progress");
-}
 
 int runVerify(const VerifyOptions& o) {
   try {

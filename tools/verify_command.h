@@ -12,8 +12,6 @@
 #include <optional>
 #include <string>
 
-#include <CLI/CLI.hpp>
-
 namespace gt::tools {
 
 struct VerifyOptions {
@@ -23,8 +21,6 @@ struct VerifyOptions {
   int threads = 0;
   bool quiet = false;
 };
-
-void addVerifyCommand(CLI::App& app, VerifyOptions& options);
 
 // Exit codes: 0 identical; 1 differs (pixels, image size or format, a data file missing or
 // changed), or bad input (not a glyphtrace image, unreadable file, a scene that does not parse).

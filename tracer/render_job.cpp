@@ -1,6 +1,9 @@
 #include "tracer/render_job.h"
 
+#include <dlfcn.h>
+
 #include <algorithm>
+#include <cstdio>
 #include <thread>
 
 #include "glyphtrace/version.h"
@@ -35,9 +38,21 @@ std::size_t filePixelBytes(const std::filesystem::path& output, const OutputOpti
 
 const std::string& binaryIdentity() {
   static const std::string identity = [] {
+    // The file that holds this code: the commands module under `glyphtrace`, the executable
+    // itself where the tracer is linked in (tests, benchmarks).
+    Dl_info info{};
+    const bool found = dladdr(reinterpret_cast<const void*>(&binaryIdentity), &info) != 0 &&
+                       info.dli_fname != nullptr && info.dli_fname[0] != '\0';
+    const std::string file = found ? info.dli_fname : "/proc/self/exe";
     try {
-      return sha256FileHex("/proc/self/exe");
-    } catch (const std::exception&) {
+      return sha256FileHex(file);
+    } catch (const std::exception& e) {
+      // A weaker identity, said out loud: a checkpoint of another build with the same version
+      // would now be accepted.
+      std::fprintf(stderr,
+                   "glyphtrace: warning: cannot hash the renderer's binary (%s); checkpoints "
+                   "are identified by the version %s alone\n",
+                   e.what(), kVersion);
       return std::string(kVersion);
     }
   }();

@@ -74,8 +74,9 @@ FileRenderResult renderToFile(const PreparedFrame& frame, const RenderControl& c
 ImageLayout layoutFor(const PreparedFrame& frame, const RenderControl& control,
                       const FileRenderOptions& options, const std::filesystem::path& output);
 
-// SHA-256 of the running executable (/proc/self/exe), computed once: a checkpoint of another
-// build is refused.
+// SHA-256 of the binary that holds the renderer (the commands module, or the executable the
+// tracer is linked into), computed once: a checkpoint of another build is refused. If the file
+// cannot be read it warns and falls back to the version string.
 const std::string& binaryIdentity();
 
 // The checkpoint identity of this frame: its provenance (the resolved scene, seed and data
