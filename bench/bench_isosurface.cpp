@@ -43,7 +43,7 @@
 #include <vector>
 
 #include "geometry/isosurface.h"
-#include "geometry/marching_cubes.h"
+#include "geometry/marching_tetrahedra.h"
 
 namespace {
 

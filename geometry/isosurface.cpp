@@ -85,7 +85,7 @@ class FaceCountStop {
   std::size_t target_;
 };
 
-// Ties put several vertices on one sample (marching_cubes.h). Each zero-length edge between two
+// Ties put several vertices on one sample (marching_tetrahedra.h). Each zero-length edge between two
 // of them is collapsed where that keeps the topology (CGAL::Euler's link condition): the
 // topology-aware counterpart of merging duplicate points, which never glues sheets that only
 // touch. Nothing moves; a collapse removes the (zero-area) triangles on the edge. Collapsing
@@ -149,7 +149,7 @@ Mesh buildMesh(PolygonSoup&& soup, IsosurfaceReport& report) {
   soup.triangles = {};
 
   // The soup is already indexed by grid edge and is an oriented combinatorial manifold unless
-  // missing cells pinched some vertices (marching_cubes.h). Coincident vertices (ties) are
+  // missing cells pinched some vertices (marching_tetrahedra.h). Coincident vertices (ties) are
   // deliberately not merged by position (merge_duplicate_points_in_polygon_soup): that would
   // glue sheets that merely touch, and the pinches it made would need orient_polygon_soup on the
   // whole soup, about 2 s per million triangles; collapseZeroLengthEdges merges them safely
@@ -264,7 +264,7 @@ void smooth(Mesh& mesh, int iterations) {
 }
 
 // A vertex whose triangles all have no area (next to a sample at the isovalue, see
-// marching_cubes.h) gets no normal from CGAL, yet its position is shared by vertices of
+// marching_tetrahedra.h) gets no normal from CGAL, yet its position is shared by vertices of
 // triangles that do have area, and the renderer interpolates its normal across those. It takes
 // the sum of its neighbours' normals, ring by ring, each pass reading only the previous one's,
 // so the result does not depend on the order vertices are visited in.

@@ -1,14 +1,14 @@
 // isosurface: a scalar volume's isosurface as a render-ready TriangleMesh (geometry/mesh.h) with
 // vertex normals: the thesis's ground-stiffness context surface (§3.2, Figure 6.2), or wavefront
-// shells of |v|. Extraction is geometry/marching_cubes.h (marching tetrahedra, parallel, already
-// indexed and oriented); everything after it is CGAL 5.5, kept inside isosurface.cpp so that no
-// other translation unit pays for CGAL's templates:
+// shells of |v|. Extraction is geometry/marching_tetrahedra.h (marching tetrahedra, parallel,
+// already indexed and oriented); everything after it is CGAL 5.5, kept inside isosurface.cpp so
+// that no other translation unit pays for CGAL's templates:
 //
 //   1. mesh: the soup, already indexed by grid edge, into a Surface_mesh
 //      (Polygon_mesh_processing::polygon_soup_to_polygon_mesh). Only where missing samples
 //      pinched vertices does PMP::orient_polygon_soup run first, to split them. Vertices that
-//      coincide because samples equal the isovalue (marching_cubes.h, "Ties") are not merged by
-//      position (merge_duplicate_points_in_polygon_soup would glue sheets that only touch there
+//      coincide because samples equal the isovalue (marching_tetrahedra.h, "Ties") are not merged
+//      by position (merge_duplicate_points_in_polygon_soup would glue sheets that only touch there
 //      and force a whole-soup orient_polygon_soup); instead each zero-length edge is collapsed
 //      where CGAL::Euler's link condition allows, which removes the zero-area triangles without
 //      changing the topology, and components left without any area are removed;
@@ -47,24 +47,15 @@
 // | smoothingIterations | 0       | tangential-relaxation passes (0: none); see 3.             |
 // | targetFaces         | none    | decimate to this many triangles (none: keep all); see 2.    |
 //
-// Missing samples (NaN, ±inf) leave holes (marching_cubes.h); the mesh is then open there.
+// Missing samples (NaN, ±inf) leave holes (marching_tetrahedra.h); the mesh is then open there.
 //
-// A scene asks for one through a context block (proposed; the parser lives in scene/):
-//
-//   [[context.isosurface]]
-//   field = "vs"              # a file scalar, or "magnitude" of the vector field
-//   value = 2500.0            # isovalue, in the field's units (thesis: vs = 2.5 km/s)
-//   inside_above = false      # inside is the slow basin, normals face the stiffer rock
-//   color = [0.8, 0.6, 0.4]
-//   opacity = 0.4
-//   smoothing = 5             # smoothingIterations
-//   target_faces = 200000     # targetFaces
+// A scene asks for one through `[[context.isosurface]]` (docs/scene-format.md).
 #pragma once
 
 #include <cstddef>
 #include <optional>
 
-#include "geometry/marching_cubes.h"
+#include "geometry/marching_tetrahedra.h"
 #include "geometry/mesh.h"
 
 namespace gt::geometry {

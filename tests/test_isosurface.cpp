@@ -1,7 +1,7 @@
-// Isosurfaces (geometry/marching_cubes.h, geometry/isosurface.h) on analytic fields whose exact
-// surfaces are known: a sphere's and a torus's distance fields, planes, a surface cut by the grid
-// boundary, missing samples, samples exactly at the isovalue. Each check states its tolerance and
-// where the tolerance comes from.
+// Isosurfaces (geometry/marching_tetrahedra.h, geometry/isosurface.h) on analytic fields whose
+// exact surfaces are known: a sphere's and a torus's distance fields, planes, a surface cut by the
+// grid boundary, missing samples, samples exactly at the isovalue. Each check states its tolerance
+// and where the tolerance comes from.
 #include <gtest/gtest.h>
 
 #include <glm/geometric.hpp>
@@ -22,7 +22,7 @@
 #include <vector>
 
 #include "geometry/isosurface.h"
-#include "geometry/marching_cubes.h"
+#include "geometry/marching_tetrahedra.h"
 
 namespace gt::geometry {
 namespace {
@@ -432,7 +432,7 @@ TEST(MarchingTetrahedra, OutputIsBitIdenticalForAnyThreadCountAndSlabSize) {
     return s;
   };
   const Volume v = sample({31, 37, 41}, glm::dvec3(0.0), glm::dvec3(1.0), blobs);
-  const MarchingOptions options{0.3, true, 0};
+  const MarchingTetrahedraOptions options{0.3, true, 0};
   PolygonSoup one, two;
   tbb::task_arena(1).execute([&] { one = marchingTetrahedra(v.grid, options); });
   tbb::task_arena(2).execute([&] { two = marchingTetrahedra(v.grid, options); });

@@ -1,16 +1,16 @@
-// marching_cubes: the isosurface of a scalar volume on a regular grid as an indexed, consistently
-// oriented triangle soup (thesis §3.2: the ground-stiffness isosurface that outlines sediment
-// basins, Figure 6.2). The first stage of geometry/isosurface.h, which cleans, smooths, decimates
-// and adds normals; use this directly only when the raw extraction is wanted.
+// Marching tetrahedra: the isosurface of a scalar volume on a regular grid as an indexed,
+// consistently oriented triangle soup (thesis §3.2: the ground-stiffness isosurface that outlines
+// sediment basins, Figure 6.2). The first stage of geometry/isosurface.h, which cleans, smooths,
+// decimates and adds normals; use this directly only when the raw extraction is wanted.
 //
-// Despite the file's name the cells are cut by marching *tetrahedra*: each cube is split into
-// the six tetrahedra of its Kuhn (Freudenthal) triangulation, all sharing the diagonal from the
-// cube's lowest corner to its highest. The split is the same in every cube, so neighbouring cubes
-// cut their shared face along the same diagonal, and a tetrahedron has no ambiguous cases: the
-// surface is crack-free and a combinatorial 2-manifold, closed away from the grid boundary and
-// missing samples (and a geometric one too where no sample equals the isovalue). Lorensen–Cline
-// marching cubes would need an ambiguity resolution (asymptotic decider, MC33) to promise the same;
-// the price here is about twice the triangles of marching cubes at the same resolution.
+// Each cube of the grid is split into the six tetrahedra of its Kuhn (Freudenthal)
+// triangulation, all sharing the diagonal from the cube's lowest corner to its highest. The split
+// is the same in every cube, so neighbouring cubes cut their shared face along the same diagonal,
+// and a tetrahedron has no ambiguous cases: the surface is crack-free and a combinatorial
+// 2-manifold, closed away from the grid boundary and missing samples (and a geometric one too where
+// no sample equals the isovalue). Lorensen–Cline marching cubes would need an ambiguity resolution
+// (asymptotic decider, MC33) to promise the same; the price here is about twice the triangles of
+// marching cubes at the same resolution.
 //
 // | parameter    | default | meaning                                                          |
 // |--------------|---------|------------------------------------------------------------------|
@@ -43,11 +43,7 @@
 //   slabLayers.
 // - Positions are computed in double (origin + spacing · (index + t · edge)) and rounded to float.
 //
-// A scene asks for it through an isosurface context block (see geometry/isosurface.h):
-//
-//   [[context.isosurface]]
-//   field = "vs"            # or "magnitude"
-//   value = 2500.0
+// A scene asks for it through `[[context.isosurface]]` (docs/scene-format.md).
 #pragma once
 
 #include <cstddef>
@@ -75,7 +71,7 @@ struct ScalarGrid {
   float at(int i, int j, int k) const { return values[index(i, j, k)]; }
 };
 
-struct MarchingOptions {
+struct MarchingTetrahedraOptions {
   double isovalue = 0.0;
   bool insideAbove = false;
   int slabLayers = 0;
@@ -94,6 +90,6 @@ struct PolygonSoup {
 // negative, the spacing is not positive and finite, or the isovalue is not finite; and
 // std::length_error when the surface has more vertices than 32-bit indices can address.
 // A grid with fewer than two samples along some axis has no cells and gives an empty soup.
-PolygonSoup marchingTetrahedra(const ScalarGrid& grid, const MarchingOptions& options);
+PolygonSoup marchingTetrahedra(const ScalarGrid& grid, const MarchingTetrahedraOptions& options);
 
 }  // namespace gt::geometry

@@ -1,5 +1,5 @@
-// Marching tetrahedra over z-slabs; see marching_cubes.h for the conventions this keeps.
-#include "geometry/marching_cubes.h"
+// Marching tetrahedra over z-slabs; see marching_tetrahedra.h for the conventions this keeps.
+#include "geometry/marching_tetrahedra.h"
 
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -151,7 +151,7 @@ struct SlabResult {
 
 class SlabMarcher {
  public:
-  SlabMarcher(const ScalarGrid& grid, const MarchingOptions& options)
+  SlabMarcher(const ScalarGrid& grid, const MarchingTetrahedraOptions& options)
       : grid_(grid),
         options_(options),
         nx_(static_cast<std::size_t>(grid.dims.x)),
@@ -283,12 +283,12 @@ class SlabMarcher {
   }
 
   const ScalarGrid& grid_;
-  const MarchingOptions& options_;
+  const MarchingTetrahedraOptions& options_;
   std::size_t nx_;
   std::size_t nxy_;
 };
 
-void validate(const ScalarGrid& grid, const MarchingOptions& options) {
+void validate(const ScalarGrid& grid, const MarchingTetrahedraOptions& options) {
   if (grid.dims.x < 0 || grid.dims.y < 0 || grid.dims.z < 0) {
     throw std::invalid_argument("isosurface: negative grid dimension");
   }
@@ -360,7 +360,7 @@ PolygonSoup mergeSlabs(std::vector<SlabResult>& slabs) {
 
 }  // namespace
 
-PolygonSoup marchingTetrahedra(const ScalarGrid& grid, const MarchingOptions& options) {
+PolygonSoup marchingTetrahedra(const ScalarGrid& grid, const MarchingTetrahedraOptions& options) {
   validate(grid, options);
   if (grid.dims.x < 2 || grid.dims.y < 2 || grid.dims.z < 2) return {};
 
