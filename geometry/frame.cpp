@@ -1,11 +1,9 @@
 #include "geometry/frame.h"
 
-#include <cmath>
-
 namespace gt::geometry {
 
 Frame frameAround(const glm::vec3& axis) {
-  const float sign = std::copysign(1.0f, axis.z);
+  const float sign = axis.z >= 0.0f ? 1.0f : -1.0f;  // −0 as +0: see frame.h
   const float a = -1.0f / (sign + axis.z);
   const float b = axis.x * axis.y * a;
   return {glm::vec3(1.0f + sign * axis.x * axis.x * a, sign * b, -sign * axis.x),

@@ -69,7 +69,7 @@ class Square {
       right_ = right / rightLength;
       up_ = glm::cross(normal_, right_);
     } else {
-      const Frame frame = frameAround(glm::vec3(normal_.x, normal_.y, normal_.z + 0.0f));
+      const Frame frame = frameAround(normal_);
       right_ = frame.tangent;
       up_ = frame.bitangent;
     }

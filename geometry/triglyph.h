@@ -6,23 +6,15 @@
 // to r1 = r0·taper at the head, so taper < 1 narrows the glyph towards the head and shows which
 // way the vector points.
 //
-// | parameter             | default | meaning                                                |
-// |-----------------------|---------|--------------------------------------------------------|
-// | size                  | 0.5·grid spacing | half the length s (glyphs.size): caps 2s apart |
-// | triglyph_radius_ratio | 0.3     | tail triangle's circumradius r0 / s                    |
-// | triglyph_taper        | 0.5     | head / tail circumradius r1 / r0; 1: straight prism    |
-//
-//   [glyphs]
-//   shape = "triglyph"
-//   triglyph_radius_ratio = 0.3
-//   triglyph_taper = 0.5
+// s is the glyph's size; taper 1 is a straight prism. Keys, defaults and ranges:
+// `[glyphs.triglyph]` in docs/scene-format.md.
 //
 // Orientation around the axis, a function of the axis alone: with (t, b, a) = frameAround(a)
 // (geometry/frame.h, Duff et al.'s branchless basis), vertex k ∈ {0, 1, 2} of each cap points
 // along u_k = cos(2πk/3)·t + sin(2πk/3)·b, so vertex 0 of both caps lies in the (a, t) half
-// plane. The same axis therefore gives the same triangle at any centre and size. The axis's z is
-// passed as z + 0 so −0 and +0 give one frame; like the frame, the rotation jumps where a.z
-// changes sign (neighbouring glyphs either side of the horizontal may be turned differently).
+// plane. The same axis therefore gives the same triangle at any centre and size (−0 and +0 in
+// a.z alike, as frameAround has it); like the frame, the rotation jumps where a.z changes sign
+// (neighbouring glyphs either side of the horizontal may be turned differently).
 //
 // Vertices: Vertex(k) = c − s·a + r0·u_k (tail), Vertex(3 + k) = c + s·a + r1·u_k (head). Side
 // face k spans vertices k, k+1 (mod 3) of both caps; its outward normal lies between u_k and
@@ -71,7 +63,7 @@ class Triglyph {
       for (int i = 0; i < kFaceCount; ++i) normals_[i] = glm::vec3(0.0f), offsets_[i] = -1.0f;
       return;
     }
-    const Frame frame = frameAround(glm::vec3(axis.x, axis.y, axis.z + 0.0f));
+    const Frame frame = frameAround(axis);
     const float r0 = size * radiusRatio;
     const float r1 = r0 * taper;
     constexpr float kHalfRoot3 = 0.866025403784438647f;

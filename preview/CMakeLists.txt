@@ -2,11 +2,13 @@
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
 
-# GLSL twins live beside their C++ (materials/textures.glsl) or here (shaders/); all are
-# compiled into the library.
+# GLSL twins live beside their C++ (geometry/frame.glsl, materials/textures.glsl) or here
+# (shaders/); all are compiled into the library.
 set(GT_GLSL_SOURCES
+  geometry/frame.glsl
   materials/textures.glsl
   preview/shaders/shapes.glsl
+  preview/shaders/depth_cue.glsl
   preview/shaders/glyph.vert
   preview/shaders/glyph.frag
   preview/shaders/fullscreen.vert

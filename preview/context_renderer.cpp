@@ -122,11 +122,12 @@ struct ContextRenderer::Batch {
 };
 
 ContextRenderer::ContextRenderer() {
-  program_ =
-      std::make_unique<GlProgram>(std::vector<ShaderPiece>{{"preview/shaders/context.vert",
-                                                            glsl::preview_shaders_context_vert}},
-                                  std::vector<ShaderPiece>{{"preview/shaders/context.frag",
-                                                            glsl::preview_shaders_context_frag}});
+  program_ = std::make_unique<GlProgram>(
+      std::vector<ShaderPiece>{
+          {"preview/shaders/context.vert", glsl::preview_shaders_context_vert}},
+      std::vector<ShaderPiece>{
+          {"preview/shaders/depth_cue.glsl", glsl::preview_shaders_depth_cue_glsl},
+          {"preview/shaders/context.frag", glsl::preview_shaders_context_frag}});
 }
 
 ContextRenderer::~ContextRenderer() = default;

@@ -12,6 +12,8 @@
 #include <glm/gtc/type_ptr.hpp>
 #include <glm/trigonometric.hpp>
 
+#include "geometry/arrow.h"
+#include "geometry/triglyph.h"
 #include "materials/colormap.h"
 #include "preview/context_renderer.h"
 #include "preview/gl_context.h"
@@ -108,6 +110,36 @@ void setShapeUniforms(const GlProgram& program, const tracer::GlyphGeometryParam
   setVec3(program, "uSquareCameraUp", p.cameraUp);
 }
 
+void setTextureUniforms(const GlProgram& program, const materials::TextureParams& tp) {
+  glUniform1f(program.uniform("uDipole.exponent"), tp.dipole.exponent);
+  glUniform1f(program.uniform("uDipole.ka"), tp.dipole.ka);
+  glUniform1f(program.uniform("uDipole.kd"), tp.dipole.kd);
+  glUniform1f(program.uniform("uDipole.ks"), tp.dipole.ks);
+  glUniform1f(program.uniform("uCross.armAngle"), tp.cross.armAngle);
+  glUniform1f(program.uniform("uCross.armScale"), tp.cross.armScale);
+  setVec3(program, "uCross.armLift", tp.cross.armLift);
+  glUniform1f(program.uniform("uCross.spotAngle"), tp.cross.spotAngle);
+  setVec3(program, "uCross.spotColor", tp.cross.spotColor);
+  glUniform1i(program.uniform("uRings.count"), static_cast<int>(tp.rings.count));
+  setVec3(program, "uRings.color", tp.rings.color);
+  for (std::size_t i = 0; i < materials::kMaxRings; ++i) {
+    const std::string name = "uRings.intervals[" + std::to_string(i) + "]";
+    const auto finite = [](float x) {
+      return std::isfinite(x) ? x : (x > 0.0f ? kGlslInfinity : -kGlslInfinity);
+    };
+    glUniform2f(program.uniform(name.c_str()), finite(tp.rings.intervals[i].lo),
+                finite(tp.rings.intervals[i].hi));
+  }
+}
+
+void setDepthCueUniforms(const GlProgram& program, const scene::DepthCueSettings& cue) {
+  glUniform1i(program.uniform("uAttenuation"), cue.enabled ? 1 : 0);
+  // Unset ends as scene::depthCueFactor reads them (an enabled cue is resolved: both set).
+  const double start = cue.start.value_or(0.0);
+  glUniform3f(program.uniform("uAttenuationRange"), static_cast<float>(start),
+              static_cast<float>(cue.end.value_or(start + 1.0)), static_cast<float>(cue.minimum));
+}
+
 namespace {
 
 // The context program with the frame's camera and lighting.
@@ -124,11 +156,7 @@ void useContextProgram(const ContextRenderer& context, const PreviewView& view,
   glUniform1f(p.uniform("uAmbient"), shading.ambient);
   setVec3(p, "uLightDirection", shading.lightDirection);
   glUniform1f(p.uniform("uLightIntensity"), shading.lightIntensity);
-  glUniform1i(p.uniform("uAttenuation"), shading.attenuation.enabled ? 1 : 0);
-  glUniform3f(p.uniform("uAttenuationRange"),
-              static_cast<float>(shading.attenuation.start.value_or(0.0)),
-              static_cast<float>(shading.attenuation.end.value_or(1.0)),
-              static_cast<float>(shading.attenuation.minimum));
+  setDepthCueUniforms(p, shading.attenuation);
 }
 
 }  // namespace
@@ -138,15 +166,12 @@ float boundingRadius(const tracer::GlyphGeometryParams& p, float size, float mag
     case scene::GlyphShape::Twig:
       // The tube runs from the centre to centre + length·v: its far end's ball.
       return std::abs(p.twigLengthScale * magnitude) + size * std::max(p.twigRadiusRatio, 0.0f);
-    case scene::GlyphShape::Arrow: {
-      const float reach = p.arrowBaseAtCentre ? 2.0f : 1.0f;
-      const float across = std::max(p.arrowShaftRatio, p.arrowHeadRadiusRatio);
-      return size * std::sqrt(reach * reach + across * across);
-    }
-    case scene::GlyphShape::Triglyph: {
-      const float across = p.triglyphRadiusRatio * std::max(1.0f, p.triglyphTaper);
-      return size * std::sqrt(1.0f + across * across);
-    }
+    case scene::GlyphShape::Arrow:
+      return geometry::Arrow::BoundingRadius(
+          size, p.arrowShaftRatio, p.arrowHeadRadiusRatio,
+          p.arrowBaseAtCentre ? geometry::ArrowBase::AtCentre : geometry::ArrowBase::Centred);
+    case scene::GlyphShape::Triglyph:
+      return geometry::Triglyph::BoundingRadius(size, p.triglyphRadiusRatio, p.triglyphTaper);
     case scene::GlyphShape::Square:
       return size * std::numbers::sqrt2_v<float>;
     case scene::GlyphShape::Ellipsoid:
@@ -242,11 +267,15 @@ tracer::ImageFilm toFilm(const PreviewImage& image) {
 
 PreviewRenderer::PreviewRenderer() {
   glyphProgram_ = std::make_unique<GlProgram>(
-      std::vector<ShaderPiece>{{"preview/shaders/shapes.glsl", glsl::preview_shaders_shapes_glsl},
-                               {"preview/shaders/glyph.vert", glsl::preview_shaders_glyph_vert}},
-      std::vector<ShaderPiece>{{"materials/textures.glsl", glsl::materials_textures_glsl},
+      std::vector<ShaderPiece>{{"geometry/frame.glsl", glsl::geometry_frame_glsl},
                                {"preview/shaders/shapes.glsl", glsl::preview_shaders_shapes_glsl},
-                               {"preview/shaders/glyph.frag", glsl::preview_shaders_glyph_frag}});
+                               {"preview/shaders/glyph.vert", glsl::preview_shaders_glyph_vert}},
+      std::vector<ShaderPiece>{
+          {"geometry/frame.glsl", glsl::geometry_frame_glsl},
+          {"materials/textures.glsl", glsl::materials_textures_glsl},
+          {"preview/shaders/shapes.glsl", glsl::preview_shaders_shapes_glsl},
+          {"preview/shaders/depth_cue.glsl", glsl::preview_shaders_depth_cue_glsl},
+          {"preview/shaders/glyph.frag", glsl::preview_shaders_glyph_frag}});
   compositeProgram_ =
       std::make_unique<GlProgram>(std::vector<ShaderPiece>{{"preview/shaders/fullscreen.vert",
                                                             glsl::preview_shaders_fullscreen_vert}},
@@ -392,37 +421,14 @@ void PreviewRenderer::render(const scene::Scene& resolved, int imageWidth, int i
   setVec3(g, "uHaloColor", shading.haloColor);
 
   glUniform1i(g.uniform("uTexture"), static_cast<int>(shading.texture));
-  const materials::TextureParams& tp = shading.textures;
-  glUniform1f(g.uniform("uDipole.exponent"), tp.dipole.exponent);
-  glUniform1f(g.uniform("uDipole.ka"), tp.dipole.ka);
-  glUniform1f(g.uniform("uDipole.kd"), tp.dipole.kd);
-  glUniform1f(g.uniform("uDipole.ks"), tp.dipole.ks);
-  glUniform1f(g.uniform("uCross.armAngle"), tp.cross.armAngle);
-  glUniform1f(g.uniform("uCross.armScale"), tp.cross.armScale);
-  setVec3(g, "uCross.armLift", tp.cross.armLift);
-  glUniform1f(g.uniform("uCross.spotAngle"), tp.cross.spotAngle);
-  setVec3(g, "uCross.spotColor", tp.cross.spotColor);
-  glUniform1i(g.uniform("uRings.count"), static_cast<int>(tp.rings.count));
-  setVec3(g, "uRings.color", tp.rings.color);
-  for (std::size_t i = 0; i < materials::kMaxRings; ++i) {
-    const std::string name = "uRings.intervals[" + std::to_string(i) + "]";
-    const auto finite = [](float x) {
-      return std::isfinite(x) ? x : (x > 0.0f ? kGlslInfinity : -kGlslInfinity);
-    };
-    glUniform2f(g.uniform(name.c_str()), finite(tp.rings.intervals[i].lo),
-                finite(tp.rings.intervals[i].hi));
-  }
+  setTextureUniforms(g, shading.textures);
   glUniform1f(g.uniform("uAmbient"), shading.ambient);
   setVec3(g, "uLightDirection", shading.lightDirection);
   glUniform1f(g.uniform("uLightIntensity"), shading.lightIntensity);
   glUniform1i(g.uniform("uFlatGlyphs"), shading.flatGlyphs ? 1 : 0);
   glUniform1i(g.uniform("uCelBands"), shading.celBands);
   glUniform1f(g.uniform("uEdgeWidth"), shading.edgeWidth);
-  glUniform1i(g.uniform("uAttenuation"), shading.attenuation.enabled ? 1 : 0);
-  glUniform3f(g.uniform("uAttenuationRange"),
-              static_cast<float>(shading.attenuation.start.value_or(0.0)),
-              static_cast<float>(shading.attenuation.end.value_or(1.0)),
-              static_cast<float>(shading.attenuation.minimum));
+  setDepthCueUniforms(g, shading.attenuation);
   if (glyphs_) glyphs_->draw();
   useContextProgram(*context_, view_, shading);
   context_->draw(false);

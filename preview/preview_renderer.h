@@ -25,6 +25,7 @@
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
 
+#include "materials/textures.h"
 #include "scene/scene.h"
 #include "tracer/embree_scene.h"
 #include "tracer/film.h"
@@ -54,6 +55,10 @@ float boundingRadius(const tracer::GlyphGeometryParams& params, float size, floa
 // facing) on the bound program `program` from the tracer's parameters: one place for the
 // renderer and the shape-twin tests.
 void setShapeUniforms(const GlProgram& program, const tracer::GlyphGeometryParams& params);
+// The same for the texture uniforms of materials/textures.glsl (uDipole, uCross, uRings; not
+// uTexture) and for §3.6's attenuation (preview/shaders/depth_cue.glsl).
+void setTextureUniforms(const GlProgram& program, const materials::TextureParams& params);
+void setDepthCueUniforms(const GlProgram& program, const scene::DepthCueSettings& cue);
 
 // `lower`/`upper` bound what is drawn; the near and far planes are fitted to them (depth
 // precision), never cutting into them.
@@ -82,7 +87,7 @@ class PreviewRenderer {
   PreviewRenderer(const PreviewRenderer&) = delete;
   PreviewRenderer& operator=(const PreviewRenderer&) = delete;
 
-  // The glyphs (and, later, context objects) of a prepared frame; uploads them.
+  // The glyphs and context objects of a prepared frame; uploads them.
   void setFrame(const tracer::PreparedFrame& frame);
   // Draws the frame with `resolved`'s camera, shading and lighting into the renderer's own
   // framebuffer of (width · supersample) × (height · supersample); read() averages each

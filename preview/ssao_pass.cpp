@@ -26,6 +26,7 @@ std::unique_ptr<GlProgram> fullscreenProgram(const char* name, std::string_view 
       std::vector<ShaderPiece>{
           {"preview/shaders/fullscreen.vert", glsl::preview_shaders_fullscreen_vert}},
       std::vector<ShaderPiece>{
+          {"geometry/frame.glsl", glsl::geometry_frame_glsl},  // the hemisphere's sample frame
           {"preview/shaders/ssao_common.glsl", glsl::preview_shaders_ssao_common_glsl},
           {name, text}});
 }

@@ -893,8 +893,7 @@ TEST(Frame, OrthonormalAndRightHandedForAnyAxis) {
   Rng rng(0x5eed0400);
   std::vector<glm::vec3> axes = {glm::vec3(0, 0, 1),    glm::vec3(0, 0, -1), glm::vec3(1, 0, 0),
                                  glm::vec3(-1, 0, 0),   glm::vec3(0, 1, 0),  glm::vec3(0, -1, 0),
-                                 glm::vec3(1, 0, -0.0f)};  // z = −0: copysign takes the southern
-                                                           // branch on the equator
+                                 glm::vec3(1, 0, -0.0f)};  // z = −0: the northern branch
   // Just off the poles, where the original Frisvad construction lost all precision.
   for (double eps : {1e-3, 1e-5, 1e-7}) {
     for (double pole : {1.0, -1.0}) {
@@ -918,6 +917,31 @@ TEST(Frame, OrthonormalAndRightHandedForAnyAxis) {
     }
   }
   report("frame: worst orthonormality / handedness deviation", worst.value, kFrameTolerance);
+}
+
+// Duff et al.'s values at the poles, and one frame for −0 and +0 (geometry/frame.h): on the
+// equator, where z = ±0 are one vector, the northern branch, written out.
+TEST(Frame, PolesAndSignedZeroAreAsDocumented) {
+  const Frame up = frameAround({0, 0, 1});
+  EXPECT_EQ(up.tangent, glm::vec3(1, 0, 0));
+  EXPECT_EQ(up.bitangent, glm::vec3(0, 1, 0));
+  const Frame down = frameAround({0, 0, -1});
+  EXPECT_EQ(down.tangent, glm::vec3(1, 0, 0));
+  EXPECT_EQ(down.bitangent, glm::vec3(0, -1, 0));
+  Rng rng(0x5eed0401);
+  for (int i = 0; i < 100; ++i) {
+    const double phi = uniform(rng, 0.0, 2.0 * std::numbers::pi);
+    const float x = static_cast<float>(std::cos(phi)), y = static_cast<float>(std::sin(phi));
+    const Frame plus = frameAround({x, y, 0.0f}), minus = frameAround({x, y, -0.0f});
+    EXPECT_EQ(plus.tangent, minus.tangent) << "phi " << phi;
+    EXPECT_EQ(plus.bitangent, minus.bitangent) << "phi " << phi;
+    // sign = +1, a = −1: t = (1 − x², −xy, −x), b = (−xy, 1 − y², −y).
+    EXPECT_NEAR(plus.tangent.x, 1.0f - x * x, 1e-6f);
+    EXPECT_NEAR(plus.tangent.y, -x * y, 1e-6f);
+    EXPECT_EQ(plus.tangent.z, -x);
+    EXPECT_NEAR(plus.bitangent.y, 1.0f - y * y, 1e-6f);
+    EXPECT_EQ(plus.bitangent.z, -y);
+  }
 }
 
 }  // namespace

@@ -529,7 +529,7 @@ TEST(Triglyph, OrientationDependsOnlyOnTheAxis) {
       EXPECT_LE(off, kOrientationUlps * unit) << "axis " << i << " vertex " << k;
     }
   }
-  // −0 and +0 are the same vector: the same triglyph (the Duff frame's sign test would differ).
+  // −0 and +0 are the same vector: the same triglyph (Duff's copysign would tell them apart).
   const Triglyph plus(glm::vec3(0), glm::vec3(1, 0, 0.0f), 1.0f);
   const Triglyph minus(glm::vec3(0), glm::vec3(1, 0, -0.0f), 1.0f);
   for (int k = 0; k < Triglyph::kVertexCount; ++k) {

@@ -1,10 +1,12 @@
 // The GL preview against the tracer, headless through EGL on whatever GL the machine has
 // (llvmpipe here):
 //   - the same camera (a world point on the same pixel);
-//   - GLSL twins against their C++: the textures (gtTextureColor against
-//     materials::textureColor) and the shapes (gtIntersectGlyph, as glyph.frag calls it with
-//     halos, against the tracer's own EmbreeScene holding the same glyph), evaluated in a
-//     fragment shader into RGBA32F targets;
+//   - GLSL twins against their C++, evaluated in a fragment shader into RGBA32F targets: the
+//     frame (gtFrameAround against geometry::frameAround), the textures (gtTextureColor against
+//     materials::textureColor), the shapes (gtIntersectGlyph, as glyph.frag calls it with
+//     halos, against the tracer's own EmbreeScene holding the same glyph), the soft halo's depth
+//     (gtHaloDepth against EmbreeScene::haloDepth) and the depth cue (gtDepthCue against
+//     scene::depthCueFactor);
 //   - the same picture with AO off: SSIM against the tracer's render of the same scene, for
 //     every shape with every texture, with hard and soft halos, perspective and orthographic.
 #include <gtest/gtest.h>
@@ -31,6 +33,7 @@
 #include "preview/glyph_buffer.h"
 #include "preview/image_metrics.h"
 #include "preview/preview_renderer.h"
+#include "scene/filters.h"
 #include "tracer/camera.h"
 #include "tracer/embree_scene.h"
 #include "tracer/pipeline.h"
@@ -180,27 +183,6 @@ std::vector<std::vector<glm::vec4>> evaluate(const GlProgram& program, int width
 
 void setVec3(const GlProgram& p, const std::string& name, const glm::vec3& v) {
   glUniform3f(p.uniform(name.c_str()), v.x, v.y, v.z);
-}
-
-// The texture uniforms as PreviewRenderer::render sets them.
-void setTextureUniforms(const GlProgram& g, const materials::TextureParams& tp) {
-  glUniform1f(g.uniform("uDipole.exponent"), tp.dipole.exponent);
-  glUniform1f(g.uniform("uDipole.ka"), tp.dipole.ka);
-  glUniform1f(g.uniform("uDipole.kd"), tp.dipole.kd);
-  glUniform1f(g.uniform("uDipole.ks"), tp.dipole.ks);
-  glUniform1f(g.uniform("uCross.armAngle"), tp.cross.armAngle);
-  glUniform1f(g.uniform("uCross.armScale"), tp.cross.armScale);
-  setVec3(g, "uCross.armLift", tp.cross.armLift);
-  glUniform1f(g.uniform("uCross.spotAngle"), tp.cross.spotAngle);
-  setVec3(g, "uCross.spotColor", tp.cross.spotColor);
-  glUniform1i(g.uniform("uRings.count"), static_cast<int>(tp.rings.count));
-  setVec3(g, "uRings.color", tp.rings.color);
-  for (std::size_t i = 0; i < materials::kMaxRings; ++i) {
-    const auto finite = [](float x) { return std::isfinite(x) ? x : (x > 0.0f ? 1e30f : -1e30f); };
-    const std::string name = "uRings.intervals[" + std::to_string(i) + "]";
-    glUniform2f(g.uniform(name.c_str()), finite(tp.rings.intervals[i].lo),
-                finite(tp.rings.intervals[i].hi));
-  }
 }
 
 constexpr const char* kTextureMain = R"glsl(
@@ -359,6 +341,67 @@ TEST(Preview, TexturesMatchTheirCppTwins) {
   }
 }
 
+// --- the frame: gtFrameAround against geometry::frameAround
+
+constexpr const char* kFrameMain = R"glsl(
+uniform sampler2D uInput0;  // axis (unit)
+layout(location = 0) out vec4 outTangent;
+layout(location = 1) out vec4 outBitangent;
+void main() {
+  vec3 t, b;
+  gtFrameAround(texelFetch(uInput0, ivec2(gl_FragCoord.xy), 0).xyz, t, b);
+  outTangent = vec4(t, 0.0);
+  outBitangent = vec4(b, 0.0);
+}
+)glsl";
+
+TEST(Preview, FrameMatchesItsCppTwin) {
+  gl();
+  const auto program =
+      fragmentProgram({{"geometry/frame.glsl", glsl::geometry_frame_glsl}}, kFrameMain);
+  glUseProgram(program->id());
+  // The poles; the equator with z = +0 and z = −0 (the branch the two once disagreed on) and
+  // zeros of either sign in x and y; just off the poles, where the construction is least
+  // precise; random axes.
+  std::vector<glm::vec3> axes = {{0, 0, 1},      {0, 0, -1},     {1, 0, 0},
+                                 {1, 0, -0.0f},  {-1, 0, -0.0f}, {0, 1, -0.0f},
+                                 {-0.0f, -1, 0}, {-0.0f, 0, -1}, {0, -0.0f, 1}};
+  std::mt19937 rng(17);
+  for (int k = 0; k < 64; ++k) {
+    const float phi = 0.1f * static_cast<float>(k);
+    axes.emplace_back(std::cos(phi), std::sin(phi), k % 2 == 0 ? 0.0f : -0.0f);
+  }
+  for (const float eps : {1e-3f, 1e-5f, 1e-7f})
+    for (const float pole : {1.0f, -1.0f})
+      axes.push_back(glm::normalize(glm::vec3(eps, eps, pole)));
+  constexpr int kWidth = 32, kHeight = 32;
+  while (axes.size() < static_cast<std::size_t>(kWidth * kHeight)) axes.push_back(randomUnit(rng));
+  std::vector<glm::vec4> in;
+  for (const glm::vec3& a : axes) in.emplace_back(a, 0.0f);
+  const auto got = evaluate(*program, kWidth, kHeight, {in}, 2);
+  // The same float operations in the same order: only contraction into fused multiply-adds
+  // may differ, by an ulp or two of unit components.
+  constexpr float kTolerance = 1e-6f;
+  float worst = 0.0f;
+  int differing = 0;
+  for (std::size_t i = 0; i < axes.size(); ++i) {
+    const geometry::Frame want = geometry::frameAround(axes[i]);
+    const float error = std::max(glm::length(glm::vec3(got[0][i]) - want.tangent),
+                                 glm::length(glm::vec3(got[1][i]) - want.bitangent));
+    worst = std::max(worst, error);
+    if (error > kTolerance && differing++ < 5)
+      ADD_FAILURE() << "axis (" << axes[i].x << ", " << axes[i].y << ", " << axes[i].z
+                    << "): GLSL tangent (" << got[0][i].x << ", " << got[0][i].y << ", "
+                    << got[0][i].z << "), C++ (" << want.tangent.x << ", " << want.tangent.y << ", "
+                    << want.tangent.z << ")";
+  }
+  std::printf("frame: largest difference %.3g over %zu axes\n", worst, axes.size());
+  EXPECT_EQ(differing, 0);
+  // −0 and +0 give one frame in the GLSL too: (1, 0, −0) is texel 3, (1, 0, +0) texel 2.
+  EXPECT_EQ(got[0][3], got[0][2]);
+  EXPECT_EQ(got[1][3], got[1][2]);
+}
+
 // --- the shapes: gtIntersectGlyph against the tracer's own kernels
 
 // glyph.frag's use of the shapes: the glyph, else its halo (scale uHaloScale).
@@ -476,8 +519,10 @@ void compareShape(const GlProgram& program, tracer::GlyphGeometryParams params,
 
 TEST(Preview, ShapesMatchTheTracersKernels) {
   gl();
-  const auto program = fragmentProgram(
-      {{"preview/shaders/shapes.glsl", glsl::preview_shaders_shapes_glsl}}, kShapeMain);
+  const auto program =
+      fragmentProgram({{"geometry/frame.glsl", glsl::geometry_frame_glsl},
+                       {"preview/shaders/shapes.glsl", glsl::preview_shaders_shapes_glsl}},
+                      kShapeMain);
   glUseProgram(program->id());
   std::mt19937 rng(5);
   for (const scene::GlyphShape shape : kShapes) {
@@ -528,6 +573,160 @@ TEST(Preview, ShapesMatchTheTracersKernels) {
     EXPECT_LE(stats.edgeDisagreements, stats.hits / 200) << shapeName(shape);
     // Near a silhouette the root's square root magnifies the rounding of the discriminant.
     EXPECT_LT(stats.worstT, 5e-3f) << shapeName(shape);
+  }
+}
+
+// --- the soft halo: gtHaloDepth against EmbreeScene::haloDepth
+
+constexpr const char* kHaloMain = R"glsl(
+uniform sampler2D uInput0;  // ray origin
+uniform sampler2D uInput1;  // ray direction (unit)
+uniform int uShape;
+uniform vec3 uCenter;
+uniform vec3 uDirection;
+uniform float uSize;
+uniform float uMagnitude;
+uniform float uHaloScale;
+out vec4 outDepth;  // depth into the band, 1 where the ray meets the glyph itself
+void main() {
+  ivec2 p = ivec2(gl_FragCoord.xy);
+  vec3 ro = texelFetch(uInput0, p, 0).xyz, rd = texelFetch(uInput1, p, 0).xyz;
+  GtHit hit;
+  bool onGlyph = gtIntersectGlyph(uShape, uCenter, uDirection, uSize, uMagnitude, 1.0, ro, rd,
+                                  0.0, hit);
+  outDepth = vec4(gtHaloDepth(uShape, uCenter, uDirection, uSize, uMagnitude, uHaloScale, ro,
+                              rd), onGlyph ? 1.0 : 0.0, 0.0, 0.0);
+}
+)glsl";
+
+TEST(Preview, SoftHaloDepthMatchesTheTracer) {
+  gl();
+  const auto program =
+      fragmentProgram({{"geometry/frame.glsl", glsl::geometry_frame_glsl},
+                       {"preview/shaders/shapes.glsl", glsl::preview_shaders_shapes_glsl}},
+                      kHaloMain);
+  glUseProgram(program->id());
+  std::mt19937 rng(23);
+  for (const scene::GlyphShape shape : kShapes) {
+    if (shape == scene::GlyphShape::Twig) continue;  // no halo (tracer::geometryParamsFor)
+    tracer::GlyphGeometryParams params;
+    params.shape = shape;
+    params.halo = true;
+    params.haloWidth = 0.3f;
+    params.cameraUp = {0.0f, 0.3f, 1.0f};
+    const glm::vec3 center(0.3f, -0.2f, 0.1f);
+    const glm::vec3 direction = randomUnit(rng);
+    const float size = 0.5f, magnitude = 1.0f;
+    scene::GlyphSet glyphs;
+    glyphs.push(center, direction, magnitude, size);
+    const glm::vec3 towardsEye = randomUnit(rng);
+    const float reach = boundingRadius(params, size, magnitude) * (1.0f + params.haloWidth);
+    const glm::vec3 eye = center + 3.0f * reach * towardsEye;
+    const geometry::Frame frame = geometry::frameAround(towardsEye);
+    params.eye = eye;
+    params.towardsViewer = towardsEye;
+    std::vector<glm::vec4> origins, directions;
+    for (int y = 0; y < kGrid; ++y)
+      for (int x = 0; x < kGrid; ++x) {
+        const float a = (2.0f * (static_cast<float>(x) + 0.5f) / kGrid - 1.0f) * 1.05f * reach;
+        const float b = (2.0f * (static_cast<float>(y) + 0.5f) / kGrid - 1.0f) * 1.05f * reach;
+        origins.emplace_back(eye, 0.0f);
+        directions.emplace_back(
+            glm::normalize(center + a * frame.tangent + b * frame.bitangent - eye), 0.0f);
+      }
+    setShapeUniforms(*program, params);
+    setVec3(*program, "uCenter", center);
+    setVec3(*program, "uDirection", glyphs.directionOf(0));
+    glUniform1f(program->uniform("uSize"), size);
+    glUniform1f(program->uniform("uMagnitude"), magnitude);
+    glUniform1f(program->uniform("uHaloScale"), 1.0f + params.haloWidth);
+    const auto got = evaluate(*program, kGrid, kGrid, {origins, directions}, 1)[0];
+    const tracer::EmbreeScene scene(glyphs, params, 1);
+    constexpr float kInf = std::numeric_limits<float>::infinity();
+    int halos = 0, differing = 0;
+    float worst = 0.0f;
+    for (std::size_t i = 0; i < origins.size(); ++i) {
+      const geometry::Ray ray{glm::vec3(origins[i]), glm::vec3(directions[i])};
+      const auto want = scene.intersect(ray, 0.0f, kInf);
+      // Only where both see the halo alone (a grazing ray may flip; the shape test counts those).
+      if (!want || !want->halo || got[i].y != 0.0f) continue;
+      ++halos;
+      const float error = std::abs(got[i].x - scene.haloDepth(0, ray));
+      worst = std::max(worst, error);
+      // 16 bisections resolve 2^-16 of the band; a probe that rounds the other way at the
+      // silhouette moves the result by about as much.
+      if (error > 1e-3f) ++differing;
+    }
+    std::printf("soft halo %-9s %d halo rays: largest depth difference %.3g, %d over 1e-3\n",
+                shapeName(shape), halos, worst, differing);
+    EXPECT_GT(halos, static_cast<int>(origins.size()) / 50) << shapeName(shape);
+    EXPECT_LE(differing, halos / 200) << shapeName(shape);
+  }
+}
+
+// --- the depth cue: gtDepthCue against scene::depthCueFactor
+
+constexpr const char* kDepthCueMain = R"glsl(
+uniform sampler2D uInput0;  // distance in x
+out vec4 outFactor;
+void main() {
+  outFactor = vec4(gtDepthCue(texelFetch(uInput0, ivec2(gl_FragCoord.xy), 0).x));
+}
+)glsl";
+
+TEST(Preview, DepthCueMatchesItsCppTwin) {
+  gl();
+  const auto program = fragmentProgram(
+      {{"preview/shaders/depth_cue.glsl", glsl::preview_shaders_depth_cue_glsl}}, kDepthCueMain);
+  glUseProgram(program->id());
+  // Bounds that floats hold exactly, so the uniforms are the C++'s values: a ramp, a step
+  // (start = end), an end before the start (a step at the start), a minimum of 1 (no cue), and
+  // the cue disabled.
+  struct Cue {
+    bool enabled;
+    double start, end, minimum;
+  };
+  const Cue cues[] = {{true, 10.0, 30.0, 0.2},
+                      {true, 2.5, 2.5, 0.0},
+                      {true, 8.0, 4.0, 0.5},
+                      {true, 0.0, 1000.0, 1.0},
+                      {false, 1.0, 2.0, 0.1}};
+  constexpr int kWidth = 64, kHeight = 4;
+  std::vector<float> distances;
+  for (const Cue& c : cues)
+    for (const double bound : {c.start, c.end})
+      for (const float d :
+           {static_cast<float>(bound), std::nextafter(static_cast<float>(bound), 0.0f),
+            std::nextafter(static_cast<float>(bound), 1e30f)})
+        distances.push_back(d);
+  distances.push_back(0.0f);
+  distances.push_back(1e6f);
+  while (distances.size() < static_cast<std::size_t>(kWidth * kHeight))
+    distances.push_back(0.2f * static_cast<float>(distances.size()));
+  std::vector<glm::vec4> in;
+  for (const float d : distances) in.emplace_back(d, 0.0f, 0.0f, 0.0f);
+  for (const Cue& c : cues) {
+    scene::DepthCueSettings cue;
+    cue.enabled = c.enabled;
+    cue.start = c.start;
+    cue.end = c.end;
+    cue.minimum = c.minimum;
+    setDepthCueUniforms(*program, cue);
+    const auto got = evaluate(*program, kWidth, kHeight, {in}, 1)[0];
+    float worst = 0.0f;
+    int differing = 0;
+    for (std::size_t i = 0; i < distances.size(); ++i) {
+      const float want = scene::depthCueFactor(cue, distances[i]);
+      const float error = std::abs(got[i].x - want);
+      worst = std::max(worst, error);
+      // The C++ interpolates in double, the GLSL in float: a few float ulps of [0, 1].
+      if (error > 1e-6f && differing++ < 5)
+        ADD_FAILURE() << "cue (" << c.start << ", " << c.end << ", " << c.minimum << ") distance "
+                      << distances[i] << ": GLSL " << got[i].x << ", C++ " << want;
+    }
+    std::printf("depth cue (%g, %g, %g)%s: largest difference %.3g over %zu distances\n", c.start,
+                c.end, c.minimum, c.enabled ? "" : " disabled", worst, distances.size());
+    EXPECT_EQ(differing, 0);
   }
 }
 

@@ -2,7 +2,7 @@
 // object's colour × (ambient + light × n·l) for texture = "diffuse" (two-sided: the side the
 // viewer sees is lit), the colour as is for "flat"; times §3.6's attenuation. Outputs as
 // glyph.frag's (the G-buffer), or, for semi-transparent objects drawn after the composite, the
-// blended colour in target 0 (uForward).
+// blended colour in target 0 (uForward). The program puts depth_cue.glsl before this file.
 in vec3 vPosition;
 in vec3 vNormal;
 in vec3 vColor;
@@ -16,8 +16,6 @@ uniform bool uOrthographic;
 uniform float uAmbient;
 uniform vec3 uLightDirection;
 uniform float uLightIntensity;
-uniform bool uAttenuation;
-uniform vec3 uAttenuationRange;  // start, end, minimum
 
 uniform int uColorSource;  // 0 vertex colour, 1 scalar image + colormap, 2 RGB image
 uniform sampler2D uImage;
@@ -33,13 +31,6 @@ layout(location = 0) out vec4 outAmbient;
 layout(location = 1) out vec4 outDirect;
 layout(location = 2) out vec4 outNormalDepth;
 
-float gtDepthCue(float distance) {
-  float start = uAttenuationRange.x;
-  float end = max(uAttenuationRange.y, start);
-  float w = end > start ? clamp((distance - start) / (end - start), 0.0, 1.0)
-                        : (distance > start ? 1.0 : 0.0);
-  return 1.0 - w * (1.0 - uAttenuationRange.z);
-}
 
 vec3 albedo() {
   vec2 st = clamp(vSt, 0.0, 1.0);
@@ -68,7 +59,7 @@ void main() {
     direct = base * (uLightIntensity * max(0.0, dot(n, uLightDirection)));
     lit = 1.0;
   }
-  float attenuation = uAttenuation ? gtDepthCue(length(vPosition - uEye)) : 1.0;
+  float attenuation = gtDepthCue(length(vPosition - uEye));  // depth_cue.glsl
   if (uBlended) {
     outAmbient = vec4((ambient + direct) * attenuation * uOpacity, uOpacity);
     outDirect = vec4(0.0);

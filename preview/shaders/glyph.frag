@@ -51,29 +51,10 @@ uniform float uEdgeWidth;
 uniform bool uHalo;
 uniform bool uSoftHalo;
 uniform vec3 uHaloColor;
-uniform bool uAttenuation;
-uniform vec3 uAttenuationRange;  // start, end, minimum
 
 layout(location = 0) out vec4 outAmbient;
 layout(location = 1) out vec4 outDirect;
 layout(location = 2) out vec4 outNormalDepth;
-
-// geometry::frameAround (Duff et al. 2017): the cross texture's arms.
-void gtFrameAround(vec3 axis, out vec3 tangent, out vec3 bitangent) {
-  float sign = axis.z >= 0.0 ? 1.0 : -1.0;
-  float a = -1.0 / (sign + axis.z);
-  float b = axis.x * axis.y * a;
-  tangent = vec3(1.0 + sign * axis.x * axis.x * a, sign * b, -sign * axis.x);
-  bitangent = vec3(b, sign + axis.y * axis.y * a, -axis.y);
-}
-
-float gtDepthCue(float distance) {
-  float start = uAttenuationRange.x;
-  float end = max(uAttenuationRange.y, start);
-  float w = end > start ? clamp((distance - start) / (end - start), 0.0, 1.0)
-                        : (distance > start ? 1.0 : 0.0);
-  return 1.0 - w * (1.0 - uAttenuationRange.z);
-}
 
 void main() {
   // The tracer's Camera::generateRay at this pixel (gl_FragCoord's y runs up, the image's down).
@@ -107,19 +88,8 @@ void main() {
   float lit = 0.0;
   if (onHalo) {
     if (uSoftHalo) {
-      // tracer: the depth into the band by bisection on the scale; here the same bisection.
-      float lo = 1.0, hi = vHaloScale;
-      for (int k = 0; k < 16; ++k) {
-        float mid = 0.5 * (lo + hi);
-        GtHit probe;
-        if (gtIntersectGlyph(uShape, vCenter, vDirection, vSize, vMagnitude, mid, ro, rd, 0.0,
-                             probe)) {
-          hi = mid;
-        } else {
-          lo = mid;
-        }
-      }
-      float depth = vHaloScale > 1.0 ? (hi - 1.0) / (vHaloScale - 1.0) : 1.0;
+      // The tracer's soft halo (tracer/integrator.cpp): smoothstep of the depth into the band.
+      float depth = gtHaloDepth(uShape, vCenter, vDirection, vSize, vMagnitude, vHaloScale, ro, rd);
       float blend = depth * depth * (3.0 - 2.0 * depth);
       ambient = mix(base, uHaloColor, blend);
     } else {
@@ -144,7 +114,7 @@ void main() {
       lit = 1.0;
     }
   }
-  float attenuation = uAttenuation && !onHalo ? gtDepthCue(length(p - uEye)) : 1.0;
+  float attenuation = onHalo ? 1.0 : gtDepthCue(length(p - uEye));  // depth_cue.glsl
   outAmbient = vec4(ambient, lit);
   outDirect = vec4(direct, attenuation);
   vec3 viewNormal = vec3(dot(n, uRight), dot(n, uUp), -dot(n, uForward));

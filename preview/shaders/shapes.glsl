@@ -18,7 +18,8 @@
 // Triglyphs also give GtHit.edge, Triglyph::EdgeDistance (glyph.frag draws the cel-shaded
 // outline from it). tests/test_preview.cpp runs each of these against the tracer's kernels.
 //
-// The numbering is scene::GlyphShape's (preview/preview_renderer.cpp asserts it).
+// The numbering is scene::GlyphShape's (preview/preview_renderer.cpp asserts it). The program
+// puts geometry/frame.glsl (gtFrameAround) before this file.
 //
 // Infinity: the C++ uses ±inf for unbounded intervals; here GT_INF, a finite stand-in far
 // beyond any distance a scene has, so that no driver's handling of inf arithmetic matters.
@@ -65,16 +66,6 @@ struct GtHit {
 // std::copysign: the magnitude of x with the sign bit of s (−0 counts as negative).
 float gtCopysign(float x, float s) {
   return (floatBitsToUint(s) & 0x80000000u) != 0u ? -abs(x) : abs(x);
-}
-
-// geometry::frameAround (Duff et al. 2017), with std::copysign's sign of axis.z. The shapes
-// pass z + 0, as the C++ does, so that −0 and +0 give one frame.
-void gtShapeFrame(vec3 axis, out vec3 tangent, out vec3 bitangent) {
-  float sign = gtCopysign(1.0, axis.z);
-  float a = -1.0 / (sign + axis.z);
-  float b = axis.x * axis.y * a;
-  tangent = vec3(1.0 + sign * axis.x * axis.x * a, sign * b, -sign * axis.x);
-  bitangent = vec3(b, sign + axis.y * axis.y * a, -axis.y);
 }
 
 // geometry::axialTextureDirection.
@@ -455,7 +446,7 @@ bool gtTriglyph(vec3 c, vec3 axis, float size, vec3 ro, vec3 rd, float tMin, out
     return false;
   }
   vec3 tangent, bitangent;
-  gtShapeFrame(vec3(axis.x, axis.y, axis.z + 0.0), tangent, bitangent);
+  gtFrameAround(axis, tangent, bitangent);
   float r0 = size * ratio;
   float r1 = r0 * taper;
   const float kHalfRoot3 = 0.866025403784438647;
@@ -560,7 +551,7 @@ bool gtSquare(vec3 c, float size, vec3 ro, vec3 rd, float tMin, out GtHit hit) {
     right /= rightLength;
     up = cross(normal, right);
   } else {
-    gtShapeFrame(vec3(normal.x, normal.y, normal.z + 0.0), right, up);
+    gtFrameAround(normal, right, up);
   }
   float rate = dot(normal, rd);
   if (rate == 0.0) return false;
@@ -654,12 +645,12 @@ float gtBoundingRadius(int shape, float size, float magnitude) {
     // The tube starts at the centre: its far end's ball reaches |length| + radius.
     return abs(uTwigLengthScale * magnitude) + size * max(uTwigRadiusRatio, 0.0);
   }
-  if (shape == GT_SHAPE_ARROW) {
-    float r = max(uArrowShaftRatio, uArrowHeadRadiusRatio);
-    float reach = uArrowBaseAtCentre ? 2.0 : 1.0;
-    return size * sqrt(reach * reach + r * r);
+  if (shape == GT_SHAPE_ARROW) {  // geometry::Arrow::BoundingRadius
+    float along = (uArrowBaseAtCentre ? 2.0 : 1.0) * size;
+    float across = size * max(uArrowShaftRatio, uArrowHeadRadiusRatio);
+    return sqrt(along * along + across * across);
   }
-  if (shape == GT_SHAPE_TRIGLYPH) {
+  if (shape == GT_SHAPE_TRIGLYPH) {  // geometry::Triglyph::BoundingRadius
     float across = uTriglyphRadiusRatio * max(1.0, uTriglyphTaper);
     return size * sqrt(1.0 + across * across);
   }
@@ -684,4 +675,23 @@ bool gtIntersectGlyph(int shape, vec3 c, vec3 v, float size, float magnitude, fl
     return gtTwig(c, v, uTwigLengthScale * magnitude, s * uTwigRadiusRatio, ro, rd, tMin, hit);
   }
   return gtSphere(c, s, ro, rd, tMin, hit);
+}
+
+// tracer::EmbreeScene::haloDepth (haloDepthOf in tracer/embree_scene.cpp): how deep into the
+// halo band of scale `haloScale` a ray that misses the glyph passes, 0 at the glyph's
+// silhouette to 1 at the band's outer edge, by the same 16 bisections on the scale (1/65536 of
+// the band: below any visible step).
+float gtHaloDepth(int shape, vec3 c, vec3 v, float size, float magnitude, float haloScale,
+                  vec3 ro, vec3 rd) {
+  float lo = 1.0, hi = haloScale;
+  for (int k = 0; k < 16; ++k) {
+    float mid = 0.5 * (lo + hi);
+    GtHit probe;
+    if (gtIntersectGlyph(shape, c, v, size, magnitude, mid, ro, rd, 0.0, probe)) {
+      hi = mid;
+    } else {
+      lo = mid;
+    }
+  }
+  return haloScale > 1.0 ? clamp((hi - 1.0) / (haloScale - 1.0), 0.0, 1.0) : 1.0;
 }

@@ -16,15 +16,6 @@ out float outVisibility;
 const int GT_STEPS = 4;
 const float GT_TWO_PI = 6.28318531;
 
-// geometry::frameAround (Duff et al. 2017).
-void gtFrame(vec3 axis, out vec3 tangent, out vec3 bitangent) {
-  float sign = axis.z >= 0.0 ? 1.0 : -1.0;
-  float a = -1.0 / (sign + axis.z);
-  float b = axis.x * axis.y * a;
-  tangent = vec3(1.0 + sign * axis.x * axis.x * a, sign * b, -sign * axis.x);
-  bitangent = vec3(b, sign + axis.y * axis.y * a, -axis.y);
-}
-
 // A 4 × 4 Bayer matrix, in [0, 1): per-pixel offsets that a 4 × 4 average spreads evenly.
 float gtBayer(ivec2 p) {
   int x = p.x & 3, y = p.y & 3;
@@ -42,7 +33,7 @@ void main() {
   vec3 p = gtViewPosition(gl_FragCoord.xy, nd.a);
   vec3 n = normalize(vec3(nd.x, nd.y, -nd.z));
   vec3 t, b;
-  gtFrame(n, t, b);
+  gtFrameAround(n, t, b);  // geometry/frame.glsl, as the tracer's AO frame
   float rotation = gtBayer(pixel);
   float stratum = gtBayer(ivec2(pixel.y + 1, pixel.x + 2));
   int open = 0;
