@@ -146,7 +146,7 @@ struct CrossParams {
 // zero. `tangent` and `bitangent` are the caller's orthonormal basis (y, z) of the plane ⟂ v:
 // the arms point along ±tangent and ±bitangent, so the caller decides where they lie; the
 // tracer passes geometry::frameAround(v).tangent/.bitangent, the same frame the glyph geometry
-// uses (detail::basisAround below is an identical inline copy for callers without one).
+// uses.
 //
 // Head (v·n > 0): on an arm, the triangle colour; elsewhere the base colour. Equator and tail
 // (v·n <= 0) never show arms. Tail: inside the spot (v·n < -cos(spotAngle)) spotColor, else
@@ -231,23 +231,6 @@ inline glm::vec3 concentricRings(const RingParams& params, const glm::vec3& norm
 // ---------------------------------------------------------------------------------------------
 // Dispatch
 
-namespace detail {
-// Inline copy of geometry::frameAround (Duff et al., JCGT 2017): the same tangent and bitangent
-// for the same unit axis, for callers that have no frame of their own (the legacy
-// textureColor overload). Materials does not link against geometry.
-struct Basis {
-  glm::vec3 tangent;
-  glm::vec3 bitangent;
-};
-inline Basis basisAround(const glm::vec3& axis) {
-  const float sign = std::copysign(1.0f, axis.z);
-  const float a = -1.0f / (sign + axis.z);
-  const float b = axis.x * axis.y * a;
-  return {glm::vec3(1.0f + sign * axis.x * axis.x * a, sign * b, -sign * axis.x),
-          glm::vec3(b, sign + axis.y * axis.y * a, -axis.y)};
-}
-}  // namespace detail
-
 // Everything the textures can be tuned with. The dipole weights depend on the glyph shape;
 // the caller picks kSphereDipole or kEllipsoidDipole (the sphere's is only the default here).
 struct TextureParams {
@@ -256,7 +239,7 @@ struct TextureParams {
   RingParams rings;
 };
 
-// Full entry point: `tangent`/`bitangent` are the caller's basis ⟂ `direction` (see
+// The entry point: `tangent`/`bitangent` are the caller's basis ⟂ `direction` (see
 // crossMark); only the cross texture reads them. Flat and diffuse return the base colour
 // untouched; they differ only in isLit().
 inline glm::vec3 textureColor(TextureKind kind, const TextureParams& params,
@@ -273,27 +256,6 @@ inline glm::vec3 textureColor(TextureKind kind, const TextureParams& params,
       return crossMark(params.cross, normal, direction, tangent, bitangent, base);
     case TextureKind::Rings:
       return concentricRings(params.rings, normal, direction, base);
-  }
-  return base;  // out-of-range enum value cast in from a file: fall back to the plain colour
-}
-
-// One entry point for the integrator (the original overload, unchanged for flat, diffuse and
-// dipole). Cross and rings get their thesis defaults; cross builds its basis with
-// detail::basisAround(direction), i.e. the frame geometry::frameAround would give.
-inline glm::vec3 textureColor(TextureKind kind, const DipoleParams& params, const glm::vec3& normal,
-                              const glm::vec3& direction, const glm::vec3& base) {
-  switch (kind) {
-    case TextureKind::Flat:
-    case TextureKind::Diffuse:
-      return base;
-    case TextureKind::Dipole:
-      return dipole(params, normal, direction, base);
-    case TextureKind::Cross: {
-      const detail::Basis basis = detail::basisAround(direction);
-      return crossMark(CrossParams{}, normal, direction, basis.tangent, basis.bitangent, base);
-    }
-    case TextureKind::Rings:
-      return concentricRings(RingParams{}, normal, direction, base);
   }
   return base;  // out-of-range enum value cast in from a file: fall back to the plain colour
 }

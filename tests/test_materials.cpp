@@ -207,13 +207,17 @@ TEST(Textures, DispatchAndLighting) {
   const glm::vec3 v = glm::normalize(glm::vec3(1, 1, 0));
   const glm::vec3 n = glm::normalize(glm::vec3(1, 0, 1));
   const glm::vec3 base(0.1f, 0.2f, 0.3f);
-  EXPECT_EQ(textureColor(TextureKind::Flat, kSphereDipole, n, v, base), base);
-  EXPECT_EQ(textureColor(TextureKind::Diffuse, kSphereDipole, n, v, base), base);
-  EXPECT_EQ(textureColor(TextureKind::Dipole, kSphereDipole, n, v, base),
+  // A frame ⟂ v; only the cross texture reads it.
+  const glm::vec3 t = glm::normalize(glm::vec3(1, -1, 0)), b = glm::cross(v, t);
+  TextureParams sphere, ellipsoid;
+  ellipsoid.dipole = kEllipsoidDipole;
+  EXPECT_EQ(textureColor(TextureKind::Flat, sphere, n, v, t, b, base), base);
+  EXPECT_EQ(textureColor(TextureKind::Diffuse, sphere, n, v, t, b, base), base);
+  EXPECT_EQ(textureColor(TextureKind::Dipole, sphere, n, v, t, b, base),
             dipole(kSphereDipole, n, v, base));
-  EXPECT_EQ(textureColor(TextureKind::Dipole, kEllipsoidDipole, n, v, base),
+  EXPECT_EQ(textureColor(TextureKind::Dipole, ellipsoid, n, v, t, b, base),
             dipole(kEllipsoidDipole, n, v, base));
-  EXPECT_NE(textureColor(TextureKind::Dipole, kSphereDipole, n, v, base), base);
+  EXPECT_NE(textureColor(TextureKind::Dipole, sphere, n, v, t, b, base), base);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -452,7 +456,7 @@ glm::vec3 thesisTriangle(const glm::vec3& c) {
 }
 
 // A random right-handed orthonormal frame (v, y, z) built by Gram–Schmidt, independent of
-// detail::basisAround.
+// geometry::frameAround (textures take whatever frame the caller gives).
 struct TestFrame {
   glm::vec3 v, y, z;
 };
@@ -676,27 +680,6 @@ TEST(CrossMark, ZeroDirectionAndNaN) {
   EXPECT_EQ(results[2], base);
 }
 
-TEST(CrossMark, InlineBasisIsFrameAround) {
-  std::mt19937 rng(31);
-  for (int i = 0; i < 1000; ++i) {
-    const glm::vec3 v = randomUnit(rng);
-    const detail::Basis b = detail::basisAround(v);
-    EXPECT_NEAR(glm::length(b.tangent), 1.0f, 1e-5f);
-    EXPECT_NEAR(glm::length(b.bitangent), 1.0f, 1e-5f);
-    EXPECT_NEAR(glm::dot(b.tangent, v), 0.0f, 1e-5f);
-    EXPECT_NEAR(glm::dot(b.bitangent, v), 0.0f, 1e-5f);
-    EXPECT_NEAR(glm::dot(b.tangent, b.bitangent), 0.0f, 1e-5f);
-    expectNear(glm::cross(b.tangent, b.bitangent), v, 1e-5f, "right-handed");
-  }
-  // Duff et al.'s values at the two poles, as geometry::frameAround gives them.
-  const detail::Basis up = detail::basisAround({0, 0, 1});
-  EXPECT_EQ(up.tangent, glm::vec3(1, 0, 0));
-  EXPECT_EQ(up.bitangent, glm::vec3(0, 1, 0));
-  const detail::Basis down = detail::basisAround({0, 0, -1});
-  EXPECT_EQ(down.tangent, glm::vec3(1, 0, 0));
-  EXPECT_EQ(down.bitangent, glm::vec3(0, -1, 0));
-}
-
 // --- rings
 
 glm::vec3 ringAtCosine(const RingParams& p, const TestFrame& f, float x, float phi,
@@ -843,8 +826,8 @@ TEST(ConcentricRings, ZeroDirectionAndNaN) {
 
 TEST(Textures, DispatchNewKinds) {
   const glm::vec3 v = glm::normalize(glm::vec3(1, 2, -2));
-  const detail::Basis b = detail::basisAround(v);
-  const TestFrame f{v, b.tangent, b.bitangent};
+  const glm::vec3 y = glm::normalize(glm::cross(v, glm::vec3(0, 0, 1)));
+  const TestFrame f{v, y, glm::cross(v, y)};
   const glm::vec3 base(0.1f, 0.2f, 0.3f);
   // nArm: on the +y arm with x = 0.5 (between the rings); nRing: x = 0.7 (second ring), off the
   // arms. Together they tell every texture apart.
@@ -855,18 +838,7 @@ TEST(Textures, DispatchNewKinds) {
   ASSERT_EQ(concentricRings(RingParams{}, nArm, v, base), base);
   ASSERT_EQ(concentricRings(RingParams{}, nRing, v, base), RingParams{}.color);
 
-  // Old overload: thesis defaults, basis from detail::basisAround(v).
-  for (const glm::vec3& n : {nArm, nRing}) {
-    EXPECT_EQ(textureColor(TextureKind::Cross, kSphereDipole, n, v, base),
-              crossMark(CrossParams{}, n, v, f.y, f.z, base));
-    EXPECT_EQ(textureColor(TextureKind::Rings, kEllipsoidDipole, n, v, base),
-              concentricRings(RingParams{}, n, v, base));
-    EXPECT_EQ(textureColor(TextureKind::Dipole, kEllipsoidDipole, n, v, base),
-              dipole(kEllipsoidDipole, n, v, base));
-    EXPECT_EQ(textureColor(TextureKind::Flat, kEllipsoidDipole, n, v, base), base);
-  }
-
-  // New overload: every parameter block and the caller's frame reach their texture.
+  // Every parameter block and the caller's frame reach their texture.
   TextureParams params;
   params.dipole = {5.0f, 0.5f, 0.2f, 0.1f};
   params.cross.armAngle = 0.3f;
@@ -890,10 +862,9 @@ TEST(Textures, DispatchNewKinds) {
             glm::clamp(0.45f * base + glm::vec3(0.3f), 0.0f, 1.0f));
   EXPECT_EQ(textureColor(TextureKind::Cross, params, nArm, v, y45, z45, base), base);
   EXPECT_EQ(textureColor(TextureKind::Rings, params, nRing, v, y45, z45, base), params.rings.color);
-  // An out-of-range kind falls back to the base colour in both overloads.
+  // An out-of-range kind falls back to the base colour.
   const auto bogus = static_cast<TextureKind>(99);
   EXPECT_EQ(textureColor(bogus, params, nArm, v, f.y, f.z, base), base);
-  EXPECT_EQ(textureColor(bogus, kSphereDipole, nArm, v, base), base);
 }
 
 }  // namespace
