@@ -4,19 +4,9 @@
 // shaft at the cone's base, so it is a closed (not convex) solid: a ray crosses it up to four
 // times (in at the shaft, out, back in through the annulus, out through the cone).
 //
-// | parameter               | default  | meaning                                        |
-// |-------------------------|----------|------------------------------------------------|
-// | size                    | 0.5·grid spacing | half the total length s (glyphs.size)  |
-// | arrow_shaft_ratio       | 0.12     | shaft radius / s                               |
-// | arrow_head_length_ratio | 0.6      | cone length / s, clamped to [0, 2]             |
-// | arrow_head_radius_ratio | 0.3      | cone base radius / s, at least the shaft's     |
-// | arrow_base              | "centred" | "centred": midpoint at the glyph centre;      |
-// |                         |          | "at_centre": shaft base at the glyph centre    |
-//
-//   [glyphs]
-//   shape = "arrow"
-//   arrow_head_length_ratio = 0.6
-//   arrow_base = "at_centre"
+// s is the glyph's size, the half-length; the radii and head length are fractions of s, and
+// the base is either centred (the midpoint at the glyph centre) or at the centre (the shaft's
+// base there). Keys, defaults and ranges: `[glyphs.arrow]` in docs/scene-format.md.
 //
 // A zero direction (zero vector) gives an empty shape: an arrow with no direction would show a
 // direction that is not there, so nothing is drawn (Bounds() is the centre point). Tangent

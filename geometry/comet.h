@@ -5,17 +5,11 @@
 // across) on the −a side. Both have radius R and a tangent plane along the axis at the join, so
 // the surface is C1 there and the normal never jumps.
 //
-// | parameter   | default | meaning                                                       |
-// |-------------|---------|---------------------------------------------------------------|
-// | size        | 0.5·grid spacing | half the total length s (glyphs.size): tip to tail is 2s |
-// | comet_ratio | 0.35    | head radius R / s; the tail is L = 2s − R long                 |
-//
-//   [glyphs]
-//   shape = "comet"
-//   comet_ratio = 0.35
+// s is the glyph's size, the half-length; R = s·head_ratio and the tail is L = 2s − R long.
+// Keys, defaults and ranges: `[glyphs.comet]` in docs/scene-format.md.
 //
 // The centre is the midpoint of the total extent, so the head's tip is at c + s·a, the join at
-// c + (s − R)·a and the tail's end at c − s·a. comet_ratio plays the role of the thesis's 0.155
+// c + (s − R)·a and the tail's end at c − s·a. head_ratio plays the role of the thesis's 0.155
 // tip test: both set how much of the glyph is blunt head. It is clamped to at most 1 (R = L = s,
 // a sphere), because only for R ≤ L does the tail spheroid contain the whole head sphere, which
 // the intersector relies on. A ratio or size of zero or less gives an empty shape (never hit).

@@ -2,14 +2,8 @@
 // along the vector and whose two minor radii are equal, so it is symmetric about its axis.
 // A zero direction (zero vector) degenerates to a sphere of the minor radius.
 //
-// | parameter        | default | meaning                                          |
-// |------------------|---------|--------------------------------------------------|
-// | size             | 0.5·grid spacing | major radius at visibility 1 (glyphs.size) |
-// | ellipsoid_ratio  | 0.35    | minor radius / major radius                      |
-//
-//   [glyphs]
-//   shape = "ellipsoid"
-//   ellipsoid_ratio = 0.35
+// The major radius is the glyph's size, the minor one size·ellipsoid_ratio (`[glyphs]` in
+// docs/scene-format.md).
 //
 // Intersection maps the ray into the frame where the ellipsoid is the unit sphere (Gumhold
 // 2003's idea, §5.3.3), then uses the distance-to-centre sphere test.

@@ -1,13 +1,6 @@
 // sphere: the round glyph of thesis §2.1.2. Rotationally symmetric, so it shows direction only
-// through its texture (dipole, §2.2.4).
-//
-// | parameter | default | meaning                                   |
-// |-----------|---------|-------------------------------------------|
-// | size      | 0.5·grid spacing | radius at visibility 1 (glyphs.size) |
-//
-//   [glyphs]
-//   shape = "sphere"
-//   texture = "dipole"
+// through its texture (dipole, §2.2.4). Its radius is the glyph's size (`[glyphs]` in
+// docs/scene-format.md).
 #pragma once
 
 #include <cmath>

@@ -3,13 +3,7 @@
 // half-width s centred on the glyph centre c, with unit normal n towards the viewer and in-plane
 // axes right and up taken from the camera, so the squares line up with the image.
 //
-// | parameter | default | meaning                                                         |
-// |-----------|---------|-----------------------------------------------------------------|
-// | size      | 0.5·grid spacing | half the side s (glyphs.size): the square is 2s wide  |
-//
-//   [glyphs]
-//   shape = "square"
-//   texture = "flat"
+// s is the glyph's size: the square is 2s wide (`[glyphs]` in docs/scene-format.md).
 //
 // Facing, passed by the renderer: for a perspective camera n = Square::facingFrom(c, eye), the
 // unit vector from the centre to the eye (each square faces the eye); for an orthographic

@@ -5,15 +5,8 @@
 // of an Embree round linear curve of constant radius, which twigs were drawn as before). It is
 // an exact convex solid like the other shapes, so the adapter intersects it as user geometry.
 //
-// | parameter     | default                          | meaning                               |
-// |---------------|----------------------------------|---------------------------------------|
-// | length_scale  | 2 · size / magnitude_max         | s: world units of length per unit |v|  |
-// | radius_ratio  | 0.05                             | tube radius / glyph size              |
-//
-//   [glyphs]
-//   shape = "twig"
-//   [glyphs.twig]
-//   radius_ratio = 0.05
+// s is `length_scale` (world units of length per unit |v|) and the tube's radius is
+// size·radius_ratio: `[glyphs.twig]` in docs/scene-format.md.
 //
 // A zero vector (zero direction or magnitude) gives a ball of the tube's radius at p0. A radius
 // of zero or less gives an empty shape (never hit).

@@ -2,55 +2,12 @@
 // and its base colour. The texture direction (the parameter called `normal` below, n in the
 // thesis) is the surface normal on smooth shapes and the axial projection of the hit point on
 // arrows, triglyphs and twigs (geometry/texture_direction.h; docs/rendering.md has the table);
-// the lighting never sees it. The GL preview will carry GLSL twins of these beside this file,
-// and will need each shape's TextureDirection() as well.
+// the lighting never sees it. materials/textures.glsl is the GL preview's twin of this file.
 //
-// | texture | thesis  | parameters                        |
-// |---------|---------|-----------------------------------|
-// | flat    | §2.2.1  | none: the base colour, unlit      |
-// | diffuse | §2.2.2  | none: the base colour, lit        |
-// | dipole  | §2.2.4, §5.4.1 | exponent s, Ka, Kd, Ks (per shape defaults) |
-// | cross   | §2.2.5, §5.4.2 | see CrossParams below                       |
-// | rings   | §2.2.6, §5.4.3 | see RingParams below                        |
-//
-//   [glyphs]
-//   texture = "dipole"
-//   [glyphs.dipole]   # optional: the thesis values for the shape are the defaults
-//   exponent = 100
-//   ka = 0.7
-//   kd = 0.4
-//   ks = 0.6
-//
-// CrossParams (§5.4.2; every default is the thesis value unless marked "ours"):
-//
-// | field       | default       | meaning                                                   |
-// |-------------|---------------|-----------------------------------------------------------|
-// | armAngle    | 0.08π rad     | θ_ε: half-width of an arm, as an azimuth about v          |
-// | armScale    | 0.45          | triangle colour = clamp(armScale·c + armLift, 0, 1)       |
-// | armLift     | (0.65, ...)   | (thesis: ⟨1,1,1⟩·0.65)                                    |
-// | spotAngle   | 35° (ours)    | angular radius of the tail spot around -v; 0 turns it off |
-// | spotColor   | (0, 0, 0)     | (ours; the thesis says "dark painted spot") hard edge     |
-//
-// RingParams (§5.4.3): `count` open intervals (lo, hi) of x = v·n, up to kMaxRings of them;
-// hi may be +inf (a cap).
-//
-// | field     | default                                    | meaning                       |
-// |-----------|--------------------------------------------|-------------------------------|
-// | intervals | (-0.05, 0.25), (0.63, 0.75), (0.97, +inf)  | 2 rings and a cap (thesis)    |
-// | count     | 3                                          | leading intervals used        |
-// | color     | (0.05, 0.05, 0.05) (ours)                  | the thesis's "solid color"    |
-//
-//   [glyphs]
-//   texture = "cross"            # or "rings"
-//   [glyphs.cross]               # optional, field for field as above (radians)
-//   arm_angle = 0.2513           # 0.08π
-//   spot_angle = 0.6109          # 35°
-//   [glyphs.rings]
-//   intervals = [[-0.05, 0.25], [0.63, 0.75], [0.97, inf]]
-//   color = [0.05, 0.05, 0.05]
-//
-// (The TOML keys for cross and rings are the proposed spelling; scene_parser does not read
-// them yet.)
+// flat (§2.2.1) and diffuse (§2.2.2) are the base colour, unlit and lit; dipole (§2.2.4,
+// §5.4.1), cross (§2.2.5, §5.4.2) and rings (§2.2.6, §5.4.3) are below, each parameter
+// documented where it is declared. The scene keys and their ranges: docs/scene-format.md
+// (`[glyphs.dipole]`, `[glyphs.cross]`, `[glyphs.rings]`).
 //
 // Everything here is inline: textureColor() runs once per shaded sample, and keeping it visible
 // to the integrator lets the compiler fold the dispatch and the per-shape constants.

@@ -1,7 +1,7 @@
 // The one Embree adapter: every glyph shape kind becomes one RTC_GEOMETRY_TYPE_USER geometry
 // whose primitive count is the glyph count and whose callbacks index the glyph set by primID.
 // One kernel per shape serves both rtcIntersect1 and rtcOccluded1, and every candidate crossing
-// goes through rtcFilterIntersection / rtcFilterOcclusion, so later filters (transparency,
+// goes through rtcFilterIntersection / rtcFilterOcclusion, so the filters (transparency,
 // halos) see every candidate without touching the shapes.
 //
 // Ties are broken by glyph index (a crossing at exactly the committed distance wins only if its

@@ -1,5 +1,5 @@
-// The whole pipeline in two calls, shared by `glyphtrace render`, the tests and (later) the
-// preview and `compare`: scene → data at time t → filters → glyph set → Embree scene → image.
+// The whole pipeline in two calls, shared by `glyphtrace render`, the tests, the preview and
+// `compare`: scene → data at time t → filters → glyph set → Embree scene → image.
 #pragma once
 
 #include <atomic>

@@ -2,7 +2,7 @@
 // from the pixel centre is drawn from the (tabulated) filter itself and weighted by
 // f(x) / pdf(x), which is ±1 for exact sampling (pbrt-v4's FilterSampler). Every pixel is thus
 // computed from its own samples only: tiles never exchange splats, which keeps images
-// bit-identical for any tile size and lets a later issue stream tiles straight to disk.
+// bit-identical for any tile size and lets finished tiles stream straight to disk.
 //
 // | filter          | default radius | shape                                            |
 // |-----------------|----------------|--------------------------------------------------|

@@ -67,7 +67,7 @@ class Renderer {
   RenderStats render(TileSink& sink,
                      const std::function<void(const RenderProgress&)>& progress = {},
                      const std::atomic<bool>* cancel = nullptr) const;
-  // The same with a queue and reuse. An exception from the sink or `reuse` (a failed write)
+  // The same with a queue and `skip`. An exception from the sink or `skip` (a failed write)
   // stops every worker and is rethrown here, after they have all finished.
   RenderStats render(const RenderJob& job) const;
 
