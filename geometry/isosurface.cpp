@@ -85,8 +85,8 @@ class FaceCountStop {
   std::size_t target_;
 };
 
-// Ties put several vertices on one sample (marching_tetrahedra.h). Each zero-length edge between two
-// of them is collapsed where that keeps the topology (CGAL::Euler's link condition): the
+// Ties put several vertices on one sample (marching_tetrahedra.h). Each zero-length edge between
+// two of them is collapsed where that keeps the topology (CGAL::Euler's link condition): the
 // topology-aware counterpart of merging duplicate points, which never glues sheets that only
 // touch. Nothing moves; a collapse removes the (zero-area) triangles on the edge. Collapsing
 // one edge can make another collapsible, hence the passes; the order is the edges' index order.
