@@ -36,18 +36,21 @@ readme_command() {
 }
 
 stage_start=0
+stage_name=""
 declare -a stage_report=()
 stage() {  # stage NAME: starts timing NAME
   stage_name="$1"
   stage_start=$SECONDS
   printf '\n[fresh-root] ==== %s\n' "$stage_name"
 }
-stage_done() {
+stage_done() {  # stage_done [NOTE]: the stage in progress took this long
   local took=$((SECONDS - stage_start))
-  stage_report+=("$(printf '%-22s %5d s' "$stage_name" "$took")")
-  printf '[fresh-root] ==== %s: %d s\n' "$stage_name" "$took"
+  stage_report+=("$(printf '%-22s %5d s%s' "$stage_name" "$took" "${1:+  $1}")")
+  printf '[fresh-root] ==== %s: %d s%s\n' "$stage_name" "$took" "${1:+ ($1)}"
+  stage_name=""
 }
-report() {
+report() {  # on exit: every stage's time, the one that failed included
+  [ -z "$stage_name" ] || stage_done "FAILED"
   printf '\n[fresh-root] stage times\n'
   local line
   for line in "${stage_report[@]}"; do printf '[fresh-root]   %s\n' "$line"; done
