@@ -72,6 +72,7 @@ configure_file(cmake/version.h.in ${CMAKE_BINARY_DIR}/generated/glyphtrace/versi
 add_subdirectory(materials)
 add_subdirectory(geometry)
 add_subdirectory(scene)
+add_subdirectory(frame)
 add_subdirectory(tracer)
 add_subdirectory(preview)
 add_subdirectory(tools)

@@ -45,7 +45,7 @@ if(GLYPHTRACE_BUILD_TESTS)
 endif()
 
 add_executable(bench_preview bench_preview.cpp)
-target_link_libraries(bench_preview PRIVATE gt_preview)
+target_link_libraries(bench_preview PRIVATE gt_preview gt_tracer)
 
 # A CI-sized run (a few seconds at 320x180 on llvmpipe): it fails when a frame draws no glyph,
 # when two renders of one frame differ, or when a glyph takes more than 32 bytes on the GPU.

@@ -18,8 +18,8 @@
 // | --probes     |                     | add the probe variants below                       |
 //
 // Scene: examples/basin.toml (loaded with scene::loadScene, output size overridden), prepared
-// once with tracer::prepareFrame: its glyphs (dipole ellipsoids), and every context object
-// below, built by tracer::buildContext. The variants share those very glyphs and objects; each
+// once with frame::prepareFrame: its glyphs (dipole ellipsoids), and every context object
+// below, built by frame::buildContext. The variants share those very glyphs and objects; each
 // gets its own EmbreeScene with the glyphs and a subset of the objects:
 //   glyphs only              no context (the reference)
 //   isosurface, opaque       basin.toml's vs = 2500 m/s surface with opacity 1
@@ -89,7 +89,7 @@
 #include "scene/scene.h"
 #include "scene/scene_parser.h"
 #include "tracer/camera.h"
-#include "tracer/context.h"
+#include "frame/context.h"
 #include "tracer/embree_scene.h"
 #include "tracer/integrator.h"
 #include "tracer/pipeline.h"
@@ -102,7 +102,7 @@
 namespace {
 
 using gt::geometry::Ray;
-using gt::tracer::ContextObject;
+using gt::frame::ContextObject;
 using gt::tracer::EmbreeScene;
 using gt::tracer::Integrator;
 using gt::tracer::SpawnPoint;
@@ -369,7 +369,7 @@ const ContextObject& find(const std::vector<ContextObject>& objects, const std::
 
 // Every surface Integrator::shade lights for camera sample 0 of each pixel centre, in the
 // order it meets them (tracer/integrator.cpp: shade, shadeGlyph, shadeContext).
-void findShadingPoints(Variant& v, const gt::tracer::ShadingSettings& shading,
+void findShadingPoints(Variant& v, const gt::frame::ShadingSettings& shading,
                        const std::vector<Ray>& primary) {
   const EmbreeScene& scene = *v.scene;
   constexpr float kInf = std::numeric_limits<float>::infinity();
@@ -507,7 +507,7 @@ int main(int argc, char** argv) {
     c.planes.clear();
 
     const auto prepStart = Clock::now();
-    const gt::tracer::PreparedFrame frame = gt::tracer::prepareFrame(scene);
+    const gt::frame::PreparedFrame frame = gt::frame::prepareFrame(scene);
     const double prepSeconds = since(prepStart);
     if (!frame.data || !frame.data->grid) throw std::runtime_error("the data have no grid");
 
@@ -527,7 +527,7 @@ int main(int argc, char** argv) {
     plane.edgeV = {0.0, hi.y - lo.y + 2.0 * margin.y, 0.0};
     withPlane.context.planes.push_back(plane);
     const std::vector<ContextObject> planeObjects =
-        gt::tracer::buildContext(withPlane, *frame.data, frame.field);
+        gt::frame::buildContext(withPlane, *frame.data, frame.field);
 
     const std::vector<ContextObject>& pool = frame.context;
     const ContextObject& iso = find(pool, "context.isosurface[0]");
@@ -607,11 +607,11 @@ int main(int argc, char** argv) {
       add("probe: box, edges cut in 100", {pieces});
     }
 
-    gt::tracer::ShadingSettings shading = gt::tracer::shadingSettingsFor(frame.resolved);
+    gt::frame::ShadingSettings shading = gt::frame::shadingSettingsFor(frame.resolved);
     if (o.aoSamples > 0) shading.aoSamples = o.aoSamples;
     const int S = shading.aoSamples;
     if (S <= 0 || S > 65535) throw std::runtime_error("the scene's AO is off (samples 0)");
-    const gt::tracer::GlyphGeometryParams params = gt::tracer::geometryParamsFor(frame.resolved);
+    const gt::frame::GlyphGeometryParams params = gt::frame::geometryParamsFor(frame.resolved);
     const gt::tracer::Sampler sampler(frame.resolved.seed);
     const int T = o.threads;
 

@@ -307,8 +307,8 @@ gt::tracer::Camera makeCamera(const View& v, int width, int height) {
 // The adapter's defaults for every shape parameter; only the camera-facing squares need the
 // view: they face the eye with edges along its up vector, as geometryParamsFor sets them for a
 // perspective camera.
-gt::tracer::GlyphGeometryParams paramsFor(GlyphShape shape, const View& v) {
-  gt::tracer::GlyphGeometryParams p;
+gt::frame::GlyphGeometryParams paramsFor(GlyphShape shape, const View& v) {
+  gt::frame::GlyphGeometryParams p;
   p.shape = shape;
   p.squaresFaceDirection = false;
   p.eye = v.eye;
@@ -1003,7 +1003,7 @@ int runBenchmark(const Options& o) {
 
   // Builds `reps` times, keeps the last scene.
   const auto build = [&](GlyphShape shape, int reps, BuildRow* row) {
-    const gt::tracer::GlyphGeometryParams params = paramsFor(shape, view);
+    const gt::frame::GlyphGeometryParams params = paramsFor(shape, view);
     std::unique_ptr<gt::tracer::EmbreeScene> scene;
     std::vector<double> times;
     for (int r = 0; r < reps; ++r) {
@@ -1119,7 +1119,7 @@ int runTachyonMode(const Options& o) {
   if (o.writeDat) writeTachyonScene(dir / "scene.dat", glyphs, view, o);
   const double writeSeconds = since(writeStart);
 
-  gt::tracer::GlyphGeometryParams params;
+  gt::frame::GlyphGeometryParams params;
   params.shape = GlyphShape::Sphere;
   std::vector<double> buildTimes, renderTimes;
   std::unique_ptr<gt::tracer::EmbreeScene> scene;
@@ -1129,7 +1129,7 @@ int runTachyonMode(const Options& o) {
     buildTimes.push_back(scene->buildSeconds());
   }
 
-  gt::tracer::ShadingSettings shading;
+  gt::frame::ShadingSettings shading;
   shading.texture = gt::materials::TextureKind::Diffuse;  // base colour, lit: AO only
   shading.ambient = 1.0f;                                 // colour = base · AO visibility
   shading.aoSamples = o.aoSamples;

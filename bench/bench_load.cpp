@@ -15,7 +15,7 @@
 //   fread        fopen + fread of timestep 1's bytes into a float buffer: the floor
 //   read         FieldReader::read (scene/raw_reader.h)
 //   npy          FieldReader::read of the .npy (scene/npy_reader.h)
-//   prepare      tracer::FrameSequence(scene).prepare(): read, filters, defaults, buildGlyphs,
+//   prepare      frame::FrameSequence(scene).prepare(): read, filters, defaults, buildGlyphs,
 //                with the default filters (orientation "velocity") and scale = "log"
 //   temporal     the same with orientation = "acceleration" and displace > 0
 //   bvh          prepare, then the EmbreeScene a render builds on it (the render's peak memory),
@@ -534,7 +534,7 @@ auto measured(Body&& body) {
   return result;
 }
 
-void printGlyphs(const gt::tracer::PreparedFrame& f) {
+void printGlyphs(const gt::frame::PreparedFrame& f) {
   print("glyphs", static_cast<std::uint64_t>(f.glyphs.count()));
   print("glyph_bytes", static_cast<std::uint64_t>(f.glyphs.bytes()));
   print("points", static_cast<std::uint64_t>(f.stats.count));
@@ -569,8 +569,8 @@ void measureRead(const gt::scene::DataSettings& data, std::size_t timestep) {
 }
 
 void measurePrepare(const Scene& scene) {
-  const gt::tracer::PreparedFrame frame = measured([&] {
-    gt::tracer::FrameSequence sequence(scene);
+  const gt::frame::PreparedFrame frame = measured([&] {
+    gt::frame::FrameSequence sequence(scene);
     return sequence.prepare();
   });
   printGlyphs(frame);
@@ -579,12 +579,12 @@ void measurePrepare(const Scene& scene) {
 // A still render's memory: the sequence and its frame stay alive while the BVH is built, as in
 // `glyphtrace render`.
 void measureBvh(const Scene& scene, int threads) {
-  gt::tracer::FrameSequence sequence(scene);
-  const gt::tracer::PreparedFrame frame = sequence.prepare();
+  gt::frame::FrameSequence sequence(scene);
+  const gt::frame::PreparedFrame frame = sequence.prepare();
   print("resident_after_prepare_kib", statusKiB("VmRSS"));
   const auto embree = measured([&] {
     return std::make_unique<gt::tracer::EmbreeScene>(
-        frame.glyphs, gt::tracer::geometryParamsFor(frame.resolved), threads);
+        frame.glyphs, gt::frame::geometryParamsFor(frame.resolved), threads);
   });
   print("embree_peak_bytes", static_cast<std::uint64_t>(embree->peakEmbreeBytes()));
   printGlyphs(frame);

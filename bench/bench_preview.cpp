@@ -294,7 +294,7 @@ int main(int argc, char** argv) {
         "upload ms | covered | fragments / pixel |\n");
     std::printf("| --- | ---: | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n");
     for (const std::size_t n : o.glyphs) {
-      gt::tracer::PreparedFrame frame;
+      gt::frame::PreparedFrame frame;
       frame.glyphs = makeGlyphs(n);
       for (const ShapeInfo& shape : o.shapes) {
         for (const Occlusion occlusion : o.occlusion) {

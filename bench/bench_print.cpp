@@ -580,10 +580,10 @@ std::string printScene(int width, int height, int tileSize) {
 }
 
 // The scene file as `glyphtrace render SCENE -o OUT` resolves it.
-gt::tracer::PreparedFrame frameFor(const fs::path& sceneFile, const fs::path& output) {
+gt::frame::PreparedFrame frameFor(const fs::path& sceneFile, const fs::path& output) {
   gt::scene::Scene scene = gt::scene::loadScene(sceneFile);
   scene.output.file = fs::absolute(output);
-  return gt::tracer::prepareFrame(scene);
+  return gt::frame::prepareFrame(scene);
 }
 
 struct FileImage {
@@ -693,7 +693,7 @@ void rssPart(const Options& o, const Spawner& spawner, const fs::path& dir, Prob
     const std::size_t imageBytes = pixels * kPrintFileBytesPerPixel;
     Row rows[2];  // [0]: checkpoint on, [1]: off
     {
-      const gt::tracer::PreparedFrame frame = frameFor(sceneFile, out);
+      const gt::frame::PreparedFrame frame = frameFor(sceneFile, out);
       gt::tracer::RenderControl control;
       control.threads = o.threads;
       for (int c = 0; c < 2; ++c) {
@@ -742,7 +742,7 @@ void rssPart(const Options& o, const Spawner& spawner, const fs::path& dir, Prob
           compared = true;
           // The same frame rendered into memory and written whole: the same pixels.
           const fs::path whole = dir / "whole.tif";
-          const gt::tracer::PreparedFrame frame = frameFor(sceneFile, out);
+          const gt::frame::PreparedFrame frame = frameFor(sceneFile, out);
           gt::tracer::RenderControl control;
           control.threads = o.threads;
           const gt::tracer::RenderResult film = gt::tracer::renderFrame(frame, control);
@@ -857,7 +857,7 @@ void overheadPart(const Options& o, const fs::path& dir, Problems& problems) {
   const fs::path out = dir / "streamed.tif";
   const fs::path whole = dir / "whole.tif";
   writeText(sceneFile, printScene(size, size, o.overheadTiles.front()));
-  const gt::tracer::PreparedFrame frame = frameFor(sceneFile, out);
+  const gt::frame::PreparedFrame frame = frameFor(sceneFile, out);
   gt::tracer::RenderControl control;
   control.threads = o.threads;
   const gt::tracer::RenderResult rendered = gt::tracer::renderFrame(frame, control);
@@ -1064,7 +1064,7 @@ void terashakePart(const Options& o, const fs::path& dir, Problems& problems) {
   const gt::scene::Scene scene =
       gt::scene::parseScene(text.str(), (dir / "terashake.toml").string());
   const auto prepStart = Clock::now();
-  const gt::tracer::PreparedFrame frame = gt::tracer::prepareFrame(scene);
+  const gt::frame::PreparedFrame frame = gt::frame::prepareFrame(scene);
   const double prepSeconds = since(prepStart);
   const std::size_t glyphs = frame.glyphs.count();
   std::printf(

@@ -1,4 +1,4 @@
-#include "tracer/context.h"
+#include "frame/context.h"
 
 #include <algorithm>
 #include <cmath>
@@ -14,7 +14,7 @@
 #include "scene/field_reader.h"
 #include "scene/filter_chain.h"
 
-namespace gt::tracer {
+namespace gt::frame {
 namespace {
 
 // The low and high ends of a default colour range: the robust quantiles of the finite values
@@ -390,4 +390,4 @@ std::vector<ContextObject> buildContext(const scene::Scene& resolved,
   return out;
 }
 
-}  // namespace gt::tracer
+}  // namespace gt::frame

@@ -1,6 +1,7 @@
-// Context objects (thesis chapter 3) as the tracer draws them: built once per frame from the
-// resolved scene and the frame's data, before any Embree type is involved. EmbreeScene then
-// attaches each as Embree geometry beside the glyphs (tracer/embree_scene.h).
+// Context objects (thesis chapter 3): built once per frame from the resolved scene and the
+// frame's data, before any Embree or GL type is involved. The tracer attaches each as Embree
+// geometry beside the glyphs (tracer/embree_scene.h); the preview draws the same objects
+// (preview/context_renderer.h).
 //
 // | scene block            | becomes                         | colour                       |
 // |------------------------|---------------------------------|------------------------------|
@@ -39,7 +40,7 @@
 #include "scene/scene.h"
 #include "scene/vector_field.h"
 
-namespace gt::tracer {
+namespace gt::frame {
 
 // A rectangle origin + s·edgeU + t·edgeV, (s, t) in [0, 1]², with what it shows.
 struct ContextQuad {
@@ -97,4 +98,4 @@ std::vector<ContextObject> buildContext(const scene::Scene& resolved,
                                         const scene::VectorField& data,
                                         const scene::VectorField& glyphs);
 
-}  // namespace gt::tracer
+}  // namespace gt::frame

@@ -35,14 +35,14 @@ add_library(gt_preview STATIC
   gl_context.cpp gl_program.cpp glyph_buffer.cpp preview_renderer.cpp image_metrics.cpp context_renderer.cpp
   ${GT_GLSL_HEADER})
 target_include_directories(gt_preview PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(gt_preview PUBLIC gt_tracer PRIVATE PkgConfig::EPOXY)
-# SSAO, and `glyphtrace compare`'s SSAO-versus-true-AO report (OpenImageIO for its labels).
-target_sources(gt_preview PRIVATE ssao_pass.cpp occlusion_compare.cpp)
-target_link_libraries(gt_preview PRIVATE OpenImageIO::OpenImageIO)
+target_link_libraries(gt_preview PUBLIC gt_frame PRIVATE PkgConfig::EPOXY)
+# SSAO (`glyphtrace compare`'s report, which needs the tracer too, is tools/occlusion_compare).
+target_sources(gt_preview PRIVATE ssao_pass.cpp)
 
 # The interactive window (preview/window.h): GLFW and Dear ImGui (Debian's static libimgui.a,
 # which holds the GLFW and OpenGL 3 backends); only `glyphtrace preview` links it.
 find_package(glfw3 REQUIRED)
 pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
 add_library(gt_preview_window STATIC window.cpp window_model.cpp)
-target_link_libraries(gt_preview_window PUBLIC gt_preview PRIVATE glfw PkgConfig::IMGUI PkgConfig::EPOXY)
+# TODO(frame layer): the window still renders with the tracer; it gets that as a callback next.
+target_link_libraries(gt_preview_window PUBLIC gt_preview gt_tracer PRIVATE glfw PkgConfig::IMGUI PkgConfig::EPOXY)

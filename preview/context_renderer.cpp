@@ -64,10 +64,10 @@ void ball(std::vector<ContextVertex>& out, const glm::vec3& c, float radius,
 
 }  // namespace
 
-std::vector<ContextVertex> contextTriangles(const tracer::ContextObject& o) {
+std::vector<ContextVertex> contextTriangles(const frame::ContextObject& o) {
   std::vector<ContextVertex> out;
   switch (o.kind) {
-    case tracer::ContextObject::Kind::Mesh: {
+    case frame::ContextObject::Kind::Mesh: {
       const geometry::TriangleMesh& m = o.mesh;
       out.reserve(3 * m.triangleCount());
       for (const glm::uvec3& t : m.triangles) {
@@ -82,15 +82,15 @@ std::vector<ContextVertex> contextTriangles(const tracer::ContextObject& o) {
       }
       break;
     }
-    case tracer::ContextObject::Kind::Tubes: {
+    case frame::ContextObject::Kind::Tubes: {
       const geometry::LatticeLines& l = o.tubes;
       for (const std::uint32_t s : l.segmentStarts)
         tube(out, l.vertices[s], l.vertices[s + 1], o.radius, o.color);
       for (const glm::vec3& v : l.vertices) ball(out, v, o.radius, o.color);
       break;
     }
-    case tracer::ContextObject::Kind::Quad: {
-      const tracer::ContextQuad& q = o.quad;
+    case frame::ContextObject::Kind::Quad: {
+      const frame::ContextQuad& q = o.quad;
       const glm::vec3 n = glm::normalize(glm::cross(q.edgeU, q.edgeV));
       const ContextVertex v00{q.origin, n, o.color, {0, 0}};
       const ContextVertex v10{q.origin + q.edgeU, n, o.color, {1, 0}};
@@ -150,9 +150,9 @@ unsigned floatTexture(GLint internal, GLenum format, int width, int height, cons
 
 }  // namespace
 
-void ContextRenderer::upload(std::span<const tracer::ContextObject> objects) {
+void ContextRenderer::upload(std::span<const frame::ContextObject> objects) {
   batches_.clear();
-  for (const tracer::ContextObject& o : objects) {
+  for (const frame::ContextObject& o : objects) {
     const std::vector<ContextVertex> triangles = contextTriangles(o);
     if (triangles.empty()) continue;
     auto b = std::make_unique<Batch>();
@@ -177,8 +177,8 @@ void ContextRenderer::upload(std::span<const tracer::ContextObject> objects) {
     glVertexAttribPointer(3, 2, GL_FLOAT, GL_FALSE, kStride, at(offsetof(ContextVertex, st)));
     glBindVertexArray(0);
 
-    const tracer::ContextQuad& q = o.quad;
-    if (o.kind == tracer::ContextObject::Kind::Quad && !q.values.empty()) {
+    const frame::ContextQuad& q = o.quad;
+    if (o.kind == frame::ContextObject::Kind::Quad && !q.values.empty()) {
       b->colorSource = 1;
       b->image = floatTexture(GL_R32F, GL_RED, q.width, q.height, q.values.data(), GL_LINEAR);
       b->imageSize = {static_cast<float>(q.width), static_cast<float>(q.height)};
@@ -189,7 +189,7 @@ void ContextRenderer::upload(std::span<const tracer::ContextObject> objects) {
                                  GL_LINEAR);
       b->colormapSize = static_cast<float>(table.size());
       b->range = {q.mapping.lo, q.mapping.hi};
-    } else if (o.kind == tracer::ContextObject::Kind::Quad && !q.rgb.empty()) {
+    } else if (o.kind == frame::ContextObject::Kind::Quad && !q.rgb.empty()) {
       b->colorSource = 2;
       b->image = floatTexture(GL_RGB32F, GL_RGB, q.width, q.height, q.rgb.data(), GL_LINEAR);
       b->imageSize = {static_cast<float>(q.width), static_cast<float>(q.height)};

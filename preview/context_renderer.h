@@ -20,7 +20,7 @@
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
-#include "tracer/context.h"
+#include "frame/context.h"
 
 namespace gt::preview {
 
@@ -36,7 +36,7 @@ struct ContextVertex {
 };
 
 // The triangles (three vertices each) that draw one context object; empty when it has none.
-std::vector<ContextVertex> contextTriangles(const tracer::ContextObject& object);
+std::vector<ContextVertex> contextTriangles(const frame::ContextObject& object);
 
 class ContextRenderer {
  public:
@@ -45,7 +45,7 @@ class ContextRenderer {
   ContextRenderer(const ContextRenderer&) = delete;
   ContextRenderer& operator=(const ContextRenderer&) = delete;
 
-  void upload(std::span<const tracer::ContextObject> objects);
+  void upload(std::span<const frame::ContextObject> objects);
   // Draws the opaque (`transparent` false) or the semi-transparent objects with the program's
   // camera and lighting uniforms already set by the caller (setUniforms-style, see
   // PreviewRenderer::render).

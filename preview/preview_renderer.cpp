@@ -21,8 +21,6 @@
 #include "preview/glsl_sources.h"
 #include "preview/glyph_buffer.h"
 #include "preview/ssao_pass.h"
-#include "tracer/embree_scene.h"
-#include "tracer/integrator.h"
 
 namespace gt::preview {
 namespace {
@@ -91,7 +89,7 @@ void setVec3(const GlProgram& p, const char* name, const glm::vec3& v) {
 
 }  // namespace
 
-void setShapeUniforms(const GlProgram& program, const tracer::GlyphGeometryParams& p) {
+void setShapeUniforms(const GlProgram& program, const frame::GlyphGeometryParams& p) {
   glUniform1i(program.uniform("uShape"), static_cast<int>(p.shape));
   glUniform1f(program.uniform("uEllipsoidRatio"), p.ellipsoidRatio);
   glUniform1f(program.uniform("uCometHeadRatio"), p.cometHeadRatio);
@@ -144,7 +142,7 @@ namespace {
 
 // The context program with the frame's camera and lighting.
 void useContextProgram(const ContextRenderer& context, const PreviewView& view,
-                       const tracer::ShadingSettings& shading) {
+                       const frame::ShadingSettings& shading) {
   const GlProgram& p = context.program();
   glUseProgram(p.id());
   glUniformMatrix4fv(p.uniform("uWorldToClip"), 1, GL_FALSE, glm::value_ptr(view.worldToClip));
@@ -161,7 +159,7 @@ void useContextProgram(const ContextRenderer& context, const PreviewView& view,
 
 }  // namespace
 
-float boundingRadius(const tracer::GlyphGeometryParams& p, float size, float magnitude) {
+float boundingRadius(const frame::GlyphGeometryParams& p, float size, float magnitude) {
   switch (p.shape) {
     case scene::GlyphShape::Twig:
       // The tube runs from the centre to centre + length·v: its far end's ball.
@@ -251,20 +249,6 @@ PreviewView viewFor(const scene::Scene& resolved, int width, int height, const g
   return v;
 }
 
-tracer::ImageFilm toFilm(const PreviewImage& image) {
-  tracer::ImageFilm film(image.width, image.height);
-  tracer::TileBuffer tile;
-  tile.rect = {0, 0, image.width, image.height};
-  tile.pixels.resize(image.rgba.size());
-  for (std::size_t i = 0; i < image.rgba.size(); ++i) {
-    const bool background = !std::isfinite(image.depth[i]);
-    tile.pixels[i] = {image.rgba[i], image.depth[i], image.normal[i], image.visibility[i],
-                      background ? tracer::kBackgroundId : 0u};
-  }
-  film.consume(tile);
-  return film;
-}
-
 PreviewRenderer::PreviewRenderer() {
   glyphProgram_ = std::make_unique<GlProgram>(
       std::vector<ShaderPiece>{{"geometry/frame.glsl", glsl::geometry_frame_glsl},
@@ -299,7 +283,7 @@ std::size_t PreviewRenderer::gpuBytesPerGlyph() const {
   return kGpuBytesPerGlyph;
 }
 
-void PreviewRenderer::setFrame(const tracer::PreparedFrame& frame) {
+void PreviewRenderer::setFrame(const frame::PreparedFrame& frame) {
   if (glyphs_)
     glyphs_->upload(frame.glyphs);
   else
@@ -308,7 +292,7 @@ void PreviewRenderer::setFrame(const tracer::PreparedFrame& frame) {
   const scene::GlyphSet& g = frame.glyphs;
   lower_ = glm::vec3(std::numeric_limits<float>::infinity());
   upper_ = -lower_;
-  const tracer::GlyphGeometryParams params = tracer::geometryParamsFor(frame.resolved);
+  const frame::GlyphGeometryParams params = frame::geometryParamsFor(frame.resolved);
   const float halo = params.halo && !params.haloInPixels ? 1.0f + params.haloWidth : 1.0f;
   for (std::size_t i = 0; i < g.count(); ++i) {
     // Pixel-wide halos grow with distance: twice the radius covers any sensible width.
@@ -319,7 +303,7 @@ void PreviewRenderer::setFrame(const tracer::PreparedFrame& frame) {
     upper_ = glm::max(upper_, g.center[i] + r);
   }
   context_->upload(frame.context);
-  for (const tracer::ContextObject& o : frame.context) {
+  for (const frame::ContextObject& o : frame.context) {
     for (const ContextVertex& v : contextTriangles(o)) {
       if (!std::isfinite(v.position.x) || !std::isfinite(v.position.y) ||
           !std::isfinite(v.position.z))
@@ -378,8 +362,8 @@ void PreviewRenderer::render(const scene::Scene& resolved, int imageWidth, int i
   resize(width, height);
   view_ = viewFor(resolved, width, height, lower_, upper_);
   const Targets& t = *targets_;
-  const tracer::ShadingSettings shading = tracer::shadingSettingsFor(resolved);
-  const tracer::GlyphGeometryParams params = tracer::geometryParamsFor(resolved);
+  const frame::ShadingSettings shading = frame::shadingSettingsFor(resolved);
+  const frame::GlyphGeometryParams params = frame::geometryParamsFor(resolved);
 
   // --- glyphs into the G-buffer
   glBindFramebuffer(GL_FRAMEBUFFER, t.framebuffer);

@@ -2,7 +2,7 @@
 // rates. Each glyph is one instance (preview/glyph_buffer.h) whose billboard the fragment shader
 // ray-casts against the same analytic shape the tracer intersects (preview/shaders/shapes.glsl)
 // and shades with the GLSL twins of the tracer's textures (materials/textures.glsl), with the
-// same parameters: tracer::shadingSettingsFor and tracer::geometryParamsFor of the resolved
+// same parameters: frame::shadingSettingsFor and frame::geometryParamsFor of the resolved
 // scene. The camera is the tracer's (tracer/camera.h): every fragment's ray is
 // Camera::generateRay at the pixel centre, so a world point lands on the same pixel in both.
 //
@@ -12,7 +12,7 @@
 //
 //   preview::HeadlessContext gl;
 //   preview::PreviewRenderer renderer;
-//   renderer.setFrame(frame);            // tracer::PreparedFrame
+//   renderer.setFrame(frame);            // frame::PreparedFrame
 //   renderer.render(frame.resolved, 1920, 1080);
 //   preview::PreviewImage image = renderer.read();
 #pragma once
@@ -25,11 +25,11 @@
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
 
+#include "frame/glyph_geometry.h"
+#include "frame/prepared_frame.h"
+#include "frame/shading.h"
 #include "materials/textures.h"
 #include "scene/scene.h"
-#include "tracer/embree_scene.h"
-#include "tracer/film.h"
-#include "tracer/pipeline.h"
 
 namespace gt::preview {
 
@@ -49,12 +49,12 @@ struct PreviewView {
 
 // The radius of a ball about a glyph's centre that holds it: the C++ twin of
 // gtBoundingRadius (preview/shaders/shapes.glsl), which sizes each billboard.
-float boundingRadius(const tracer::GlyphGeometryParams& params, float size, float magnitude);
+float boundingRadius(const frame::GlyphGeometryParams& params, float size, float magnitude);
 
 // Sets the shape uniforms of preview/shaders/shapes.glsl (uShape, the ratios, the squares'
 // facing) on the bound program `program` from the tracer's parameters: one place for the
 // renderer and the shape-twin tests.
-void setShapeUniforms(const GlProgram& program, const tracer::GlyphGeometryParams& params);
+void setShapeUniforms(const GlProgram& program, const frame::GlyphGeometryParams& params);
 // The same for the texture uniforms of materials/textures.glsl (uDipole, uCross, uRings; not
 // uTexture) and for §3.6's attenuation (preview/shaders/depth_cue.glsl).
 void setTextureUniforms(const GlProgram& program, const materials::TextureParams& params);
@@ -77,9 +77,6 @@ struct PreviewImage {
   }
 };
 
-// The image as a film, for tracer::writeImage (same formats, metadata and atomic write).
-tracer::ImageFilm toFilm(const PreviewImage& image);
-
 class PreviewRenderer {
  public:
   PreviewRenderer();  // needs a current GL context of kGlMajor.kGlMinor core or later
@@ -88,7 +85,7 @@ class PreviewRenderer {
   PreviewRenderer& operator=(const PreviewRenderer&) = delete;
 
   // The glyphs and context objects of a prepared frame; uploads them.
-  void setFrame(const tracer::PreparedFrame& frame);
+  void setFrame(const frame::PreparedFrame& frame);
   // Draws the frame with `resolved`'s camera, shading and lighting into the renderer's own
   // framebuffer of (width · supersample) × (height · supersample); read() averages each
   // supersample² block into one pixel (a box filter, as the tracer's box filter would).

@@ -106,7 +106,7 @@ Rect fitAspect(const Rect& area, double aspect) {
 
 // ------------------------------------------------------------------------------ preparing
 
-// tracer::prepareFrame off the UI thread: the latest request wins (a slider dragged over ten
+// frame::prepareFrame off the UI thread: the latest request wins (a slider dragged over ten
 // values prepares the last, not all ten). Stepping through time reuses one FrameSequence, so
 // its caches (recent timesteps, the running displacement) carry from frame to frame.
 class Preparer {
@@ -119,7 +119,7 @@ class Preparer {
   };
   struct Result {
     std::uint64_t id = 0;
-    std::shared_ptr<const tracer::PreparedFrame> frame;  // null on failure
+    std::shared_ptr<const frame::PreparedFrame> frame;  // null on failure
     bool countKnown = false;  // timestepCount is the data's (a new sequence)
     std::optional<std::size_t> timestepCount;
     std::string error;
@@ -160,7 +160,7 @@ class Preparer {
 
  private:
   void loop() {
-    std::unique_ptr<tracer::FrameSequence> sequence;
+    std::unique_ptr<frame::FrameSequence> sequence;
     while (true) {
       Request request;
       {
@@ -179,10 +179,10 @@ class Preparer {
           sequence.reset();
           out.countKnown = true;
           out.timestepCount = scene::makeDataSource(request.scene.data)->timestepCount();
-          sequence = std::make_unique<tracer::FrameSequence>(request.scene);
+          sequence = std::make_unique<frame::FrameSequence>(request.scene);
         }
         out.frame =
-            std::make_shared<const tracer::PreparedFrame>(sequence->prepare(request.timestep));
+            std::make_shared<const frame::PreparedFrame>(sequence->prepare(request.timestep));
       } catch (const std::exception& e) {
         out.error = e.what();
         out.frame.reset();
@@ -568,7 +568,7 @@ class Window {
   scene::Scene saved_;      // effective() as last saved or loaded, for "(modified)"
   scene::Scene displayed_;  // the frame's resolved scene with later redraw edits
   std::optional<scene::Scene> sequenceScene_;  // the scene of the preparer's FrameSequence
-  std::shared_ptr<const tracer::PreparedFrame> frame_;
+  std::shared_ptr<const frame::PreparedFrame> frame_;
   std::uint64_t requestId_ = 0;
   std::optional<std::size_t> timestepCount_;
   double loadedTime_ = 0.0;
@@ -942,7 +942,7 @@ void Window::startRender() {
   }
   renderQueued_ = false;
   joinRender();
-  auto job = std::make_shared<tracer::PreparedFrame>(*frame_);
+  auto job = std::make_shared<frame::PreparedFrame>(*frame_);
   job->resolved = displayed_;
   const double scale = kRenderScales[renderScale_];
   scene::OutputSettings& out = job->resolved.output;

@@ -27,7 +27,7 @@ inline constexpr double kOrbitPoleDegrees = 1.0;
 inline constexpr double kZoomPerWheelStep = 0.9;
 
 // `edited`'s camera with what it leaves unset (position, look_at, view_height) taken from
-// `resolved`, the same scene as prepared (tracer::PreparedFrame::resolved).
+// `resolved`, the same scene as prepared (frame::PreparedFrame::resolved).
 scene::CameraSettings explicitCamera(const scene::CameraSettings& edited,
                                      const scene::CameraSettings& resolved);
 
@@ -49,7 +49,7 @@ enum class EditKind {
   Redraw,  // camera (explicit), lighting except the depth cues, output except the image size,
            // colorbar, [preview]: the prepared glyphs still stand
   Time,    // only data.time / data.timestep: the next frame of the same sequence
-  Prepare  // anything else (data, filters, glyphs, context, ...): tracer::prepareFrame again
+  Prepare  // anything else (data, filters, glyphs, context, ...): frame::prepareFrame again
 };
 EditKind classifyEdit(const scene::Scene& before, const scene::Scene& after);
 

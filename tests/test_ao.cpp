@@ -24,8 +24,8 @@ scene::GlyphSet singleGlyph(const glm::vec3& centre, const glm::vec3& dir, float
   return g;
 }
 
-ShadingSettings unboundedAo() {
-  ShadingSettings s;
+frame::ShadingSettings unboundedAo() {
+  frame::ShadingSettings s;
   s.aoDistance = std::numeric_limits<float>::infinity();
   return s;
 }
@@ -111,7 +111,7 @@ TEST(AmbientOcclusion, OccluderBeyondDistanceDoesNotCount) {
   const scene::GlyphSet glyphs = singleGlyph(glm::vec3(0, 0, 10), glm::vec3(0, 0, 1), 3.0f);
   const EmbreeScene scene(glyphs, {scene::GlyphShape::Sphere, 1.0f});
   const Sampler sampler(1);
-  ShadingSettings s;
+  frame::ShadingSettings s;
   s.aoDistance = 6.9f;  // the sphere's nearest point is at 7
   const Integrator near(scene, s, sampler);
   EXPECT_EQ(near.ambientVisibility(glm::vec3(0), normal, kNoGlyph, 0, 0, 512), 1.0f);
@@ -126,12 +126,12 @@ TEST(AmbientOcclusion, IsolatedConvexGlyphHasNoSelfOcclusion) {
        {scene::GlyphShape::Sphere, scene::GlyphShape::Ellipsoid, scene::GlyphShape::Comet}) {
     const glm::vec3 dir = glm::normalize(glm::vec3(1, 2, -0.5f));
     const scene::GlyphSet glyphs = singleGlyph(glm::vec3(5, -3, 2), dir, 2.0f);
-    GlyphGeometryParams params;
+    frame::GlyphGeometryParams params;
     params.shape = shape;
     params.ellipsoidRatio = 0.3f;
     const EmbreeScene scene(glyphs, params);
     const Sampler sampler(3);
-    ShadingSettings settings = unboundedAo();
+    frame::ShadingSettings settings = unboundedAo();
     settings.aoSamples = 64;
     const Integrator integrator(scene, settings, sampler);
     std::mt19937 rng(11);

@@ -1,4 +1,4 @@
-// SSAO against true AO (preview/occlusion_compare.h, preview/ssao_pass.h): the tracer's AO term
+// SSAO against true AO (tools/occlusion_compare.h, preview/ssao_pass.h): the tracer's AO term
 // against the closed form of a sphere beside a sphere, the metrics of the comparison, what each
 // SSAO method does to a crowd and to a lone glyph, SSAO off, and `glyphtrace compare` itself.
 #include <gtest/gtest.h>
@@ -22,12 +22,13 @@
 
 #include "cli_support.h"
 #include "preview/gl_context.h"
-#include "preview/occlusion_compare.h"
 #include "preview/preview_renderer.h"
+#include "tools/occlusion_compare.h"
 #include "tracer/camera.h"
 #include "tracer/pipeline.h"
 
-namespace gt::preview {
+namespace gt::tools {
+using namespace gt::preview;
 namespace {
 
 namespace fs = std::filesystem;
@@ -39,9 +40,9 @@ HeadlessContext& gl() {
 }
 
 // A frame built by hand: diffuse spheres, the camera given, every default resolved.
-tracer::PreparedFrame spheres(const std::vector<glm::vec4>& centreAndRadius, const glm::dvec3& eye,
-                              const glm::dvec3& lookAt, int width, int height) {
-  tracer::PreparedFrame f;
+frame::PreparedFrame spheres(const std::vector<glm::vec4>& centreAndRadius, const glm::dvec3& eye,
+                             const glm::dvec3& lookAt, int width, int height) {
+  frame::PreparedFrame f;
   scene::Scene& s = f.resolved;
   s.glyphs.shape = scene::GlyphShape::Sphere;
   s.glyphs.texture = scene::Texture::Diffuse;
@@ -72,7 +73,7 @@ TEST(TrueAo, SphereBesideSphereMatchesTheClosedForm) {
   gl();
   const glm::vec3 receiver(0.0f), occluder(0.0f, 0.0f, 3.4f);
   const float receiverRadius = 2.0f, occluderRadius = 0.9f;
-  tracer::PreparedFrame frame =
+  frame::PreparedFrame frame =
       spheres({glm::vec4(receiver, receiverRadius), glm::vec4(occluder, occluderRadius)},
               {7.0, -7.0, 5.5}, {0.0, 0.0, 1.0}, 128, 128);
   frame.resolved.lighting.ao.samples = 32;
@@ -121,7 +122,7 @@ TEST(TrueAo, SphereBesideSphereMatchesTheClosedForm) {
 
 TEST(CompareOcclusion, MetricsHaveEveryFieldAndBinTheErrorByDepth) {
   gl();
-  tracer::PreparedFrame frame =
+  frame::PreparedFrame frame =
       spheres({glm::vec4(0, 0, 0, 2.0f), glm::vec4(0, 0, 3.4f, 0.9f), glm::vec4(3, 2, 0, 1.2f)},
               {9.0, -9.0, 7.0}, {0.0, 0.0, 1.0}, 80, 64);
   const OcclusionRenders r = renderOcclusionPair(frame, 2, {});
@@ -174,7 +175,7 @@ TEST(CompareOcclusion, MetricsHaveEveryFieldAndBinTheErrorByDepth) {
 // ------------------------------------------------------------------------------ SSAO
 
 // A packed 4 × 4 × 4 block of spheres on the left, one sphere alone on the right.
-tracer::PreparedFrame crowdAndLoner() {
+frame::PreparedFrame crowdAndLoner() {
   std::vector<glm::vec4> glyphs;
   for (int i = 0; i < 4; ++i)
     for (int j = 0; j < 4; ++j)
@@ -212,7 +213,7 @@ Regions regionsOf(const PreviewImage& image) {
   return r;
 }
 
-PreviewImage previewOf(const tracer::PreparedFrame& frame) {
+PreviewImage previewOf(const frame::PreparedFrame& frame) {
   gl();
   PreviewRenderer renderer;
   renderer.setFrame(frame);
@@ -222,7 +223,7 @@ PreviewImage previewOf(const tracer::PreparedFrame& frame) {
 
 TEST(Ssao, EachMethodDarkensTheCrowdAndLeavesTheLonerOpen) {
   for (const auto method : {scene::SsaoMethod::Thesis, scene::SsaoMethod::Hemisphere}) {
-    tracer::PreparedFrame frame = crowdAndLoner();
+    frame::PreparedFrame frame = crowdAndLoner();
     frame.resolved.preview.ssao.method = method;
     const PreviewImage image = previewOf(frame);
     const Regions r = regionsOf(image);
@@ -243,7 +244,7 @@ TEST(Ssao, EachMethodDarkensTheCrowdAndLeavesTheLonerOpen) {
 }
 
 TEST(Ssao, OffMeansVisibilityExactlyOne) {
-  tracer::PreparedFrame frame = crowdAndLoner();
+  frame::PreparedFrame frame = crowdAndLoner();
   frame.resolved.preview.ssao.enabled = false;
   const PreviewImage off = previewOf(frame);
   frame.resolved.preview.ssao.enabled = true;
@@ -259,7 +260,7 @@ TEST(Ssao, OffMeansVisibilityExactlyOne) {
 }
 
 TEST(Ssao, ThesisFarPlaneBeforeTheNearOneIsAnError) {
-  tracer::PreparedFrame frame = crowdAndLoner();
+  frame::PreparedFrame frame = crowdAndLoner();
   frame.resolved.preview.ssao.method = scene::SsaoMethod::Thesis;
   frame.resolved.preview.ssao.nearPlane = 1e6;  // beyond the view's own far plane
   try {
@@ -469,4 +470,4 @@ TEST(CompareCli, ErrorsAreNamedAndExitOne) {
 }
 
 }  // namespace
-}  // namespace gt::preview
+}  // namespace gt::tools

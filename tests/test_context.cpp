@@ -6,7 +6,7 @@
 #include <glm/geometric.hpp>
 
 #include "scene/field_reader.h"
-#include "tracer/context.h"
+#include "frame/context.h"
 #include "tracer/pipeline.h"
 
 namespace gt::tracer {
@@ -30,8 +30,8 @@ TEST(Context, BasinIsosurfaceSitsAtTheIsovalue) {
   iso.field = "vs";
   iso.value = 2500.0;
   s.context.isosurfaces.push_back(iso);
-  const PreparedFrame frame = prepareFrame(s);
-  const std::vector<ContextObject> objects = buildContext(frame.resolved, *frame.data, frame.field);
+  const frame::PreparedFrame frame = frame::prepareFrame(s);
+  const std::vector<frame::ContextObject> objects = frame::buildContext(frame.resolved, *frame.data, frame.field);
   ASSERT_EQ(objects.size(), 1u);
   const geometry::TriangleMesh& mesh = objects[0].mesh;
   ASSERT_FALSE(mesh.empty());
@@ -49,8 +49,8 @@ TEST(Context, LatticeFollowsTheDisplacedGlyphPositions) {
   kelp.kind = scene::LatticeKind::Kelp;
   kelp.density = 5.0;
   s.context.lattices.push_back(kelp);
-  const PreparedFrame frame = prepareFrame(s);
-  const std::vector<ContextObject> objects = buildContext(frame.resolved, *frame.data, frame.field);
+  const frame::PreparedFrame frame = frame::prepareFrame(s);
+  const std::vector<frame::ContextObject> objects = frame::buildContext(frame.resolved, *frame.data, frame.field);
   ASSERT_EQ(objects.size(), 1u);
   const geometry::LatticeLines& lines = objects[0].tubes;
   ASSERT_FALSE(lines.vertices.empty());
@@ -68,8 +68,8 @@ TEST(Context, LatticeFollowsTheDisplacedGlyphPositions) {
 TEST(Context, BoxHasTwelveEdgesOnTheGridBounds) {
   scene::Scene s = basinScene();
   s.context.box.enabled = true;
-  const PreparedFrame frame = prepareFrame(s);
-  const std::vector<ContextObject> objects = buildContext(frame.resolved, *frame.data, frame.field);
+  const frame::PreparedFrame frame = frame::prepareFrame(s);
+  const std::vector<frame::ContextObject> objects = frame::buildContext(frame.resolved, *frame.data, frame.field);
   ASSERT_EQ(objects.size(), 1u);
   const geometry::LatticeLines& box = objects[0].tubes;
   ASSERT_EQ(box.segmentStarts.size(), 12u);
@@ -87,10 +87,10 @@ TEST(Context, SliceColourIsTheColormapOfTheInterpolatedField) {
   slice.field = "vs";
   slice.colorRange = glm::dvec2(500, 3500);
   s.context.slices.push_back(slice);
-  const PreparedFrame frame = prepareFrame(s);
-  const std::vector<ContextObject> objects = buildContext(frame.resolved, *frame.data, frame.field);
+  const frame::PreparedFrame frame = frame::prepareFrame(s);
+  const std::vector<frame::ContextObject> objects = frame::buildContext(frame.resolved, *frame.data, frame.field);
   ASSERT_EQ(objects.size(), 1u);
-  const ContextQuad& q = objects[0].quad;
+  const frame::ContextQuad& q = objects[0].quad;
   ASSERT_EQ(q.width, 21);
   ASSERT_EQ(q.height, 17);
   EXPECT_EQ(q.origin.z, 950.0f);
@@ -123,7 +123,7 @@ TEST(Context, MissingFieldsAndOutsideSlicesAreNamed) {
   s.context.slices.push_back(outside);
   // The frame builds its context objects, so the mistake surfaces before any rendering.
   try {
-    prepareFrame(s);
+    frame::prepareFrame(s);
     FAIL() << "expected a DataError";
   } catch (const scene::DataError& e) {
     EXPECT_NE(std::string(e.what()).find("context.slice[0].position"), std::string::npos)
@@ -132,7 +132,7 @@ TEST(Context, MissingFieldsAndOutsideSlicesAreNamed) {
 }
 
 std::vector<glm::vec4> renderPixels(const scene::Scene& s) {
-  const PreparedFrame frame = prepareFrame(s);
+  const frame::PreparedFrame frame = frame::prepareFrame(s);
   RenderControl control;
   control.threads = 1;
   const RenderResult r = renderFrame(frame, control);

@@ -24,7 +24,7 @@
 #include "scene/filters.h"
 #include "scene/scene_parser.h"
 #include "tracer/camera.h"
-#include "tracer/context.h"
+#include "frame/context.h"
 #include "tracer/embree_scene.h"
 #include "tracer/integrator.h"
 #include "tracer/pipeline.h"
@@ -39,9 +39,9 @@ constexpr float kInf = std::numeric_limits<float>::infinity();
 // A hand-made scene: glyphs, context objects, the shading settings and what renders them.
 struct Rig {
   scene::GlyphSet glyphs;
-  std::vector<ContextObject> context;
-  ShadingSettings shading;
-  GlyphGeometryParams params;
+  std::vector<frame::ContextObject> context;
+  frame::ShadingSettings shading;
+  frame::GlyphGeometryParams params;
   Sampler sampler{11};
   std::unique_ptr<EmbreeScene> embree;
   std::unique_ptr<Integrator> integrator;
@@ -62,10 +62,10 @@ struct Rig {
   }
 };
 
-ContextObject quadObject(glm::vec3 origin, glm::vec3 edgeU, glm::vec3 edgeV, glm::vec3 color,
+frame::ContextObject quadObject(glm::vec3 origin, glm::vec3 edgeU, glm::vec3 edgeV, glm::vec3 color,
                          float opacity = 1.0f) {
-  ContextObject o;
-  o.kind = ContextObject::Kind::Quad;
+  frame::ContextObject o;
+  o.kind = frame::ContextObject::Kind::Quad;
   o.label = "test.quad";
   o.color = color;
   o.opacity = opacity;
@@ -76,9 +76,9 @@ ContextObject quadObject(glm::vec3 origin, glm::vec3 edgeU, glm::vec3 edgeV, glm
 }
 
 // The 12 triangles of the cube [-h, h]³, wound outward.
-ContextObject cubeObject(float h, glm::vec3 color, float opacity) {
-  ContextObject o;
-  o.kind = ContextObject::Kind::Mesh;
+frame::ContextObject cubeObject(float h, glm::vec3 color, float opacity) {
+  frame::ContextObject o;
+  o.kind = frame::ContextObject::Kind::Mesh;
   o.label = "test.cube";
   o.color = color;
   o.opacity = opacity;
@@ -201,8 +201,8 @@ TEST(ContextRender, ContextSurfacesDoNotOccludeThemselves) {
   Rig rig;
   rig.context.push_back(quadObject({-1, -1, 0}, {2, 0, 0}, {0, 2, 0}, kBlue));
   // A straight tube of three collinear segments: from its middle segment no ray can meet it.
-  ContextObject tube;
-  tube.kind = ContextObject::Kind::Tubes;
+  frame::ContextObject tube;
+  tube.kind = frame::ContextObject::Kind::Tubes;
   tube.radius = 0.1f;
   tube.tubes.vertices = {{5, 0, -1}, {5, 0, 0}, {5, 0, 1}, {5, 0, 2}};
   tube.tubes.segmentStarts = {0, 1, 2};
@@ -266,8 +266,8 @@ TEST(ContextRender, MeshShadingNormalsAreInterpolatedVertexNormals) {
   geometry::IsosurfaceOptions options;
   options.isovalue = 3.0;
   Rig rig;
-  ContextObject sphere;
-  sphere.kind = ContextObject::Kind::Mesh;
+  frame::ContextObject sphere;
+  sphere.kind = frame::ContextObject::Kind::Mesh;
   sphere.mesh = geometry::extractIsosurface(grid, options);
   ASSERT_FALSE(sphere.mesh.normals.empty());
   rig.context.push_back(sphere);
@@ -294,8 +294,8 @@ TEST(ContextRender, MeshShadingNormalsAreInterpolatedVertexNormals) {
 }
 
 TEST(ContextRender, MeshVertexColoursAreInterpolatedAcrossTheTriangle) {
-  ContextObject o;
-  o.kind = ContextObject::Kind::Mesh;
+  frame::ContextObject o;
+  o.kind = frame::ContextObject::Kind::Mesh;
   o.mesh.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
   o.mesh.triangles = {{0, 1, 2}};
   o.vertexColors = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
@@ -376,7 +376,7 @@ TEST(DepthCues, FogFadesGlyphOpacityWithDistanceFromTheCamera) {
   s.glyphs.scale = scene::ScaleMapping::Uniform;
   s.lighting.fog.enabled = true;
   s.lighting.fog.minimum = 0.25;
-  const PreparedFrame frame = prepareFrame(s);
+  const frame::PreparedFrame frame = frame::prepareFrame(s);
   const scene::DepthCueSettings& fog = frame.resolved.lighting.fog;
   ASSERT_TRUE(fog.start && fog.end);
   const glm::vec3 eye(*frame.resolved.camera.position);
@@ -438,16 +438,16 @@ scene::Scene basin() {
 
 // The rig of a prepared frame, with the camera of its resolved scene.
 struct FrameRig {
-  PreparedFrame frame;
+  frame::PreparedFrame frame;
   std::unique_ptr<EmbreeScene> embree;
   std::unique_ptr<Sampler> sampler;
   std::unique_ptr<Integrator> integrator;
   std::unique_ptr<Camera> camera;
-  explicit FrameRig(const scene::Scene& s) : frame(prepareFrame(s)) {
+  explicit FrameRig(const scene::Scene& s) : frame(frame::prepareFrame(s)) {
     const scene::Scene& r = frame.resolved;
-    embree = std::make_unique<EmbreeScene>(frame.glyphs, geometryParamsFor(r), 1, frame.context);
+    embree = std::make_unique<EmbreeScene>(frame.glyphs, frame::geometryParamsFor(r), 1, frame.context);
     sampler = std::make_unique<Sampler>(r.seed);
-    integrator = std::make_unique<Integrator>(*embree, shadingSettingsFor(r), *sampler);
+    integrator = std::make_unique<Integrator>(*embree, frame::shadingSettingsFor(r), *sampler);
     camera = std::make_unique<Camera>(r.camera, r.output.width, r.output.height);
   }
   geometry::Ray rayAt(int x, int y) const {
@@ -619,7 +619,7 @@ struct Render {
 };
 
 Render renderScene(const scene::Scene& s, int threads = 1, int tile = 16) {
-  const PreparedFrame frame = prepareFrame(s);
+  const frame::PreparedFrame frame = frame::prepareFrame(s);
   RenderControl control;
   control.threads = threads;
   control.tileSize = tile;

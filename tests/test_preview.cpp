@@ -94,7 +94,7 @@ struct Pair {
 };
 
 Pair renderBoth(const scene::Scene& s) {
-  const tracer::PreparedFrame frame = tracer::prepareFrame(s);
+  const frame::PreparedFrame frame = frame::prepareFrame(s);
   PreviewRenderer& r = renderer();
   r.setFrame(frame);
   // Both box-filtered with 16 samples per pixel: the preview on a 4 × 4 grid, the tracer at
@@ -448,7 +448,7 @@ struct TwinStats {
 // parallel rays (orthographic), in the GLSL and in a one-glyph EmbreeScene.
 constexpr int kGrid = 48;
 
-void compareShape(const GlProgram& program, tracer::GlyphGeometryParams params,
+void compareShape(const GlProgram& program, frame::GlyphGeometryParams params,
                   const glm::vec3& center, const glm::vec3& direction, float size, float magnitude,
                   const glm::vec3& towardsEye, float distance, bool orthographic,
                   TwinStats& stats) {
@@ -526,11 +526,11 @@ TEST(Preview, ShapesMatchTheTracersKernels) {
   glUseProgram(program->id());
   std::mt19937 rng(5);
   for (const scene::GlyphShape shape : kShapes) {
-    tracer::GlyphGeometryParams params;
+    frame::GlyphGeometryParams params;
     params.shape = shape;
     params.cameraUp = {0.0f, 0.3f, 1.0f};
     params.twigLengthScale = 1.5f;
-    params.halo = shape != scene::GlyphShape::Twig;  // as tracer::geometryParamsFor has it
+    params.halo = shape != scene::GlyphShape::Twig;  // as frame::geometryParamsFor has it
     params.haloWidth = 0.2f;
     params.arrowBaseAtCentre = shape == scene::GlyphShape::Arrow && rng() % 2 == 0;
     TwinStats stats;
@@ -608,8 +608,8 @@ TEST(Preview, SoftHaloDepthMatchesTheTracer) {
   glUseProgram(program->id());
   std::mt19937 rng(23);
   for (const scene::GlyphShape shape : kShapes) {
-    if (shape == scene::GlyphShape::Twig) continue;  // no halo (tracer::geometryParamsFor)
-    tracer::GlyphGeometryParams params;
+    if (shape == scene::GlyphShape::Twig) continue;  // no halo (frame::geometryParamsFor)
+    frame::GlyphGeometryParams params;
     params.shape = shape;
     params.halo = true;
     params.haloWidth = 0.3f;
@@ -747,7 +747,7 @@ TEST(Preview, BoundingRadiusHoldsEveryShape) {
   // hold the box's extent along every axis, a necessary condition that catches a short ball).
   std::mt19937 rng(7);
   for (const scene::GlyphShape shape : kShapes) {
-    tracer::GlyphGeometryParams params;
+    frame::GlyphGeometryParams params;
     params.shape = shape;
     params.twigLengthScale = 1.7f;
     params.arrowBaseAtCentre = true;
@@ -772,7 +772,7 @@ TEST(Preview, WorldPointsLandOnTheTracersPixels) {
     scene::Scene s = smallQuake(scene::GlyphShape::Sphere, scene::Texture::Diffuse, 300);
     s.output.height = 200;
     s.camera.projection = projection;
-    const tracer::PreparedFrame frame = tracer::prepareFrame(s);
+    const frame::PreparedFrame frame = frame::prepareFrame(s);
     const tracer::Camera camera(frame.resolved.camera, 300, 200);
     const PreviewView view =
         viewFor(frame.resolved, 300, 200, frame.stats.lower, frame.stats.upper);
@@ -820,7 +820,7 @@ TEST_P(PreviewShape, MatchesTheTracerWithAoOff) {
   for (const scene::Texture texture : kTextures)
     variants.push_back({texture, P::Perspective, H::None, U::Size});
   // ... and halos, hard and soft, in both projections (squares turn to face the orthographic
-  // camera), in size and in pixel units. Twigs have none (tracer::geometryParamsFor): they
+  // camera), in size and in pixel units. Twigs have none (frame::geometryParamsFor): they
   // get the orthographic camera alone.
   if (shape != scene::GlyphShape::Twig) {
     variants.push_back({scene::Texture::Dipole, P::Perspective, H::Hard, U::Size});

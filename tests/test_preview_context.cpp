@@ -26,11 +26,11 @@ HeadlessContext& gl() {
 }
 
 TEST(PreviewContext, TrianglesCoverEveryKind) {
-  tracer::ContextObject quad;
-  quad.kind = tracer::ContextObject::Kind::Quad;
+  frame::ContextObject quad;
+  quad.kind = frame::ContextObject::Kind::Quad;
   EXPECT_EQ(contextTriangles(quad).size(), 6u);
-  tracer::ContextObject tubes;
-  tubes.kind = tracer::ContextObject::Kind::Tubes;
+  frame::ContextObject tubes;
+  tubes.kind = frame::ContextObject::Kind::Tubes;
   tubes.radius = 0.5f;
   tubes.tubes.vertices = {{0, 0, 0}, {0, 0, 1}};
   tubes.tubes.segmentStarts = {0};
@@ -88,15 +88,15 @@ scene::Scene flatSliceScene() {
 TEST(PreviewContext, FlatSliceShowsTheTracersColoursAtTheSamePixels) {
   gl();
   const scene::Scene s = flatSliceScene();
-  const tracer::PreparedFrame frame = tracer::prepareFrame(s);
+  const frame::PreparedFrame frame = frame::prepareFrame(s);
   PreviewRenderer renderer;
   renderer.setFrame(frame);
   renderer.render(frame.resolved, s.output.width, s.output.height);
   const PreviewImage image = renderer.read();
-  const tracer::EmbreeScene embree(frame.glyphs, tracer::geometryParamsFor(frame.resolved), 1,
+  const tracer::EmbreeScene embree(frame.glyphs, frame::geometryParamsFor(frame.resolved), 1,
                                    frame.context);
   const tracer::Sampler sampler(0);
-  const tracer::Integrator integrator(embree, tracer::shadingSettingsFor(frame.resolved), sampler);
+  const tracer::Integrator integrator(embree, frame::shadingSettingsFor(frame.resolved), sampler);
   const tracer::Camera camera(frame.resolved.camera, s.output.width, s.output.height);
   int checked = 0;
   for (int y = 1; y < s.output.height; y += 3) {
@@ -128,7 +128,7 @@ TEST(PreviewContext, BasinExampleMatchesTheTracerWithAoOff) {
   s.colorbar.enabled = false;
   // Opaque: the preview blends semi-transparent context without sorting (docs/preview.md).
   s.context.isosurfaces[0].opacity = 1.0;
-  const tracer::PreparedFrame frame = tracer::prepareFrame(s);
+  const frame::PreparedFrame frame = frame::prepareFrame(s);
   PreviewRenderer renderer;
   renderer.setFrame(frame);
   renderer.render(frame.resolved, s.output.width, s.output.height, 4);

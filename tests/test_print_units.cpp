@@ -232,7 +232,7 @@ TEST(HaloUnits, PhysicalWidthsArePixelsAtTheDpi) {
         parseScene(printScene("4in", "3in", kDpi) + "[glyphs.halo]\nstyle = \"hard\"\nunits = \"" +
                        c.units + "\"\nwidth = " + std::to_string(c.width) + "\n",
                    kName);
-    const tracer::GlyphGeometryParams p = tracer::geometryParamsFor(s);
+    const frame::GlyphGeometryParams p = frame::geometryParamsFor(s);
     EXPECT_TRUE(p.halo);
     EXPECT_TRUE(p.haloInPixels) << c.units;
     EXPECT_NEAR(p.haloWidth, c.pixels, kFloatTolerance * c.pixels) << c.units;
@@ -240,8 +240,8 @@ TEST(HaloUnits, PhysicalWidthsArePixelsAtTheDpi) {
   // The relative units are untouched by a dpi.
   const Scene size =
       parseScene(printScene("4in", "3in", kDpi) + "[glyphs.halo]\nwidth = 0.2\n", kName);
-  EXPECT_FALSE(tracer::geometryParamsFor(size).haloInPixels);
-  EXPECT_FLOAT_EQ(tracer::geometryParamsFor(size).haloWidth, 0.2f);
+  EXPECT_FALSE(frame::geometryParamsFor(size).haloInPixels);
+  EXPECT_FLOAT_EQ(frame::geometryParamsFor(size).haloWidth, 0.2f);
 }
 
 TEST(HaloUnits, PhysicalWidthsNeedADpi) {
@@ -295,7 +295,7 @@ struct Linear {
 
 Linear render(const std::vector<Override>& overrides) {
   const Scene s = parseScene(kPrint, kName, overrides);
-  const tracer::PreparedFrame frame = tracer::prepareFrame(s);
+  const frame::PreparedFrame frame = frame::prepareFrame(s);
   const tracer::RenderResult r = tracer::renderFrame(frame, {});
   Linear out;
   out.width = r.film->width();

@@ -225,7 +225,7 @@ scene::GlyphSet randomGlyphs(int n, std::uint32_t seed) {
 template <class Shape>
 void compareWithBruteForce(scene::GlyphShape kind,
                            const std::function<Shape(const scene::GlyphSet&, int)>& make,
-                           GlyphGeometryParams params = {}) {
+                           frame::GlyphGeometryParams params = {}) {
   const scene::GlyphSet glyphs = randomGlyphs(300, 21);
   params.shape = kind;
   params.ellipsoidRatio = 0.4f;
@@ -277,12 +277,12 @@ TEST(EmbreeAdapter, CometsMatchBruteForce) {
   compareWithBruteForce<geometry::Comet>(
       scene::GlyphShape::Comet, [](const scene::GlyphSet& g, int i) {
         return geometry::Comet(g.center[i], g.directionOf(i), g.size[i],
-                               GlyphGeometryParams{}.cometHeadRatio);
+                               frame::GlyphGeometryParams{}.cometHeadRatio);
       });
 }
 
 TEST(EmbreeAdapter, ArrowsMatchBruteForce) {
-  const GlyphGeometryParams p;
+  const frame::GlyphGeometryParams p;
   compareWithBruteForce<geometry::Arrow>(
       scene::GlyphShape::Arrow, [&](const scene::GlyphSet& g, int i) {
         return geometry::Arrow(g.center[i], g.directionOf(i), g.size[i], p.arrowShaftRatio,
@@ -296,7 +296,7 @@ TEST(EmbreeAdapter, ArrowRaysSkipTheirOwnSpawnPointOnly) {
   scene::GlyphSet g;
   const glm::vec3 axis = glm::normalize(glm::vec3(0.3f, -0.5f, 0.8f));
   g.push(glm::vec3(1000.0f, -2000.0f, 500.0f), axis, 1.0f, 10.0f);
-  GlyphGeometryParams p;
+  frame::GlyphGeometryParams p;
   p.shape = scene::GlyphShape::Arrow;
   p.arrowShaftRatio = 0.15f;
   p.arrowHeadRadiusRatio = 0.5f;
@@ -333,7 +333,7 @@ TEST(EmbreeAdapter, SpawnPointGivesTheSameOcclusion) {
   const scene::GlyphSet glyphs = randomGlyphs(300, 22);
   for (auto shape :
        {scene::GlyphShape::Arrow, scene::GlyphShape::Triglyph, scene::GlyphShape::Sphere}) {
-    GlyphGeometryParams params;
+    frame::GlyphGeometryParams params;
     params.shape = shape;
     const EmbreeScene embree(glyphs, params);
     std::mt19937 rng(9);
@@ -371,7 +371,7 @@ TEST(EmbreeAdapter, SpawnPointGivesTheSameOcclusion) {
 TEST(EmbreeAdapter, TriglyphsMatchBruteForce) {
   compareWithBruteForce<geometry::Triglyph>(
       scene::GlyphShape::Triglyph, [](const scene::GlyphSet& g, int i) {
-        const GlyphGeometryParams p;
+        const frame::GlyphGeometryParams p;
         return geometry::Triglyph(g.center[i], g.directionOf(i), g.size[i], p.triglyphRadiusRatio,
                                   p.triglyphTaper);
       });
@@ -380,7 +380,7 @@ TEST(EmbreeAdapter, TriglyphsMatchBruteForce) {
 // Twigs are capsules intersected by the glyph kernel (thicker and longer than the default here,
 // so that enough rays hit them).
 TEST(EmbreeAdapter, TwigsMatchBruteForce) {
-  GlyphGeometryParams p;
+  frame::GlyphGeometryParams p;
   p.twigLengthScale = 3.0f;
   p.twigRadiusRatio = 0.3f;
   compareWithBruteForce<geometry::Twig>(
@@ -395,7 +395,7 @@ TEST(EmbreeAdapter, TwigsMatchBruteForce) {
 TEST(EmbreeAdapter, SquaresMatchBruteForce) {
   compareWithBruteForce<geometry::Square>(
       scene::GlyphShape::Square, [](const scene::GlyphSet& g, int i) {
-        const GlyphGeometryParams p;  // eye at the origin, up +z
+        const frame::GlyphGeometryParams p;  // eye at the origin, up +z
         return geometry::Square(g.center[i], g.size[i],
                                 geometry::Square::facingFrom(g.center[i], p.eye), p.cameraUp);
       });
@@ -412,7 +412,7 @@ TEST(EmbreeAdapter, SquaresFaceTheCamera) {
     s.glyphs.shape = scene::GlyphShape::Square;
     scene::GlyphSet g;
     g.push(glm::vec3(0), glm::vec3(1, 0, 0), 1.0f, 1.0f);
-    const EmbreeScene embree(g, geometryParamsFor(s));
+    const EmbreeScene embree(g, frame::geometryParamsFor(s));
     const int n = 101;
     const Camera camera(s.camera, n, n);
     int x0 = n, x1 = -1, y0 = n, y1 = -1, covered = 0;
@@ -438,7 +438,7 @@ TEST(EmbreeAdapter, SquaresFaceTheCamera) {
 // A twig is a round tube from the data point p0 to p0 + s·v: length s·|v|, sign kept.
 TEST(Twig, RunsFromTheDataPointForLengthScaleTimesMagnitude) {
   const float s = 2.5f, magnitude = 1.6f, size = 1.0f;
-  GlyphGeometryParams params;
+  frame::GlyphGeometryParams params;
   params.shape = scene::GlyphShape::Twig;
   params.twigLengthScale = s;
   params.twigRadiusRatio = 0.05f;
@@ -461,7 +461,7 @@ TEST(Twig, RunsFromTheDataPointForLengthScaleTimesMagnitude) {
   // AO rays leaving the twig skip it, as for every convex glyph.
   const glm::vec3 p(2.0f, 2.0f - radius, 3.0f);
   const Sampler sampler(1);
-  ShadingSettings shading;
+  frame::ShadingSettings shading;
   shading.aoDistance = 100.0f;
   const Integrator integrator(embree, shading, sampler);
   EXPECT_EQ(integrator.ambientVisibility(p, hit->normal, 0, 0, 0, 256), 1.0f);
@@ -472,7 +472,7 @@ TEST(Twig, RunsFromTheDataPointForLengthScaleTimesMagnitude) {
 TEST(Halo, IsABandAroundTheSilhouetteThatHidesWhatIsBehind) {
   for (auto shape :
        {scene::GlyphShape::Sphere, scene::GlyphShape::Ellipsoid, scene::GlyphShape::Comet}) {
-    GlyphGeometryParams params;
+    frame::GlyphGeometryParams params;
     params.shape = shape;
     params.ellipsoidRatio = 1.0f;  // a spheroid of ratio 1 is a sphere: the same band
     params.halo = true;
@@ -524,7 +524,7 @@ TEST(Halo, PixelWidthStaysTheSameAtAnyDistance) {
   for (const float y : {0.0f, 40.0f}) {
     scene::GlyphSet g;
     g.push(glm::vec3(0, y, 0), glm::vec3(0, 0, 1), 1.0f, 1.0f);
-    const EmbreeScene embree(g, geometryParamsFor(s));
+    const EmbreeScene embree(g, frame::geometryParamsFor(s));
     int halo = 0;
     for (int x = 200; x < 400; ++x) {  // along the row through the centre
       const auto hit = embree.intersect(camera.generateRay({x + 0.5f, 200.5f}), 0, 1e9f);
@@ -575,7 +575,7 @@ std::vector<PixelResult> renderWith(const scene::GlyphSet& glyphs, int threads, 
   const int w = 72, h = 40;
   const Camera camera(c, w, h);
   const Sampler sampler(99);
-  ShadingSettings shading;
+  frame::ShadingSettings shading;
   shading.aoSamples = 4;
   shading.aoDistance = 6.0f;
   shading.shadows = true;
@@ -646,7 +646,7 @@ TEST(Reproducibility, SinglePixelDebugRenderMatchesFullRender) {
   c.lookAt = glm::dvec3(0);
   const Camera camera(c, 32, 32);
   const Sampler sampler(1);
-  const Integrator integrator(embree, ShadingSettings{}, sampler);
+  const Integrator integrator(embree, frame::ShadingSettings{}, sampler);
   const PixelFilter filter(scene::PixelFilter::Box, 0.5f);
   RenderSettings rs;
   rs.width = rs.height = 32;
@@ -683,7 +683,7 @@ TEST(Dipole, BrightPoleTowardsTheVectorDarkPoleAway) {
       c.fov = 30;
       const Camera camera(c, 33, 33);
       const Sampler sampler(0);
-      ShadingSettings s;
+      frame::ShadingSettings s;
       s.textures.dipole = shape == scene::GlyphShape::Sphere ? materials::kSphereDipole
                                                              : materials::kEllipsoidDipole;
       s.lightDirection = glm::vec3(0, -1, 0);  // light from the camera: no shading asymmetry
@@ -715,7 +715,7 @@ TEST(Rings, CapFacesTheVector) {
   c.fov = 30;
   const Camera camera(c, 65, 65);
   const Sampler sampler(0);
-  ShadingSettings s;
+  frame::ShadingSettings s;
   s.texture = materials::TextureKind::Rings;
   s.textures.rings.color = glm::vec3(0.0f, 0.0f, 1.0f);
   s.lightDirection = glm::vec3(0, -1, 0);
@@ -753,7 +753,7 @@ TEST(Transparency, HalfOpaqueGlyphBlendsWithWhatIsBehindFromEveryDirection) {
     const glm::vec4 far = scene::unpackColor(g.color[1]);
     const EmbreeScene embree(g, {scene::GlyphShape::Sphere, 1.0f});
     const Sampler sampler(0);
-    ShadingSettings s;
+    frame::ShadingSettings s;
     s.texture = materials::TextureKind::Flat;
     const Integrator integrator(embree, s, sampler);
     const glm::vec3 expected = near.a * glm::vec3(near) + (1.0f - near.a) * glm::vec3(far);
@@ -763,7 +763,7 @@ TEST(Transparency, HalfOpaqueGlyphBlendsWithWhatIsBehindFromEveryDirection) {
     const ShadedSample back = integrator.shade({-20.0f * u, u}, 0, 0);
     for (int c = 0; c < 3; ++c) EXPECT_NEAR(back.rgba[c], far[c], 1e-5f) << trial;
     // With a transparent background and only the half-opaque glyph on the ray: alpha 0.5.
-    ShadingSettings t = s;
+    frame::ShadingSettings t = s;
     t.transparent = true;
     const Integrator overNothing(embree, t, sampler);
     const glm::vec3 side = glm::normalize(glm::cross(u, glm::vec3(0.3f, 0.5f, 0.7f)));
@@ -779,7 +779,7 @@ TEST(Triglyph, CelShadedWithDarkEdges) {
   scene::GlyphSet g;
   g.push(glm::vec3(0), glm::normalize(glm::vec3(1, 0.3f, 0.4f)), 1.0f, 2.0f);
   paint(g, glm::vec3(1.0f));
-  GlyphGeometryParams params;
+  frame::GlyphGeometryParams params;
   params.shape = scene::GlyphShape::Triglyph;
   params.triglyphRadiusRatio = 0.5f;
   const EmbreeScene embree(g, params);
@@ -790,7 +790,7 @@ TEST(Triglyph, CelShadedWithDarkEdges) {
   const int n = 120;
   const Camera camera(c, n, n);
   const Sampler sampler(0);
-  ShadingSettings s;
+  frame::ShadingSettings s;
   s.texture = materials::TextureKind::Diffuse;
   s.ambient = 0.0f;
   s.aoSamples = 0;
@@ -835,7 +835,7 @@ TEST(TexturesOnEveryShape, DipoleAndCrossFollowTheVector) {
   for (auto shape :
        {scene::GlyphShape::Sphere, scene::GlyphShape::Ellipsoid, scene::GlyphShape::Comet}) {
     const bool smooth = shape == scene::GlyphShape::Sphere || shape == scene::GlyphShape::Ellipsoid;
-    GlyphGeometryParams params;
+    frame::GlyphGeometryParams params;
     params.shape = shape;
     params.triglyphRadiusRatio = 0.6f;
     params.arrowShaftRatio = 0.3f;
@@ -852,7 +852,7 @@ TEST(TexturesOnEveryShape, DipoleAndCrossFollowTheVector) {
     const Camera camera(c, n, n);
     const Sampler sampler(0);
     for (auto texture : {materials::TextureKind::Dipole, materials::TextureKind::Cross}) {
-      ShadingSettings s;
+      frame::ShadingSettings s;
       s.texture = texture;
       s.aoSamples = 0;
       s.ambient = 1.0f;
@@ -920,7 +920,7 @@ constexpr float kTextureColorTolerance = 2e-3f;
 
 struct AxialGlyph {
   scene::GlyphShape shape;
-  GlyphGeometryParams params;
+  frame::GlyphGeometryParams params;
   glm::vec3 middle;  // of the extent along v
   float halfExtent;
 };
@@ -932,20 +932,20 @@ TEST(TexturesOnEveryShape, FlatCappedShapesFollowTheAxis) {
   const float size = 1.0f;
   std::vector<AxialGlyph> glyphs;
   {
-    GlyphGeometryParams p;
+    frame::GlyphGeometryParams p;
     p.shape = scene::GlyphShape::Arrow;
     p.arrowShaftRatio = 0.3f;
     p.arrowHeadRadiusRatio = 0.6f;
     glyphs.push_back({p.shape, p, glm::vec3(0.0f), size});  // centred: c ± s·v
   }
   {
-    GlyphGeometryParams p;
+    frame::GlyphGeometryParams p;
     p.shape = scene::GlyphShape::Triglyph;
     p.triglyphRadiusRatio = 0.6f;
     glyphs.push_back({p.shape, p, glm::vec3(0.0f), size});  // caps at c ± s·v
   }
   {
-    GlyphGeometryParams p;
+    frame::GlyphGeometryParams p;
     p.shape = scene::GlyphShape::Twig;
     p.twigLengthScale = 2.0f;  // magnitude 1: from c to c + 2·v
     p.twigRadiusRatio = 0.3f;
@@ -985,7 +985,7 @@ TEST(TexturesOnEveryShape, FlatCappedShapesFollowTheAxis) {
       const Sampler sampler(0);
       for (auto texture : {materials::TextureKind::Dipole, materials::TextureKind::Rings,
                            materials::TextureKind::Cross}) {
-        ShadingSettings s;
+        frame::ShadingSettings s;
         s.texture = texture;
         s.textures.dipole = dp;
         s.aoSamples = 0;

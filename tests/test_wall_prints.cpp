@@ -45,8 +45,8 @@ std::string smallScene(const fs::path& out, int width = 96, int height = 64,
          "\n[lighting.ao]\nsamples = 4\n";
 }
 
-tracer::PreparedFrame frameOf(const std::string& text) {
-  return tracer::prepareFrame(scene::parseScene(text, "wall.toml"));
+frame::PreparedFrame frameOf(const std::string& text) {
+  return frame::prepareFrame(scene::parseScene(text, "wall.toml"));
 }
 
 // Every channel of every pixel of an image, as floats.
@@ -359,7 +359,7 @@ TEST(RenderToFile, CancelledThenResumedIsByteIdentical) {
   for (const char* name : {"r.exr", "r.png", "r.tif"}) {
     SCOPED_TRACE(name);
     const fs::path out = dir / name;
-    const tracer::PreparedFrame frame =
+    const frame::PreparedFrame frame =
         frameOf(smallScene(out, 96, 64, std::string(name) == "r.tif" ? "tiled = true" : ""));
     tracer::RenderControl control;
     control.threads = 2;
@@ -397,7 +397,7 @@ TEST(RenderToFile, CancelledThenResumedIsByteIdentical) {
       if (p.tilesDone >= 3) cancel = true;
     };
     tracer::renderToFile(frame, control, out, fresh);
-    const tracer::PreparedFrame other = frameOf(smallScene(
+    const frame::PreparedFrame other = frameOf(smallScene(
         out, 96, 64,
         std::string(name) == "r.tif" ? "tiled = true\nfilter = \"box\"" : "filter = \"box\""));
     control.progress = {};
@@ -440,7 +440,7 @@ TEST(MemoryEstimate, ParsesSizesAndRefusesWhatDoesNotFit) {
 
   TempDir dir("gt-wall");
   // A poster-sized scanline file: its strip buffers dominate, and a tiled file would fit.
-  const tracer::PreparedFrame frame = frameOf(smallScene(dir / "p.tif", 60000, 40000));
+  const frame::PreparedFrame frame = frameOf(smallScene(dir / "p.tif", 60000, 40000));
   tracer::RenderControl control;
   control.threads = 2;
   tracer::FileRenderOptions options;

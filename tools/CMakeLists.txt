@@ -5,12 +5,18 @@ include(GNUInstallDirs)
 file(RELATIVE_PATH commands_module_dir "/${CMAKE_INSTALL_BINDIR}"
   "/${CMAKE_INSTALL_LIBDIR}/glyphtrace")
 
+# SSAO against true AO (`glyphtrace compare`): the one library besides the commands that links
+# both renderers.
+add_library(gt_compare STATIC occlusion_compare.cpp)
+target_include_directories(gt_compare PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(gt_compare PUBLIC gt_preview gt_tracer PRIVATE OpenImageIO::OpenImageIO)
+
 # The commands module: every subcommand and the whole rendering stack (tools/command_line.h).
 add_library(glyphtrace_commands MODULE commands_module.cpp render_command.cpp
   gallery_command.cpp preview_command.cpp progress.cpp compare_command.cpp verify_command.cpp)
 target_include_directories(glyphtrace_commands PRIVATE ${PROJECT_SOURCE_DIR}
   ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(glyphtrace_commands PRIVATE gt_preview_window gt_preview gt_tracer gt_scene
+target_link_libraries(glyphtrace_commands PRIVATE gt_compare gt_preview_window gt_preview gt_tracer gt_scene
   CLI11::CLI11)
 set_target_properties(glyphtrace_commands PROPERTIES
   PREFIX "" OUTPUT_NAME glyphtrace-commands

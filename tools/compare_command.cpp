@@ -5,8 +5,8 @@
 #include <stdexcept>
 
 #include "preview/gl_context.h"
-#include "preview/occlusion_compare.h"
 #include "scene/scene_parser.h"
+#include "tools/occlusion_compare.h"
 #include "tracer/image_output.h"
 #include "tracer/pipeline.h"
 
@@ -34,15 +34,14 @@ int runCompare(const CompareOptions& o) {
     if (!o.json.empty()) tracer::checkFileWritable(fs::absolute(o.json));
     scene.output.file = figurePath;
 
-    const tracer::PreparedFrame frame = tracer::prepareFrame(scene);
+    const frame::PreparedFrame frame = frame::prepareFrame(scene);
     const preview::HeadlessContext gl;
     tracer::RenderControl control;
     control.threads = o.threads;
-    const preview::OcclusionRenders renders =
-        preview::renderOcclusionPair(frame, o.supersample, control);
-    preview::OcclusionMetrics metrics = preview::compareOcclusion(renders, o.bins);
+    const OcclusionRenders renders = renderOcclusionPair(frame, o.supersample, control);
+    OcclusionMetrics metrics = compareOcclusion(renders, o.bins);
     metrics.scene = o.scene;
-    const preview::ComparisonFigure figure = preview::comparisonFigure(renders, metrics);
+    const ComparisonFigure figure = comparisonFigure(renders, metrics);
 
     tracer::ImageMetadata metadata = tracer::metadataFor(frame);
     metadata.extra.emplace_back("renderer",
@@ -50,9 +49,9 @@ int runCompare(const CompareOptions& o) {
     tracer::OutputOptions output;
     output.pixelType = pixelType;
     tracer::writeImage(figurePath, *figure.film, output, metadata);
-    if (!o.json.empty()) tracer::writeTextFile(fs::absolute(o.json), preview::toJson(metrics));
+    if (!o.json.empty()) tracer::writeTextFile(fs::absolute(o.json), toJson(metrics));
     if (!o.quiet) {
-      std::fputs(preview::summaryText(metrics).c_str(), stdout);
+      std::fputs(summaryText(metrics).c_str(), stdout);
       for (const std::string& w : figure.warnings)
         std::fprintf(stderr, "glyphtrace: warning: %s\n", w.c_str());
       std::fprintf(stderr, "glyphtrace: wrote %s\n", figurePath.c_str());

@@ -1,5 +1,5 @@
 // `glyphtrace compare`: the preview's SSAO against the tracer's true AO on one scene, as one
-// figure (preview/occlusion_compare.h) and metrics (stdout, and JSON with --json).
+// figure (tools/occlusion_compare.h) and metrics (stdout, and JSON with --json).
 #pragma once
 
 #include <optional>

@@ -94,9 +94,9 @@ int runGallery(const GalleryOptions& o) {
 
     for (int r = 0; r < rows; ++r) {
       view.glyphs.shape = kShapes[static_cast<std::size_t>(r)];
-      const tracer::EmbreeScene embree(glyphs, tracer::geometryParamsFor(view), o.threads);
+      const tracer::EmbreeScene embree(glyphs, frame::geometryParamsFor(view), o.threads);
       for (int c = 0; c < cols; ++c) {
-        tracer::ShadingSettings s;
+        frame::ShadingSettings s;
         s.texture = kTextures[static_cast<std::size_t>(c)];
         s.textures.dipole = view.glyphs.shape == scene::GlyphShape::Sphere
                                 ? materials::kSphereDipole

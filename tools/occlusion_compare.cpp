@@ -1,4 +1,4 @@
-#include "preview/occlusion_compare.h"
+#include "tools/occlusion_compare.h"
 
 #include <algorithm>
 #include <chrono>
@@ -19,7 +19,9 @@
 #include "preview/ssao_pass.h"
 #include "tracer/colorbar.h"
 
-namespace gt::preview {
+namespace gt::tools {
+// The preview's renderer, SSAO and image metrics, compared here against the tracer.
+using namespace gt::preview;
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -80,7 +82,7 @@ glm::vec4 opaqueOver(const glm::vec4& top, const glm::vec4& bottom) {
 
 }  // namespace
 
-OcclusionRenders renderOcclusionPair(const tracer::PreparedFrame& frame, int supersample,
+OcclusionRenders renderOcclusionPair(const frame::PreparedFrame& frame, int supersample,
                                      const tracer::RenderControl& control) {
   const scene::Scene& s = frame.resolved;
   OcclusionRenders out;
@@ -337,4 +339,4 @@ ComparisonFigure comparisonFigure(const OcclusionRenders& r, const OcclusionMetr
   return figure;
 }
 
-}  // namespace gt::preview
+}  // namespace gt::tools

@@ -1,4 +1,5 @@
-// SSAO against true AO, for `glyphtrace compare` and the tests: the preview (SSAO, through
+// SSAO against true AO, for `glyphtrace compare` and the tests: the one place, with the
+// commands, that links both renderers (docs/architecture.md). The preview (SSAO, through
 // preview/ssao_pass.h) and the tracer (ray-traced AO, tracer::renderFrame) render the same frame
 // with the same camera, and their occlusion terms are compared pixel by pixel.
 //
@@ -19,10 +20,10 @@
 // |                   | the nearest covered pixel to the farthest                             |
 //
 //   const preview::HeadlessContext gl;
-//   const preview::OcclusionRenders r = preview::renderOcclusionPair(frame, 2, control);
-//   const preview::OcclusionMetrics m = preview::compareOcclusion(r);
-//   tracer::writeImage("report.png", *preview::comparisonFigure(r, m).film, {}, metadata);
-//   tracer::writeTextFile("metrics.json", preview::toJson(m));
+//   const tools::OcclusionRenders r = tools::renderOcclusionPair(frame, 2, control);
+//   const tools::OcclusionMetrics m = tools::compareOcclusion(r);
+//   tracer::writeImage("report.png", *tools::comparisonFigure(r, m).film, {}, metadata);
+//   tracer::writeTextFile("metrics.json", tools::toJson(m));
 #pragma once
 
 #include <cstddef>
@@ -35,7 +36,7 @@
 #include "tracer/film.h"
 #include "tracer/pipeline.h"
 
-namespace gt::preview {
+namespace gt::tools {
 
 struct OcclusionRenders {
   int width = 0, height = 0;
@@ -48,7 +49,7 @@ struct OcclusionRenders {
 
 // Renders `frame` at its output size with both renderers; the preview supersamples
 // `supersample` × `supersample` and box-filters. Needs a current GL context.
-OcclusionRenders renderOcclusionPair(const tracer::PreparedFrame& frame, int supersample,
+OcclusionRenders renderOcclusionPair(const frame::PreparedFrame& frame, int supersample,
                                      const tracer::RenderControl& control);
 
 struct DepthBin {
@@ -91,4 +92,4 @@ struct ComparisonFigure {
 // visibility.
 ComparisonFigure comparisonFigure(const OcclusionRenders& renders, const OcclusionMetrics& metrics);
 
-}  // namespace gt::preview
+}  // namespace gt::tools

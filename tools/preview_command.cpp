@@ -1,5 +1,6 @@
 #include "tools/preview_command.h"
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 
@@ -12,6 +13,25 @@
 
 namespace gt::tools {
 namespace fs = std::filesystem;
+
+namespace {
+
+// The preview image as a film, for tracer::writeImage (same formats, metadata and atomic write).
+tracer::ImageFilm filmOf(const preview::PreviewImage& image) {
+  tracer::ImageFilm film(image.width, image.height);
+  tracer::TileBuffer tile;
+  tile.rect = {0, 0, image.width, image.height};
+  tile.pixels.resize(image.rgba.size());
+  for (std::size_t i = 0; i < image.rgba.size(); ++i) {
+    const bool background = !std::isfinite(image.depth[i]);
+    tile.pixels[i] = {image.rgba[i], image.depth[i], image.normal[i], image.visibility[i],
+                      background ? tracer::kBackgroundId : 0u};
+  }
+  film.consume(tile);
+  return film;
+}
+
+}  // namespace
 
 int runPreview(const PreviewOptions& o) {
   try {
@@ -31,7 +51,7 @@ int runPreview(const PreviewOptions& o) {
     tracer::checkOutputWritable(outputPath);
     tracer::resolvePixelType(tracer::formatForPath(outputPath), scene.output.pixelType);
 
-    tracer::PreparedFrame frame = tracer::prepareFrame(scene);
+    frame::PreparedFrame frame = frame::prepareFrame(scene);
     const preview::HeadlessContext gl;
     preview::PreviewRenderer renderer;
     renderer.setFrame(frame);
@@ -43,7 +63,7 @@ int runPreview(const PreviewOptions& o) {
     tracer::OutputOptions output =
         tracer::outputOptionsFor(frame.resolved, tracer::kWholeImageStrip);
     output.tiled = false;  // a preview frame is screen-sized
-    tracer::writeImage(outputPath, preview::toFilm(image), output, metadata);
+    tracer::writeImage(outputPath, filmOf(image), output, metadata);
     if (!o.quiet) {
       std::fprintf(stderr, "glyphtrace: preview of %zu glyphs (%zu bytes each on the GPU) on %s\n",
                    frame.glyphs.count(), renderer.gpuBytesPerGlyph(), gl.description().c_str());

@@ -205,14 +205,14 @@ int renderOnRank(const RenderOptions& o, tracer::MpiSession* mpi, int rank, int 
 
     std::signal(SIGINT, onSignal);
     std::signal(SIGTERM, onSignal);
-    tracer::FrameSequence sequence(scene);
+    frame::FrameSequence sequence(scene);
     const std::size_t count = frames ? frames->count() : 1;
     for (std::size_t index = 0; index < count; ++index) {
       // Animations: rank r renders frames r, r + N, ...; a still is shared tile by tile.
       if (frames && index % static_cast<std::size_t>(ranks) != static_cast<std::size_t>(rank))
         continue;
       fs::path framePath = outputPath;
-      tracer::PreparedFrame frame;
+      frame::PreparedFrame frame;
       if (frames) {
         const std::int64_t timestep =
             frames->first + static_cast<std::int64_t>(index) * frames->step;

@@ -614,7 +614,7 @@ int runVerify(const VerifyOptions& o) {
     const tracer::OutputOptions options = tracer::outputOptionsFor(scene, tileSize);
     const Layout layout = layoutFor(*in, scene, options);
 
-    const tracer::PreparedFrame frame = tracer::prepareFrame(scene);
+    const frame::PreparedFrame frame = frame::prepareFrame(scene);
     tracer::RenderControl control;
     control.threads = o.threads;
     control.tileSize = tileSize;

@@ -140,7 +140,7 @@ std::unique_ptr<TileServer> makeMpiTileServer(const MpiSession& session) {
   return std::make_unique<MpiTileServer>(session);
 }
 
-void renderTilesForRankZero(const PreparedFrame& frame, const RenderControl& control,
+void renderTilesForRankZero(const frame::PreparedFrame& frame, const RenderControl& control,
                             const std::filesystem::path& output, const MpiSession& /*session*/) {
   RenderControl renderControl = control;
   renderControl.aovs = formatForPath(output) == ImageFormat::Exr;

@@ -61,7 +61,7 @@ std::unique_ptr<TileServer> makeMpiTileServer(const MpiSession& session);
 
 // Ranks 1 .. size-1: render the tiles rank 0 hands out until it says there are none left.
 // `output` is the image rank 0 writes (its format decides the encoding).
-void renderTilesForRankZero(const PreparedFrame& frame, const RenderControl& control,
+void renderTilesForRankZero(const frame::PreparedFrame& frame, const RenderControl& control,
                             const std::filesystem::path& output, const MpiSession& session);
 
 }  // namespace gt::tracer

@@ -31,7 +31,7 @@ std::unique_ptr<TileServer> makeMpiTileServer(const MpiSession& /*session*/) {
   throw std::logic_error("no MPI in this build");
 }
 
-void renderTilesForRankZero(const PreparedFrame& /*frame*/, const RenderControl& /*control*/,
+void renderTilesForRankZero(const frame::PreparedFrame& /*frame*/, const RenderControl& /*control*/,
                             const std::filesystem::path& /*output*/,
                             const MpiSession& /*session*/) {
   throw std::logic_error("no MPI in this build");

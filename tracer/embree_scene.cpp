@@ -121,13 +121,13 @@ struct ArrowTraits {
   // Shaft and head form a non-convex solid: a ray leaving the shaft can meet the head.
   static constexpr bool kConvex = false;
   static float boundingRadius(const GeometryData& d, unsigned i) {
-    const GlyphGeometryParams& p = d.params;
+    const frame::GlyphGeometryParams& p = d.params;
     return geometry::Arrow::BoundingRadius(
         d.glyphs->size[i], p.arrowShaftRatio, p.arrowHeadRadiusRatio,
         p.arrowBaseAtCentre ? geometry::ArrowBase::AtCentre : geometry::ArrowBase::Centred);
   }
   static geometry::Arrow make(const GeometryData& d, unsigned i, float scale = 1.0f) {
-    const GlyphGeometryParams& p = d.params;
+    const frame::GlyphGeometryParams& p = d.params;
     return {d.glyphs->center[i],
             d.glyphs->directionOf(i),
             scale * d.glyphs->size[i],
@@ -401,10 +401,10 @@ T* newBuffer(RTCGeometry geom, RTCBufferType type, RTCFormat format, std::size_t
 }
 
 // An Embree geometry of one context object, or nullptr when it has nothing to draw.
-RTCGeometry newContextGeometry(RTCDevice device, const ContextObject& o) {
+RTCGeometry newContextGeometry(RTCDevice device, const frame::ContextObject& o) {
   RTCGeometry geom = nullptr;
   switch (o.kind) {
-    case ContextObject::Kind::Mesh: {
+    case frame::ContextObject::Kind::Mesh: {
       if (o.mesh.empty()) return nullptr;
       geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
       auto* v = newBuffer<glm::vec3>(geom, RTC_BUFFER_TYPE_VERTEX, RTC_FORMAT_FLOAT3,
@@ -415,7 +415,7 @@ RTCGeometry newContextGeometry(RTCDevice device, const ContextObject& o) {
       std::ranges::copy(o.mesh.triangles, t);
       break;
     }
-    case ContextObject::Kind::Tubes: {
+    case frame::ContextObject::Kind::Tubes: {
       if (o.tubes.segmentStarts.empty() || !(o.radius > 0.0f)) return nullptr;
       geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_ROUND_LINEAR_CURVE);
       auto* v = newBuffer<glm::vec4>(geom, RTC_BUFFER_TYPE_VERTEX, RTC_FORMAT_FLOAT4,
@@ -440,9 +440,9 @@ RTCGeometry newContextGeometry(RTCDevice device, const ContextObject& o) {
       }
       break;
     }
-    case ContextObject::Kind::Quad: {
+    case frame::ContextObject::Kind::Quad: {
       geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_QUAD);
-      const ContextQuad& q = o.quad;
+      const frame::ContextQuad& q = o.quad;
       auto* v = newBuffer<glm::vec3>(geom, RTC_BUFFER_TYPE_VERTEX, RTC_FORMAT_FLOAT3, 4);
       v[0] = q.origin;
       v[1] = q.origin + q.edgeU;
@@ -498,43 +498,6 @@ glm::vec3 EmbreeScene::textureDirection(std::uint32_t glyph, const glm::vec3& p,
   return normal;
 }
 
-GlyphGeometryParams geometryParamsFor(const scene::Scene& resolved) {
-  const scene::GlyphSettings& g = resolved.glyphs;
-  GlyphGeometryParams p;
-  p.shape = g.shape;
-  p.ellipsoidRatio = static_cast<float>(g.ellipsoidRatio);
-  p.cometHeadRatio = static_cast<float>(g.comet.headRatio);
-  p.arrowShaftRatio = static_cast<float>(g.arrow.shaftRatio);
-  p.arrowHeadLengthRatio = static_cast<float>(g.arrow.headLengthRatio);
-  p.arrowHeadRadiusRatio = static_cast<float>(g.arrow.headRadiusRatio);
-  p.arrowBaseAtCentre = g.arrow.base == scene::ArrowBase::AtCentre;
-  p.triglyphRadiusRatio = static_cast<float>(g.triglyph.radiusRatio);
-  p.triglyphTaper = static_cast<float>(g.triglyph.taper);
-  p.twigLengthScale = static_cast<float>(g.twig.lengthScale.value_or(1.0));
-  p.twigRadiusRatio = static_cast<float>(g.twig.radiusRatio);
-  const scene::CameraSettings& cam = resolved.camera;
-  if (cam.position && cam.lookAt) {
-    p.eye = glm::vec3(*cam.position);
-    p.towardsViewer = glm::normalize(glm::vec3(*cam.position - *cam.lookAt));
-    p.squaresFaceDirection = cam.projection == scene::Projection::Orthographic;
-  }
-  p.cameraUp = glm::vec3(cam.up);
-  p.halo = g.halo.style != scene::HaloStyle::None && g.shape != scene::GlyphShape::Twig;
-  p.haloWidth = static_cast<float>(g.halo.width);
-  p.haloInPixels = g.halo.units == scene::HaloUnits::Pixels;
-  if (const std::optional<double> perInch = scene::unitsPerInch(g.halo.units)) {
-    // A width on the print is a pixel width at the print's resolution, so the outline keeps
-    // its millimetres at any dpi. The parser rejects physical units without output.dpi.
-    p.haloInPixels = true;
-    p.haloWidth = static_cast<float>(g.halo.width / *perInch * resolved.output.dpi.value());
-  }
-  p.orthographic = cam.projection == scene::Projection::Orthographic;
-  const auto height = static_cast<float>(resolved.output.height);
-  p.pixelFootprint =
-      p.orthographic ? static_cast<float>(cam.viewHeight.value_or(1.0)) / height
-                     : 2.0f * std::tan(glm::radians(static_cast<float>(cam.fov)) * 0.5f) / height;
-  return p;
-}
 
 void throwOnEmbreeError(RTCDevice device, const char* what) {
   const RTCError err = rtcGetDeviceError(device);
@@ -553,8 +516,8 @@ bool EmbreeScene::memoryMonitor(void* self, ssize_t bytes, bool /*post*/) {
   return true;
 }
 
-EmbreeScene::EmbreeScene(const scene::GlyphSet& glyphs, const GlyphGeometryParams& params,
-                         int buildThreads, std::span<const ContextObject> context)
+EmbreeScene::EmbreeScene(const scene::GlyphSet& glyphs, const frame::GlyphGeometryParams& params,
+                         int buildThreads, std::span<const frame::ContextObject> context)
     : glyphs_(glyphs), params_(params), context_(context) {
   // Up to three glyphs per BVH leaf (Embree's default for user geometry is one): fewer inner
   // nodes, so a 1M-glyph BVH8 peaks at 96 instead of 112 bytes per glyph during the build at
@@ -605,7 +568,7 @@ EmbreeScene::EmbreeScene(const scene::GlyphSet& glyphs, const GlyphGeometryParam
     if (params_.halo) attachHalos(data, count);
   }
   opaque_ = opaque &&
-            std::ranges::all_of(context_, [](const ContextObject& o) { return o.opacity >= 1.0f; });
+            std::ranges::all_of(context_, [](const frame::ContextObject& o) { return o.opacity >= 1.0f; });
   attachContext();
   rtcCommitScene(scene_);
   throwOnEmbreeError(device_, "building the glyph BVH");
@@ -657,10 +620,10 @@ void EmbreeScene::attachContext() {
     hi = glm::max(hi, p);
   };
   for (const glm::vec3& c : glyphs_.center) include(c);
-  for (const ContextObject& o : context_) {
+  for (const frame::ContextObject& o : context_) {
     for (const glm::vec3& p : o.mesh.positions) include(p);
     for (const glm::vec3& p : o.tubes.vertices) include(p);
-    if (o.kind == ContextObject::Kind::Quad) {
+    if (o.kind == frame::ContextObject::Kind::Quad) {
       include(o.quad.origin);
       include(o.quad.origin + o.quad.edgeU + o.quad.edgeV);
     }

@@ -26,7 +26,8 @@
 #include "geometry/ray.h"
 #include "scene/glyph_set.h"
 #include "scene/scene.h"
-#include "tracer/context.h"
+#include "frame/context.h"
+#include "frame/glyph_geometry.h"
 
 namespace gt::tracer {
 
@@ -45,36 +46,6 @@ constexpr SurfaceId contextSurface(std::uint32_t object, std::uint32_t prim) {
   return ((static_cast<SurfaceId>(object) + 1) << 32) | prim;
 }
 
-struct GlyphGeometryParams {
-  scene::GlyphShape shape = scene::GlyphShape::Ellipsoid;
-  float ellipsoidRatio = 0.35f;
-  float cometHeadRatio = 0.35f;
-  float arrowShaftRatio = 0.12f;
-  float arrowHeadLengthRatio = 0.6f;
-  float arrowHeadRadiusRatio = 0.3f;
-  bool arrowBaseAtCentre = false;
-  float triglyphRadiusRatio = 0.3f;
-  float twigLengthScale = 1.0f;
-  float twigRadiusRatio = 0.05f;
-  float triglyphTaper = 0.5f;
-  // Squares face the camera: towards `eye` (perspective), or along `towardsViewer`
-  // (orthographic), with edges along the camera's up.
-  bool squaresFaceDirection = false;
-  glm::vec3 eye{0.0f};
-  glm::vec3 towardsViewer{0.0f, 0.0f, 1.0f};
-  glm::vec3 cameraUp{0.0f, 0.0f, 1.0f};
-  // Halos (§2.2.3): a silhouette shell, the glyph scaled so that it reaches haloWidth further
-  // (world units, or pixels at the glyph's distance when haloInPixels), hit only by rays that
-  // miss the glyph itself: a band around the silhouette, exact at any resolution.
-  bool halo = false;
-  float haloWidth = 0.1f;
-  bool haloInPixels = false;
-  float pixelFootprint = 0.0f;  // world units per pixel: per unit distance (perspective) or flat
-  bool orthographic = false;
-};
-
-// The geometry parameters of a resolved scene's glyphs.
-GlyphGeometryParams geometryParamsFor(const scene::Scene& resolved);
 
 struct TraceHit {
   float t;
@@ -110,7 +81,7 @@ struct SpawnPoint {
 // What the callbacks read: the glyphs and the shape parameters.
 struct GeometryData {
   const scene::GlyphSet* glyphs;
-  GlyphGeometryParams params;
+  frame::GlyphGeometryParams params;
   bool filtersReadNormal = false;  // set when a filter function that reads Ng is installed
   // Every glyph's packed colour has opacity 1 (scene::GlyphSet::color): no transparency filter.
   bool opaque = true;
@@ -131,8 +102,8 @@ class EmbreeScene {
   // `glyphs` and `context` must outlive the scene: callbacks read them by reference.
   // `buildThreads` 0 = all. Context objects become Embree's own geometry: triangle meshes,
   // round linear curves and quads, sharing the glyphs' BVH, AO, shadows and transparency.
-  EmbreeScene(const scene::GlyphSet& glyphs, const GlyphGeometryParams& params,
-              int buildThreads = 0, std::span<const ContextObject> context = {});
+  EmbreeScene(const scene::GlyphSet& glyphs, const frame::GlyphGeometryParams& params,
+              int buildThreads = 0, std::span<const frame::ContextObject> context = {});
   ~EmbreeScene();
   EmbreeScene(const EmbreeScene&) = delete;
   EmbreeScene& operator=(const EmbreeScene&) = delete;
@@ -169,7 +140,7 @@ class EmbreeScene {
   // Whether every glyph (its packed colour's alpha byte is 255) and every context object is
   // fully opaque.
   bool opaque() const { return opaque_; }
-  std::span<const ContextObject> context() const { return context_; }
+  std::span<const frame::ContextObject> context() const { return context_; }
   // The opacity of the surface a hit met.
   float opacityOf(const TraceHit& hit) const;
 
@@ -184,7 +155,7 @@ class EmbreeScene {
                              const glm::vec3& normal) const;
 
   const scene::GlyphSet& glyphs() const { return glyphs_; }
-  const GlyphGeometryParams& params() const { return params_; }
+  const frame::GlyphGeometryParams& params() const { return params_; }
 
   // Bytes Embree held at its peak while building, and now (the BVH and its scene).
   std::size_t peakEmbreeBytes() const { return peakBytes_.load(); }
@@ -198,10 +169,10 @@ class EmbreeScene {
   void attachContext();
 
   const scene::GlyphSet& glyphs_;
-  GlyphGeometryParams params_;
+  frame::GlyphGeometryParams params_;
   std::unique_ptr<GeometryData> geometryData_;
   unsigned haloGeometry_ = RTC_INVALID_GEOMETRY_ID;
-  std::span<const ContextObject> context_;
+  std::span<const frame::ContextObject> context_;
   std::vector<ContextGeometryData> contextGeometry_;  // the context filters' user data
   float spawnOffset_ = 0.0f;  // how far off a context surface its secondary rays start
   bool opaque_ = true;

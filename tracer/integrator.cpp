@@ -45,7 +45,7 @@ glm::vec3 cosineHemisphere(const glm::vec2& u) {
   return {x, y, std::sqrt(std::max(0.0f, 1.0f - x * x - y * y))};
 }
 
-Integrator::Integrator(const EmbreeScene& scene, const ShadingSettings& settings,
+Integrator::Integrator(const EmbreeScene& scene, const frame::ShadingSettings& settings,
                        const Sampler& sampler)
     : scene_(scene), settings_(settings), sampler_(sampler) {}
 
@@ -151,7 +151,7 @@ Integrator::Surface Integrator::shadeGlyph(const geometry::Ray& ray, const Trace
 Integrator::Surface Integrator::shadeContext(const geometry::Ray& ray, const TraceHit& hit,
                                              const glm::vec3& p, std::uint64_t pixel,
                                              std::uint32_t sampleIndex) const {
-  const ContextObject& object = scene_.context()[hit.object];
+  const frame::ContextObject& object = scene_.context()[hit.object];
   const glm::vec3 albedo = object.colorAt(hit.primitive, hit.uv, p);
   if (!object.lit) return {albedo, 1.0f, 0};
   // Two-sided: the side the viewer sees is lit, and its secondary rays leave from that side.

@@ -34,40 +34,12 @@
 #include "geometry/ray.h"
 #include "materials/colormap.h"
 #include "materials/textures.h"
+#include "frame/shading.h"
 #include "tracer/embree_scene.h"
 #include "tracer/sampler.h"
 
 namespace gt::tracer {
 
-struct ShadingSettings {
-  materials::TextureKind texture = materials::TextureKind::Dipole;
-  materials::TextureParams textures{materials::kEllipsoidDipole, {}, {}};
-  float ambient = 0.6f;
-  int aoSamples = 16;
-  float aoDistance = 1.0f;
-  float aoStrength = 1.0f;
-  glm::vec3 lightDirection{0.0f, 0.0f, 1.0f};  // unit, towards the light
-  float lightIntensity = 0.7f;
-  bool shadows = false;
-  glm::vec3 background{1.0f};  // linear RGB
-  // Squares (§2.1.1) are one flat colour, whatever the texture.
-  bool flatGlyphs = false;
-  // Triglyphs (§2.1.6) are cel-shaded: n·l in this many bands (0: smooth), with dark edges
-  // where the hit is within edgeWidth (a fraction of the glyph size) of a face's edge.
-  int celBands = 0;
-  // Halos (§2.2.3): hard = the halo colour, soft = a blend from the glyph's colour at the
-  // silhouette to the halo colour at the halo's outer edge. By default they hide what lies
-  // behind them but neither cast AO nor shadows.
-  bool softHalo = false;
-  glm::vec3 haloColor{0.0f};
-  bool haloCastsAo = false;
-  bool haloCastsShadows = false;
-  float edgeWidth = 0.0f;
-  bool transparent = false;
-  bool aoLighten = false;
-  scene::DepthCueSettings attenuation;  // resolved: start and end set when enabled
-  glm::vec3 eye{0.0f};                  // the camera position, for attenuation
-};
 
 struct ShadedSample {
   glm::vec4 rgba;      // linear, premultiplied by alpha
@@ -77,7 +49,7 @@ struct ShadedSample {
 
 class Integrator {
  public:
-  Integrator(const EmbreeScene& scene, const ShadingSettings& settings, const Sampler& sampler);
+  Integrator(const EmbreeScene& scene, const frame::ShadingSettings& settings, const Sampler& sampler);
 
   ShadedSample shade(const geometry::Ray& ray, std::uint64_t pixel,
                      std::uint32_t sampleIndex) const;
@@ -103,7 +75,7 @@ class Integrator {
   // The nearest surface along a ray, for the AOVs.
   std::optional<TraceHit> sceneHit(const geometry::Ray& ray) const;
 
-  const ShadingSettings& settings() const { return settings_; }
+  const frame::ShadingSettings& settings() const { return settings_; }
 
  private:
   Surface shadeGlyph(const geometry::Ray& ray, const TraceHit& hit, const glm::vec3& p,
@@ -118,7 +90,7 @@ class Integrator {
   std::uint64_t transmissionKey(std::uint64_t pixel, std::uint32_t index, std::uint64_t salt) const;
 
   const EmbreeScene& scene_;
-  ShadingSettings settings_;
+  frame::ShadingSettings settings_;
   const Sampler& sampler_;
 };
 

@@ -65,13 +65,13 @@ std::size_t imageBufferBytes(const ImageLayout& l) {
   return strip * std::min(reached, tilesY);
 }
 
-MemoryEstimate estimateMemory(const PreparedFrame& frame, const ImageLayout& l) {
+MemoryEstimate estimateMemory(const frame::PreparedFrame& frame, const ImageLayout& l) {
   MemoryEstimate e;
   e.data = fieldBytes(frame.field) + frame.glyphs.bytes();
   if (frame.data && frame.data.get() != nullptr) e.data += fieldBytes(*frame.data);
   const bool halos = frame.resolved.glyphs.halo.style != scene::HaloStyle::None;
   e.bvh = frame.glyphs.count() * kBvhPeakBytesPerGlyph * (halos ? 2 : 1);
-  for (const ContextObject& c : frame.context) {
+  for (const frame::ContextObject& c : frame.context) {
     e.bvh += c.mesh.triangleCount() * kBvhPeakBytesPerTriangle;
     e.bvh += c.tubes.segmentStarts.size() * kBvhPeakBytesPerSegment;
   }
@@ -131,7 +131,7 @@ std::size_t parseByteSize(const std::string& text, const std::string& what) {
   return static_cast<std::size_t>(bytes);
 }
 
-void checkMemory(const MemoryEstimate& e, const PreparedFrame& frame, const ImageLayout& l,
+void checkMemory(const MemoryEstimate& e, const frame::PreparedFrame& frame, const ImageLayout& l,
                  std::optional<std::size_t> limit) {
   const std::optional<std::size_t> available = availableMemory();
   std::size_t budget = 0;

@@ -47,7 +47,7 @@ struct MemoryEstimate {
   std::string describe() const;
 };
 
-MemoryEstimate estimateMemory(const PreparedFrame& frame, const ImageLayout& layout);
+MemoryEstimate estimateMemory(const frame::PreparedFrame& frame, const ImageLayout& layout);
 
 // What the image buffers would be for this layout (the part a tiled file makes small).
 std::size_t imageBufferBytes(const ImageLayout& layout);
@@ -63,7 +63,7 @@ std::string formatBytes(std::size_t bytes);
 
 // Throws OutputError when the estimate exceeds `limit` (--max-memory) or what is available,
 // saying what would fit: fewer glyphs, a tiled format, a smaller tile cache.
-void checkMemory(const MemoryEstimate& estimate, const PreparedFrame& frame,
+void checkMemory(const MemoryEstimate& estimate, const frame::PreparedFrame& frame,
                  const ImageLayout& layout, std::optional<std::size_t> limit);
 
 }  // namespace gt::tracer

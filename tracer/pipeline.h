@@ -12,13 +12,13 @@
 
 #include <glm/vec2.hpp>
 
+#include "frame/prepared_frame.h"
 #include "scene/filter_chain.h"
 #include "scene/filters.h"
 #include "scene/glyph_set.h"
 #include "scene/scene.h"
 #include "scene/vector_field.h"
 #include "tracer/colorbar.h"
-#include "tracer/context.h"
 #include "tracer/film.h"
 #include "tracer/image_output.h"
 #include "tracer/integrator.h"
@@ -26,35 +26,6 @@
 
 namespace gt::tracer {
 
-struct PreparedFrame {
-  scene::Scene resolved;                           // every data-dependent default filled in
-  scene::VectorField field;                        // after the filters (displaced, oriented)
-  std::shared_ptr<const scene::VectorField> data;  // as read, for context objects
-  scene::FieldStats stats;
-  scene::GlyphSet glyphs;
-  scene::GlyphBuildReport report;
-  std::vector<ContextObject> context;  // the scene's [context] objects at this frame
-};
-
-// The frames of one scene: one data source and one filter chain, whose caches (recent timesteps,
-// the running displacement) carry from frame to frame. Each frame is exactly the still of its
-// timestep: the caches change what is read, never what is computed.
-class FrameSequence {
- public:
-  explicit FrameSequence(const scene::Scene& scene);
-  // The frame at `timestep`, or at the scene's [data] time / timestep.
-  PreparedFrame prepare(std::optional<std::int64_t> timestep = std::nullopt);
-
- private:
-  scene::Scene scene_;
-  scene::FilterChain chain_;
-  std::optional<scene::QuantityRanges> seriesRanges_;  // auto_range = "series", once computed
-};
-
-// Samples the data at the scene's time, resolves defaults and builds the glyph set.
-PreparedFrame prepareFrame(const scene::Scene& scene);
-
-ShadingSettings shadingSettingsFor(const scene::Scene& resolved);
 
 struct RenderControl {
   int threads = 0;
@@ -82,7 +53,7 @@ std::optional<ColorbarSpec> colorbarSpecFor(const scene::Scene& resolved);
 // (tracer/render_job.h, streamed to disk) and the MPI ranks.
 class FrameRenderer {
  public:
-  FrameRenderer(const PreparedFrame& frame, const RenderControl& control);
+  FrameRenderer(const frame::PreparedFrame& frame, const RenderControl& control);
   ~FrameRenderer();
   const Renderer& renderer() const;
   // The sink that tiles pass through on their way to `next`: the legend composited, if any.
@@ -101,10 +72,10 @@ OutputOptions outputOptionsFor(const scene::Scene& resolved, int tileSize);
 
 // Renders the frame; with [colorbar], the legend is rasterised first (so a bad font fails
 // before the render) and composited into each tile as it leaves the renderer.
-RenderResult renderFrame(const PreparedFrame& frame, const RenderControl& control);
+RenderResult renderFrame(const frame::PreparedFrame& frame, const RenderControl& control);
 
 // The legend as SVG, for [colorbar] svg = "...", laid out as for the frame's image size.
-std::string colorbarSvgFor(const PreparedFrame& frame);
+std::string colorbarSvgFor(const frame::PreparedFrame& frame);
 
 // The image's DateTime: $SOURCE_DATE_EPOCH when set (the reproducible-builds convention), else
 // the newest modification time of the scene file and `files`; 0 (1970) when there are none.
@@ -112,6 +83,6 @@ std::int64_t inputTimestamp(const scene::Scene& scene,
                             const std::vector<std::filesystem::path>& files = {});
 
 // Provenance for the image file: version, scene hash, resolved scene and seed.
-ImageMetadata metadataFor(const PreparedFrame& frame);
+ImageMetadata metadataFor(const frame::PreparedFrame& frame);
 
 }  // namespace gt::tracer

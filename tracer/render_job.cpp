@@ -59,7 +59,7 @@ const std::string& binaryIdentity() {
   return identity;
 }
 
-CheckpointIdentity checkpointIdentityFor(const PreparedFrame& frame, const ImageMetadata& metadata,
+CheckpointIdentity checkpointIdentityFor(const frame::PreparedFrame& frame, const ImageMetadata& metadata,
                                          int tileSize, const std::string& extra) {
   CheckpointIdentity id;
   std::string what = metadata.version + "\n" + extra + "\n" + std::to_string(metadata.seed) + "\n";
@@ -72,7 +72,7 @@ CheckpointIdentity checkpointIdentityFor(const PreparedFrame& frame, const Image
   return id;
 }
 
-ImageLayout layoutFor(const PreparedFrame& frame, const RenderControl& control,
+ImageLayout layoutFor(const frame::PreparedFrame& frame, const RenderControl& control,
                       const FileRenderOptions& options, const std::filesystem::path& output) {
   const scene::Scene& s = frame.resolved;
   ImageLayout l;
@@ -96,7 +96,7 @@ ImageLayout layoutFor(const PreparedFrame& frame, const RenderControl& control,
   return l;
 }
 
-FileRenderResult renderToFile(const PreparedFrame& frame, const RenderControl& control,
+FileRenderResult renderToFile(const frame::PreparedFrame& frame, const RenderControl& control,
                               const std::filesystem::path& output, const FileRenderOptions& options,
                               TileServer* server) {
   const scene::Scene& s = frame.resolved;

@@ -66,12 +66,12 @@ struct FileRenderResult {
 
 // Throws OutputError (the file, the memory estimate), CheckpointError (resume) and what
 // rendering throws. A cancelled render returns with stats.cancelled and no image.
-FileRenderResult renderToFile(const PreparedFrame& frame, const RenderControl& control,
+FileRenderResult renderToFile(const frame::PreparedFrame& frame, const RenderControl& control,
                               const std::filesystem::path& output, const FileRenderOptions& options,
                               TileServer* server = nullptr);
 
 // The image layout renderToFile will use (also for the estimate alone).
-ImageLayout layoutFor(const PreparedFrame& frame, const RenderControl& control,
+ImageLayout layoutFor(const frame::PreparedFrame& frame, const RenderControl& control,
                       const FileRenderOptions& options, const std::filesystem::path& output);
 
 // SHA-256 of the binary that holds the renderer (the commands module, or the executable the
@@ -81,7 +81,7 @@ const std::string& binaryIdentity();
 
 // The checkpoint identity of this frame: its provenance (the resolved scene, seed and data
 // files' hashes, as written into the image), `extra` (the binary) and the image grid.
-CheckpointIdentity checkpointIdentityFor(const PreparedFrame& frame, const ImageMetadata& metadata,
+CheckpointIdentity checkpointIdentityFor(const frame::PreparedFrame& frame, const ImageMetadata& metadata,
                                          int tileSize, const std::string& extra);
 
 }  // namespace gt::tracer
