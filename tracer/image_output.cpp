@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <condition_variable>
@@ -11,8 +12,11 @@
 #include <fstream>
 #include <map>
 #include <mutex>
+#include <string_view>
 #include <system_error>
 #include <thread>
+
+#include <charconv>
 
 #include <OpenImageIO/half.h>
 #include <OpenImageIO/imageio.h>
@@ -65,28 +69,91 @@ glm::vec4 encodePixel(const glm::vec4& premultiplied, bool integerEncoding) {
           std::clamp(a, 0.0f, 1.0f)};
 }
 
+// ImageDescription's block: "glyphtrace VERSION", then "key = value" lines (a multi-line value
+// goes on in lines that are not "key = value" ones), the marker line and the resolved scene.
+constexpr std::string_view kBlockHead = "glyphtrace ";
+constexpr std::string_view kSceneMarker = "--- resolved scene ---";
+constexpr std::string_view kKeySeparator = " = ";
+constexpr const char* kAttributePrefix = "glyphtrace:";
+constexpr const char* kSha256Key = "scene_sha256";
+constexpr const char* kSeedKey = "seed";
+// The DateTime form of TIFF and EXIF, which OIIO keeps for every format.
+constexpr const char* kDateTimeFormat = "%Y:%m:%d %H:%M:%S";
+
 std::string metadataBlock(const ImageMetadata& m) {
-  std::string text = "glyphtrace ";
+  std::string text(kBlockHead);
   text += m.version;
-  text += "\nscene_sha256 = ";
-  text += m.sceneSha256;
-  text += "\nseed = ";
-  text += std::to_string(m.seed);
+  text.append("\n").append(kSha256Key).append(kKeySeparator).append(m.sceneSha256);
+  text.append("\n").append(kSeedKey).append(kKeySeparator).append(std::to_string(m.seed));
   text += "\n";
-  for (const auto& [k, v] : m.extra) text.append(k).append(" = ").append(v).append("\n");
-  text += "--- resolved scene ---\n";
+  for (const auto& [k, v] : m.extra) text.append(k).append(kKeySeparator).append(v).append("\n");
+  text.append(kSceneMarker).append("\n");
   text += m.resolvedScene;
   return text;
 }
 
-unsigned char* putChannel(unsigned char* out, float value, const TypeDesc& type) {
+bool isKey(std::string_view s) {
+  return !s.empty() && std::all_of(s.begin(), s.end(), [](unsigned char c) {
+    return std::isalnum(c) != 0 || c == '_' || c == ':' || c == '.' || c == '-';
+  });
+}
+
+std::vector<std::string> linesOf(const std::string& text) {
+  std::vector<std::string> lines;
+  std::size_t begin = 0;
+  while (begin <= text.size()) {
+    const std::size_t end = std::min(text.find('\n', begin), text.size());
+    lines.push_back(text.substr(begin, end - begin));
+    begin = end + 1;
+  }
+  return lines;
+}
+
+std::uint64_t parseSeed(const std::string& text) {
+  std::uint64_t seed = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), seed);
+  if (ec != std::errc() || end != text.data() + text.size())
+    throw OutputError("glyphtrace:seed '" + text + "' is not an unsigned integer");
+  return seed;
+}
+
+// The inverse of metadataBlock: the version, the named keys and the extras in their order.
+std::optional<ImageMetadata> fromDescription(const std::string& text) {
+  if (!text.starts_with(kBlockHead)) return std::nullopt;
+  const std::string marker = "\n" + std::string(kSceneMarker) + "\n";
+  const std::size_t at = text.find(marker);
+  if (at == std::string::npos) return std::nullopt;
+  ImageMetadata m;
+  m.resolvedScene = text.substr(at + marker.size());
+  const std::vector<std::string> lines = linesOf(text.substr(0, at));
+  m.version = lines.front().substr(kBlockHead.size());
+  std::vector<std::pair<std::string, std::string>> values;
+  for (std::size_t i = 1; i < lines.size(); ++i) {
+    const std::string& line = lines[i];
+    const std::size_t eq = line.find(kKeySeparator);
+    if (eq != std::string::npos && isKey(std::string_view(line).substr(0, eq)))
+      values.emplace_back(line.substr(0, eq), line.substr(eq + kKeySeparator.size()));
+    else if (!values.empty())
+      values.back().second.append("\n").append(line);
+  }
+  for (auto& [k, v] : values) {
+    if (k == kSha256Key)
+      m.sceneSha256 = std::move(v);
+    else if (k == kSeedKey)
+      m.seed = parseSeed(v);
+    else
+      m.extra.emplace_back(std::move(k), std::move(v));
+  }
+  return m;
+}
+
+void putChannel(unsigned char* out, float value, const TypeDesc& type) {
   if (type == TypeDesc::HALF) {
     const half h(value);
     std::memcpy(out, &h, sizeof h);
-    return out + sizeof h;
+    return;
   }
   std::memcpy(out, &value, sizeof value);
-  return out + sizeof value;
 }
 
 }  // namespace
@@ -102,6 +169,60 @@ OIIO::TypeDesc oiioType(scene::PixelType type) {
     default:
       return TypeDesc::FLOAT;
   }
+}
+
+std::string ImageMetadata::extraValue(const std::string& key) const {
+  for (const auto& [k, v] : extra)
+    if (k == key) return v;
+  return {};
+}
+
+std::optional<ImageMetadata> readMetadata(const OIIO::ImageSpec& spec) {
+  std::optional<ImageMetadata> m;
+  const std::string prefix = kAttributePrefix;
+  if (spec.find_attribute(prefix + "scene") != nullptr) {
+    m.emplace();
+    m->version = spec.get_string_attribute(prefix + "version");
+    m->resolvedScene = spec.get_string_attribute(prefix + "scene");
+    m->sceneSha256 = spec.get_string_attribute(prefix + kSha256Key);
+    m->seed = parseSeed(spec.get_string_attribute(prefix + kSeedKey));
+    for (const OIIO::ParamValue& p : spec.extra_attribs) {
+      const std::string name = p.name().string();
+      if (!name.starts_with(prefix)) continue;
+      const std::string key = name.substr(prefix.size());
+      if (key == "version" || key == "scene" || key == kSha256Key || key == kSeedKey) continue;
+      m->extra.emplace_back(key, spec.get_string_attribute(name));
+    }
+  } else {
+    m = fromDescription(spec.get_string_attribute("ImageDescription"));
+  }
+  if (m) {
+    if (const std::string when = spec.get_string_attribute("DateTime"); !when.empty()) {
+      std::tm utc{};
+      const char* end = strptime(when.c_str(), kDateTimeFormat, &utc);
+      if (end != nullptr && *end == 0) m->timestamp = timegm(&utc);
+    }
+  }
+  return m;
+}
+
+PixelLayout pixelLayoutFor(const fs::path& path, const OutputOptions& options) {
+  const ImageFormat format = formatForPath(path);
+  const TypeDesc color = oiioType(resolvePixelType(format, options.pixelType));
+  PixelLayout layout;
+  layout.colorChannels = options.transparent ? 4 : 3;
+  const auto add = [&](const char* name, TypeDesc type) {
+    layout.channels.push_back({name, type, layout.pixelBytes});
+    layout.pixelBytes += type.size();
+  };
+  for (const char* name : {"R", "G", "B", "A"})
+    if (layout.channels.size() < static_cast<std::size_t>(layout.colorChannels)) add(name, color);
+  if (format == ImageFormat::Exr) {
+    add("Z", TypeDesc::FLOAT);  // depth needs float's range; the other AOVs follow the colour
+    for (const char* name : {"N.x", "N.y", "N.z", "AO"}) add(name, color);
+    add("id", TypeDesc::UINT32);
+  }
+  return layout;
 }
 
 ImageFormat formatForPath(const fs::path& path) {
@@ -182,63 +303,93 @@ fs::path temporaryPathFor(const fs::path& path) {
 
 namespace {
 
-// The native bytes of one pixel, channel by channel as the file stores them.
+// The native bytes of one pixel, channel by channel as pixelLayoutFor lays them out.
 class PixelEncoder {
  public:
-  PixelEncoder(const OIIO::ImageSpec& spec, bool integer, bool exr, int colorChannels)
-      : integer_(integer), exr_(exr), colorChannels_(colorChannels), format_(spec.format) {
-    colorType_ = exr ? spec.channelformat(0) : spec.format;
-    bytes_ = spec.pixel_bytes(true);
+  PixelEncoder(const PixelLayout& layout, bool integer, bool exr)
+      : layout_(layout), integer_(integer), exr_(exr) {
+    for (const FileChannel& c : layout_.channels) sources_.push_back(sourceOf(c.name));
   }
-  std::size_t pixelBytes() const { return bytes_; }
+  std::size_t pixelBytes() const { return layout_.pixelBytes; }
 
   void encode(const PixelResult& p, unsigned char* out) const {
     if (exr_) {
-      for (int c = 0; c < colorChannels_; ++c) out = putChannel(out, p.rgba[c], colorType_);
-      out = putChannel(out, p.depth, TypeDesc::FLOAT);
-      for (int c = 0; c < 3; ++c) out = putChannel(out, p.normal[c], colorType_);
-      out = putChannel(out, p.ao, colorType_);
-      std::memcpy(out, &p.id, sizeof p.id);
+      // Linear float channels as they are, the id as its bits.
+      for (std::size_t c = 0; c < sources_.size(); ++c) {
+        const TypeDesc type = layout_.channels[c].type;
+        if (sources_[c] == Source::Id)
+          std::memcpy(out, &p.id, sizeof p.id);
+        else
+          putChannel(out, valueOf(p, sources_[c]), type);
+        out += type.size();
+      }
       return;
     }
     const glm::vec4 v = encodePixel(p.rgba, integer_);
     float channels[4] = {v.r, v.g, v.b, v.a};
     // OIIO's own float → integer conversion, so the values match what it always wrote.
-    OIIO::convert_pixel_values(TypeDesc::FLOAT, channels, format_, out, colorChannels_);
+    OIIO::convert_pixel_values(TypeDesc::FLOAT, channels, layout_.channels.front().type, out,
+                               layout_.colorChannels);
   }
 
  private:
+  enum class Source { R, G, B, A, Z, Nx, Ny, Nz, Ao, Id };
+  static Source sourceOf(const std::string& name) {
+    static const std::map<std::string, Source> kSources{
+        {"R", Source::R},   {"G", Source::G},    {"B", Source::B},    {"A", Source::A},
+        {"Z", Source::Z},   {"N.x", Source::Nx}, {"N.y", Source::Ny}, {"N.z", Source::Nz},
+        {"AO", Source::Ao}, {"id", Source::Id}};
+    return kSources.at(name);
+  }
+  static float valueOf(const PixelResult& p, Source s) {
+    switch (s) {
+      case Source::R:
+        return p.rgba.r;
+      case Source::G:
+        return p.rgba.g;
+      case Source::B:
+        return p.rgba.b;
+      case Source::A:
+        return p.rgba.a;
+      case Source::Z:
+        return p.depth;
+      case Source::Nx:
+        return p.normal.x;
+      case Source::Ny:
+        return p.normal.y;
+      case Source::Nz:
+        return p.normal.z;
+      case Source::Ao:
+        return p.ao;
+      case Source::Id:
+        break;
+    }
+    return 0.0f;
+  }
+
+  PixelLayout layout_;
   bool integer_, exr_;
-  int colorChannels_;
-  TypeDesc format_, colorType_;
-  std::size_t bytes_ = 0;
+  std::vector<Source> sources_;
 };
 
 OIIO::ImageSpec specFor(const fs::path& path, int width, int height, const OutputOptions& options,
                         const ImageMetadata& metadata, ImageFormat format,
                         scene::PixelType pixelType) {
   const bool integer = isInteger(pixelType);
-  const bool exr = format == ImageFormat::Exr;
-  const int colorChannels = options.transparent ? 4 : 3;
-  OIIO::ImageSpec spec(width, height, colorChannels, oiioType(pixelType));
-  spec.channelnames = {"R", "G", "B"};
-  if (options.transparent) {
-    spec.channelnames.emplace_back("A");
-    spec.alpha_channel = 3;
+  const PixelLayout layout = pixelLayoutFor(path, options);
+  OIIO::ImageSpec spec(width, height, static_cast<int>(layout.channels.size()),
+                       oiioType(pixelType));
+  spec.channelnames.clear();
+  for (const FileChannel& c : layout.channels) {
+    spec.channelnames.push_back(c.name);
+    spec.channelformats.push_back(c.type);
   }
-  if (exr) {
-    const TypeDesc colorType = oiioType(pixelType);
-    spec.channelformats.assign(colorChannels, colorType);
-    for (const char* aov : {"Z", "N.x", "N.y", "N.z", "AO"}) {
-      spec.channelnames.emplace_back(aov);
-      // Depth needs float's range; the rest follow the colour type.
-      spec.channelformats.emplace_back(std::string(aov) == "Z" ? TypeDesc::FLOAT : colorType);
-    }
-    spec.channelnames.emplace_back("id");
-    spec.channelformats.emplace_back(TypeDesc::UINT32);
-    spec.nchannels = static_cast<int>(spec.channelnames.size());
-    spec.z_channel = colorChannels;
+  spec.alpha_channel = options.transparent ? 3 : -1;
+  if (format == ImageFormat::Exr) {
+    spec.z_channel = layout.colorChannels;
     spec.attribute("compression", "zip");
+  } else {
+    spec.channelformats.clear();  // one type for every channel
   }
   if (options.tiled) {
     if (format == ImageFormat::Png)
@@ -262,18 +413,19 @@ OIIO::ImageSpec specFor(const fs::path& path, int width, int height, const Outpu
   spec.attribute("oiio:ColorSpace", integer ? "sRGB" : "Linear");
   if (integer && options.transparent) spec.attribute("oiio:UnassociatedAlpha", 1);
   spec.attribute("Software", ("glyphtrace " + metadata.version).c_str());
-  spec.attribute("glyphtrace:version", metadata.version);
-  spec.attribute("glyphtrace:scene_sha256", metadata.sceneSha256);
-  spec.attribute("glyphtrace:scene", metadata.resolvedScene);
-  spec.attribute("glyphtrace:seed", std::to_string(metadata.seed));
-  for (const auto& [k, v] : metadata.extra) spec.attribute("glyphtrace:" + k, v);
+  const std::string prefix = kAttributePrefix;
+  spec.attribute(prefix + "version", metadata.version);
+  spec.attribute(prefix + kSha256Key, metadata.sceneSha256);
+  spec.attribute(prefix + "scene", metadata.resolvedScene);
+  spec.attribute(prefix + kSeedKey, std::to_string(metadata.seed));
+  for (const auto& [k, v] : metadata.extra) spec.attribute(prefix + k, v);
   spec.attribute("ImageDescription", metadataBlock(metadata));
   if (metadata.timestamp) {
     const std::time_t t = static_cast<std::time_t>(*metadata.timestamp);
     std::tm utc{};
     gmtime_r(&t, &utc);
     char text[32];
-    std::strftime(text, sizeof text, "%Y:%m:%d %H:%M:%S", &utc);  // TIFF/EXIF DateTime form
+    std::strftime(text, sizeof text, kDateTimeFormat, &utc);
     spec.attribute("DateTime", text);
   }
   return spec;
@@ -402,8 +554,8 @@ ImageWriter::ImageWriter(const fs::path& path, int width, int height, int tileSi
   OutputOptions opts = options;
   if (opts.tiled) opts.tileSize = tileSize;
   st.spec = specFor(path, width, height, opts, metadata, format, pixelType);
-  st.encoder = std::make_unique<PixelEncoder>(
-      st.spec, isInteger(pixelType), format == ImageFormat::Exr, options.transparent ? 4 : 3);
+  st.encoder = std::make_unique<PixelEncoder>(pixelLayoutFor(path, options), isInteger(pixelType),
+                                              format == ImageFormat::Exr);
   st.path = path;
   st.tmp = temporaryPathFor(path);
   st.width = width;
@@ -540,12 +692,8 @@ std::vector<unsigned char> encodeForFile(const fs::path& path, const OutputOptio
                                          const TileBuffer& tile) {
   const ImageFormat format = formatForPath(path);
   const scene::PixelType pixelType = resolvePixelType(format, options.pixelType);
-  OutputOptions untiled = options;
-  untiled.tiled = false;  // the layout of pixels, not of the file
-  const OIIO::ImageSpec spec =
-      specFor(path, tile.rect.width(), tile.rect.height(), untiled, {}, format, pixelType);
-  const PixelEncoder encoder(spec, isInteger(pixelType), format == ImageFormat::Exr,
-                             options.transparent ? 4 : 3);
+  const PixelEncoder encoder(pixelLayoutFor(path, options), isInteger(pixelType),
+                             format == ImageFormat::Exr);
   std::vector<unsigned char> bytes(tile.pixels.size() * encoder.pixelBytes());
   for (std::size_t i = 0; i < tile.pixels.size(); ++i)
     encoder.encode(tile.pixels[i], bytes.data() + i * encoder.pixelBytes());

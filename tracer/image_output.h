@@ -17,7 +17,8 @@
 // tracer::metadataFor adds glyphtrace:data_files when the frame reads data files
 // (scene/data_files.h): one "<sha256 hex>  <absolute path>" line per file, as sha256sum prints
 // them (in ImageDescription the lines after the first follow "data_files = " unprefixed).
-// `glyphtrace verify` (tools/verify_command.h) checks them and re-renders the image.
+// `glyphtrace verify` (tracer/verify.h) checks them and re-renders the image; it reads the
+// layout (pixelLayoutFor) and the metadata (readMetadata) from here, where they are written.
 #pragma once
 
 #include <cstdint>
@@ -31,6 +32,10 @@
 #include <vector>
 
 #include <OpenImageIO/typedesc.h>
+
+OIIO_NAMESPACE_BEGIN
+class ImageSpec;  // OpenImageIO/imageio.h, which only readMetadata's callers need
+OIIO_NAMESPACE_END
 
 #include "scene/scene.h"
 #include "tracer/film.h"
@@ -66,7 +71,20 @@ struct ImageMetadata {
   // same bytes (a resumed or distributed render equals a plain one), so it is the time of the
   // inputs (tracer::inputTimestamp). Unset: TIFF's writer puts the current time.
   std::optional<std::int64_t> timestamp;
+
+  // The value of extra key `key`; empty when there is none.
+  std::string extraValue(const std::string& key) const;
 };
+
+// The extra keys other parts of glyphtrace read back.
+inline constexpr const char* kDataFilesKey = "data_files";  // tracer::metadataFor
+inline constexpr const char* kRendererKey = "renderer";  // set by the preview and compare figures
+
+// What ImageWriter wrote into a file's header, read back from its spec: the glyphtrace:*
+// attributes, or for TIFF the ImageDescription block. Extra keys come back in the file's order
+// (OpenEXR sorts its attributes by name); the timestamp when the file keeps DateTime. nullopt:
+// not a glyphtrace image. Throws OutputError when the block is there but malformed.
+std::optional<ImageMetadata> readMetadata(const OIIO::ImageSpec& spec);
 
 // libtiff's rule for tile edges.
 inline constexpr int kTiffTileMultiple = 16;
@@ -83,6 +101,25 @@ struct OutputOptions {
   int tileSize = kWholeImageStrip;
   std::optional<double> dpi;  // written as XResolution / YResolution (TIFF tags, PNG pHYs)
 };
+
+// One channel of a file's pixel, as ImageWriter stores it and encodeForFile lays it out.
+struct FileChannel {
+  std::string name;
+  OIIO::TypeDesc type;
+  std::size_t offset = 0;  // bytes into the pixel
+};
+
+// Every channel of an image at `path` written with `options`, in the order written: colour
+// (R G B, then A when transparent) in the pixel type; OpenEXR adds Z (float: depth needs its
+// range), N.x N.y N.z and AO (the colour type) and id (uint32). The one description of the
+// layout: the writer's spec, the encoder, the memory estimate and verify read it. Throws
+// OutputError for an extension or pixel type the format does not take.
+struct PixelLayout {
+  std::vector<FileChannel> channels;
+  std::size_t pixelBytes = 0;
+  int colorChannels = 3;  // the leading R G B (A)
+};
+PixelLayout pixelLayoutFor(const std::filesystem::path& path, const OutputOptions& options);
 
 // Streams an image to a temporary file beside `path` as its tiles arrive, and renames the file
 // into place in finish(). Tiles come from the renderer's grid (tileSize square, row-major), in

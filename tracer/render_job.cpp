@@ -12,25 +12,6 @@ namespace {
 // Workers need a tile or two each in flight to stay busy while the writer catches up.
 constexpr std::size_t kMinWindowTilesPerThread = 2;
 
-std::size_t filePixelBytes(const std::filesystem::path& output, const OutputOptions& o) {
-  const ImageFormat format = formatForPath(output);
-  const scene::PixelType type = resolvePixelType(format, o.pixelType);
-  const std::size_t colour = o.transparent ? 4 : 3;
-  switch (format) {
-    case ImageFormat::Exr: {
-      const std::size_t c = type == scene::PixelType::Half ? 2 : 4;
-      // colour, N.xyz and AO in the colour type; Z float; id uint32.
-      return (colour + 4) * c + 4 + 4;
-    }
-    default: {
-      const std::size_t c = type == scene::PixelType::UInt8    ? 1
-                            : type == scene::PixelType::UInt16 ? 2
-                                                               : 4;
-      return colour * c;
-    }
-  }
-}
-
 }  // namespace
 
 const std::string& binaryIdentity() {
@@ -66,7 +47,7 @@ ImageLayout layoutFor(const PreparedFrame& frame, const RenderControl& control,
   l.tileSize = control.tileSize.value_or(s.output.tileSize);
   const OutputOptions out = outputOptionsFor(s, l.tileSize);
   l.tiled = out.tiled;
-  l.filePixelBytes = filePixelBytes(output, out);
+  l.filePixelBytes = pixelLayoutFor(output, out).pixelBytes;
   l.threads = control.threads > 0
                   ? control.threads
                   : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
