@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "tracer/image_output.h"
+#include "tracer/parallel.h"
 
 namespace gt::tracer {
 namespace {
@@ -184,30 +185,53 @@ void renderTilesForRankZero(const PreparedFrame& frame, const RenderControl& con
   TileSink& sink = parts.sinkFor(collect);
 
   const int threads = renderer.workerCount();
-  std::vector<std::thread> workers;
-  for (int i = 0; i < threads; ++i) {
-    workers.emplace_back([&] {
-      while (true) {
-        std::size_t tile = 0;
-        {
-          std::unique_lock lock(mutex);
-          changed.wait(lock, [&] { return !assigned.empty() || noMore || failure; });
-          if (assigned.empty() || failure) return;
-          tile = assigned.front();
-          assigned.pop_front();
-          ++busy;
-        }
-        try {
-          sink.consume(renderer.renderTile(rects[tile]));
-        } catch (...) {
-          std::lock_guard lock(mutex);
-          if (!failure) failure = std::current_exception();
-        }
-        std::lock_guard lock(mutex);
-        --busy;
+  bool stopping = false;  // a worker failed: the others stop waiting for tiles
+  const auto work = [&](std::size_t) {
+    while (true) {
+      std::size_t tile = 0;
+      {
+        std::unique_lock lock(mutex);
+        changed.wait(lock, [&] { return !assigned.empty() || noMore || stopping; });
+        if (assigned.empty() || stopping) return;
+        tile = assigned.front();
+        assigned.pop_front();
+        ++busy;
       }
-    });
-  }
+      try {
+        sink.consume(renderer.renderTile(rects[tile]));
+      } catch (...) {
+        {
+          std::lock_guard lock(mutex);
+          stopping = true;
+          --busy;
+        }
+        changed.notify_all();
+        throw;
+      }
+      std::lock_guard lock(mutex);
+      --busy;
+    }
+  };
+  // The workers are one parallelFor, each iteration a worker taking assigned tiles; it runs on
+  // a plain thread of its own because this (the main) thread must stay in the MPI loop below:
+  // MPI is called from the main thread only (FUNNELED). Its first exception ends the loop.
+  std::thread pool([&] {
+    try {
+      parallelFor(static_cast<std::size_t>(threads), threads, work);
+    } catch (...) {
+      std::lock_guard lock(mutex);
+      if (!failure) failure = std::current_exception();
+    }
+  });
+  const auto joinPool = [&](bool failed) {
+    {
+      std::lock_guard lock(mutex);
+      noMore = true;
+      stopping = stopping || failed;  // a failure here drops the tiles still assigned
+    }
+    changed.notify_all();
+    pool.join();
+  };
 
   // The main thread talks to rank 0: it keeps requests ahead of the workers and sends results.
   const std::size_t ahead = kTilesAheadPerThread * static_cast<std::size_t>(threads);
@@ -287,17 +311,14 @@ void renderTilesForRankZero(const PreparedFrame& frame, const RenderControl& con
       if (!progressed) std::this_thread::sleep_for(kPollInterval);
     }
   } catch (...) {
-    {
-      std::lock_guard lock(mutex);
-      noMore = true;
-      if (!failure) failure = std::current_exception();
-    }
-    changed.notify_all();
-    for (std::thread& w : workers) w.join();
+    joinPool(true);
     throw;
   }
-  changed.notify_all();
-  for (std::thread& w : workers) w.join();
+  joinPool(false);
+  {
+    std::lock_guard lock(mutex);
+    if (failure) std::rethrow_exception(failure);
+  }
   check(MPI_Send(nullptr, 0, MPI_BYTE, 0, kFinished, MPI_COMM_WORLD), "Send");
 }
 

@@ -4,6 +4,7 @@
 #include <thread>
 
 #include "glyphtrace/version.h"
+#include "tracer/parallel.h"
 #include "tracer/sha256.h"
 
 namespace gt::tracer {
@@ -48,9 +49,7 @@ ImageLayout layoutFor(const PreparedFrame& frame, const RenderControl& control,
   const OutputOptions out = outputOptionsFor(s, l.tileSize);
   l.tiled = out.tiled;
   l.filePixelBytes = pixelLayoutFor(output, out).pixelBytes;
-  l.threads = control.threads > 0
-                  ? control.threads
-                  : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  l.threads = resolveThreads(control.threads);
   l.checkpoint = options.checkpoint;
   const std::size_t tileBytes =
       static_cast<std::size_t>(l.tileSize) * l.tileSize * l.filePixelBytes;
@@ -133,7 +132,8 @@ FileRenderResult renderToFile(const PreparedFrame& frame, const RenderControl& c
       throw;
     }
   } else {
-    // Local workers on their own threads; this thread serves the other ranks.
+    // Local workers beside this thread, which serves the other ranks: a plain thread, not a
+    // parallelFor iteration, because MPI is called from the main thread only (FUNNELED).
     std::exception_ptr localFailure;
     std::thread local([&] {
       try {

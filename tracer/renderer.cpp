@@ -2,14 +2,13 @@
 
 #include <algorithm>
 #include <chrono>
-#include <exception>
 #include <limits>
 #include <mutex>
-#include <thread>
 
-#include <tbb/task_arena.h>
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
+
+#include "tracer/parallel.h"
 
 namespace gt::tracer {
 
@@ -83,8 +82,7 @@ std::vector<TileRect> Renderer::tiles() const {
 }
 
 int Renderer::workerCount() const {
-  if (settings_.threads > 0) return settings_.threads;
-  return std::max(1, tbb::this_task_arena::max_concurrency());
+  return resolveThreads(settings_.threads);
 }
 
 TileBuffer Renderer::renderTile(const TileRect& rect, std::uint64_t* rays) const {
@@ -124,42 +122,32 @@ RenderStats Renderer::render(const RenderJob& job) const {
   std::atomic<std::size_t> tilesDone{0};
   std::atomic<bool> stopped{false};
   std::mutex progressMutex;
-  std::exception_ptr failure;
-  std::mutex failureMutex;
 
-  auto work = [&] {
+  // One iteration per tile, each taking the queue's next tile: the queue, not the loop, decides
+  // the order and holds the window. A failure closes the queue, so that no iteration stays
+  // blocked in it, and parallelFor rethrows it once the running tiles are done.
+  parallelFor(rects.size(), workerCount(), [&](std::size_t) {
     try {
-      while (true) {
-        if (job.cancel != nullptr && job.cancel->load(std::memory_order_relaxed)) {
-          stopped = true;
-          queue.close();
-          return;
-        }
-        const std::optional<std::size_t> t = queue.next();
-        if (!t) return;
-        std::uint64_t rays = 0;
-        if (!job.skip || !job.skip(*t)) job.sink->consume(renderTile(rects[*t], &rays));
-        totalRays += rays;
-        const std::size_t done = ++tilesDone;
-        if (job.progress) {
-          std::lock_guard lock(progressMutex);
-          job.progress({done, rects.size(), totalRays.load()});
-        }
+      if (job.cancel != nullptr && job.cancel->load(std::memory_order_relaxed)) {
+        stopped = true;
+        queue.close();
+        return;
+      }
+      const std::optional<std::size_t> t = queue.next();
+      if (!t) return;
+      std::uint64_t rays = 0;
+      if (!job.skip || !job.skip(*t)) job.sink->consume(renderTile(rects[*t], &rays));
+      totalRays += rays;
+      const std::size_t done = ++tilesDone;
+      if (job.progress) {
+        std::lock_guard lock(progressMutex);
+        job.progress({done, rects.size(), totalRays.load()});
       }
     } catch (...) {
-      std::lock_guard lock(failureMutex);
-      if (!failure) failure = std::current_exception();
       queue.close();
+      throw;
     }
-  };
-  // Plain threads, not TBB tasks: a worker may block in the queue while the window is full,
-  // and a blocked TBB worker could be the one another task is waiting to be scheduled on.
-  std::vector<std::thread> workers;
-  const int count = workerCount();
-  for (int i = 1; i < count; ++i) workers.emplace_back(work);
-  work();
-  for (std::thread& w : workers) w.join();
-  if (failure) std::rethrow_exception(failure);
+  });
 
   RenderStats stats;
   stats.rays = totalRays.load();
