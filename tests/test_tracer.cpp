@@ -1,5 +1,6 @@
 // The tracer's machinery: sampler, pixel filter, camera, the Embree adapter against brute force,
 // and bit-identical images for any thread count and tile size.
+#include <cmath>
 #include <cstring>
 #include <limits>
 #include <random>
@@ -1101,4 +1102,23 @@ TEST(Robustness, ZeroDirectionGlyphsShadeFinite) {
 }
 
 }  // namespace
+// --- the Embree contract ----------------------------------------------------------------------
+
+// The glyph kernels take single rays. Given a packet they must not throw through Embree (not
+// part of its contract): they count the refusal and return, and the packet query comes back.
+TEST(EmbreeAdapter, APacketIsRefusedByTheKernelsNotThrownThroughEmbree) {
+  scene::GlyphSet g;
+  g.push(glm::vec3(0), glm::vec3(0, 0, 1), 1, 1);
+  const EmbreeScene embree(g, {scene::GlyphShape::Sphere, 1.0f});
+  const geometry::Ray ray{{0, 0, -5}, {0, 0, 1}};
+  int refused = 0;
+  EXPECT_NO_THROW(refused = embree.packetRefusalsForTest(ray));
+  EXPECT_GT(refused, 0) << "the packet never reached a glyph kernel";
+  // Single-ray queries are unaffected: the refusal lived in that query's context only.
+  const auto hit = embree.intersect(ray, 0, 100);
+  ASSERT_TRUE(hit);
+  EXPECT_FLOAT_EQ(hit->t, 4.0f);
+  EXPECT_TRUE(embree.occluded(ray, 0, 100));
+}
+
 }  // namespace gt::tracer

@@ -34,7 +34,18 @@ struct GlyphQueryContext {
   std::uint64_t transmissionKey;
   const SpawnPoint* spawn;  // where on ignoreGlyph the ray starts, if known (arrows)
   SurfaceId ignoreSurface;  // the context primitive the ray starts on
+  // Calls of a glyph kernel that refused their rays (a packet, not one ray). A callback must not
+  // throw: unwinding through rtcIntersect1 is not part of Embree's contract. So a kernel counts
+  // here and returns, and the query throws once Embree has returned (reportRefusals).
+  int refusedPackets;
 };
+
+void reportRefusals(const GlyphQueryContext& ctx) {
+  if (ctx.refusedPackets > 0)
+    throw std::logic_error("Embree called the glyph kernels with a packet of rays " +
+                           std::to_string(ctx.refusedPackets) +
+                           " times; they take single rays (rtcIntersect1, rtcOccluded1)");
+}
 
 bool skipped(const GlyphQueryContext& ctx, SurfaceId surface) {
   for (int i = 0; i < ctx.skipCount; ++i) {
@@ -269,8 +280,11 @@ void boundsCallback(const RTCBoundsFunctionArguments* args) {
 
 // The one kernel behind both queries. `Occluded` only changes what an accepted crossing does.
 template <class Traits, bool Occluded, class Args>
-void kernel(const Args* args, RTCRay& ray, RTCHit* committed) {
-  if (args->N != 1) throw std::logic_error("glyph kernels are called with single rays");
+void kernel(const Args* args, RTCRay& ray, RTCHit* committed) noexcept {
+  if (args->N != 1) {
+    ++reinterpret_cast<GlyphQueryContext*>(args->context)->refusedPackets;
+    return;
+  }
   if (args->valid[0] == 0) return;
   const auto* data = static_cast<const GeometryData*>(args->geometryUserPtr);
   const auto* ctx = reinterpret_cast<const GlyphQueryContext*>(args->context);
@@ -370,13 +384,13 @@ void kernel(const Args* args, RTCRay& ray, RTCHit* committed) {
 }
 
 template <class Traits>
-void intersectCallback(const RTCIntersectFunctionNArguments* args) {
+void intersectCallback(const RTCIntersectFunctionNArguments* args) noexcept {
   auto* rayhit = reinterpret_cast<RTCRayHit*>(args->rayhit);
   kernel<Traits, false>(args, rayhit->ray, &rayhit->hit);
 }
 
 template <class Traits>
-void occludedCallback(const RTCOccludedFunctionNArguments* args) {
+void occludedCallback(const RTCOccludedFunctionNArguments* args) noexcept {
   kernel<Traits, true>(args, *reinterpret_cast<RTCRay*>(args->ray), nullptr);
 }
 
@@ -719,6 +733,7 @@ std::optional<TraceHit> EmbreeScene::intersect(const geometry::Ray& ray, float t
   rayhit.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   rayhit.hit.primID = RTC_INVALID_GEOMETRY_ID;
   rtcIntersect1(scene_, &ctx.embree, &rayhit);
+  reportRefusals(ctx);
   if (rayhit.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
   const glm::vec3 n(rayhit.hit.Ng_x, rayhit.hit.Ng_y, rayhit.hit.Ng_z);  // unit: the kernels'
   if (rayhit.hit.geomID >= kFirstContextGeometry) {
@@ -752,7 +767,32 @@ bool EmbreeScene::occluded(const geometry::Ray& ray, float tMin, float tMax, con
   ctx.spawn = from.onArrow && ray.origin == from.point ? &from : nullptr;
   RTCRay r = toEmbree(ray, tMin, tMax);
   rtcOccluded1(scene_, &ctx.embree, &r);
+  reportRefusals(ctx);
   return r.tfar == -std::numeric_limits<float>::infinity();
+}
+
+int EmbreeScene::packetRefusalsForTest(const geometry::Ray& ray) const {
+  GlyphQueryContext ctx{};
+  rtcInitIntersectContext(&ctx.embree);
+  ctx.ignoreGlyph = kNoGlyph;
+  ctx.ignoreSurface = kNoSurface;
+  RTCRayHit4 packet{};
+  const RTCRay one = toEmbree(ray, 0.0f, std::numeric_limits<float>::infinity());
+  for (int lane = 0; lane < 4; ++lane) {
+    packet.ray.org_x[lane] = one.org_x;
+    packet.ray.org_y[lane] = one.org_y;
+    packet.ray.org_z[lane] = one.org_z;
+    packet.ray.dir_x[lane] = one.dir_x;
+    packet.ray.dir_y[lane] = one.dir_y;
+    packet.ray.dir_z[lane] = one.dir_z;
+    packet.ray.tnear[lane] = one.tnear;
+    packet.ray.tfar[lane] = one.tfar;
+    packet.ray.mask[lane] = one.mask;
+    packet.hit.geomID[lane] = RTC_INVALID_GEOMETRY_ID;
+  }
+  const int valid[4] = {-1, -1, -1, -1};
+  rtcIntersect4(valid, scene_, &ctx.embree, &packet);
+  return ctx.refusedPackets;
 }
 
 SpawnPoint EmbreeScene::spawnAt(std::uint32_t glyph, const glm::vec3& point) const {

@@ -157,6 +157,11 @@ class EmbreeScene {
   // skips from.glyph): the same answer, with less work per ray on arrows.
   bool occluded(const geometry::Ray& ray, float tMin, float tMax, const SpawnPoint& from,
                 std::uint64_t transmissionKey = 0, bool includeHalos = false) const;
+  // For tests: `ray` four times over as one packet (rtcIntersect4), which the glyph kernels
+  // refuse. Returns how many kernel calls refused it: each records the refusal and returns
+  // rather than throwing through Embree; intersect() and occluded() throw std::logic_error
+  // after Embree returns when any call of theirs did.
+  int packetRefusalsForTest(const geometry::Ray& ray) const;
   SpawnPoint spawnAt(std::uint32_t glyph, const glm::vec3& point) const;
   // Where the secondary rays of the surface point `point` of `hit` start, on a glyph or a
   // context object; `facing` is the side they leave by (the geometric normal turned to the
