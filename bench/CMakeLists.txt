@@ -70,3 +70,14 @@ if(GLYPHTRACE_BUILD_TESTS)
   add_test(NAME bench_print_quick COMMAND bench_print --quick)
   set_tests_properties(bench_print_quick PROPERTIES LABELS bench TIMEOUT 120)
 endif()
+
+add_executable(bench_layers bench_layers.cpp)
+target_link_libraries(bench_layers PRIVATE gt_tracer)
+
+# A CI-sized run (well under a second): it fails when a ray through L transparent layers is off
+# the closed form of their composite or traces other than L + 1 times. docs/performance.md
+# ("Transparent layers") has the full-size figures.
+if(GLYPHTRACE_BUILD_TESTS)
+  add_test(NAME bench_layers_quick COMMAND bench_layers --quick)
+  set_tests_properties(bench_layers_quick PROPERTIES LABELS bench TIMEOUT 120)
+endif()

@@ -1101,8 +1101,63 @@ TEST(Robustness, ZeroDirectionGlyphsShadeFinite) {
   }
 }
 
-}  // namespace
-// --- the Embree contract ----------------------------------------------------------------------
+// --- transparent layers and the Embree contract ---------------------------------------------
+
+// L spheres of one colour and opacity on the z axis, 2 apart (or all at the origin), seen along
+// +z with a flat texture: the composite is c·(1 − (1 − α)^L) + (1 − α)^L·bg, α as stored.
+struct Layers {
+  scene::GlyphSet glyphs;
+  std::uint32_t color;
+  explicit Layers(int count, float spacing = 2.0f, float opacity = 0.1f)
+      : color(scene::packColor(glm::vec3(0.2f, 0.5f, 0.8f), opacity)) {
+    for (int i = 0; i < count; ++i)
+      glyphs.push({0.0f, 0.0f, spacing * static_cast<float>(i)}, {0, 0, 1}, 1.0f, 0.5f, color);
+  }
+  glm::vec3 expected(int composited) const {
+    const glm::vec3 c(scene::unpackColor(color));
+    const double t = std::pow(1.0 - scene::opacityOf(color), composited);
+    return glm::vec3(c) * static_cast<float>(1.0 - t) + glm::vec3(static_cast<float>(t));
+  }
+};
+
+ShadedSample shadeAlongZ(const Layers& layers) {
+  const EmbreeScene embree(layers.glyphs, {scene::GlyphShape::Sphere, 1.0f});
+  const Sampler sampler(0);
+  ShadingSettings s;
+  s.texture = materials::TextureKind::Flat;
+  s.background = glm::vec3(1.0f);
+  const Integrator integrator(embree, s, sampler);
+  return integrator.shade({{0.05f, -0.03f, -10.0f}, {0, 0, 1}}, 0, 0);
+}
+
+TEST(Transparency, ManyLayersCompositeToTheClosedForm) {
+  for (const int count : {1, 2, 7, 32, 40}) {
+    const ShadedSample s = shadeAlongZ(Layers(count));
+    const glm::vec3 expected = Layers(count).expected(count);
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(s.rgba[c], expected[c], 1e-5f) << count;
+    EXPECT_FLOAT_EQ(s.rgba.a, 1.0f);
+    // One traversal per layer and the miss past the last: no layer is found twice.
+    EXPECT_EQ(s.rays, static_cast<std::uint32_t>(count + 1)) << count;
+  }
+  // Past kMaxTransparentLayers the rest of the ray is dropped (no miss traced either).
+  const int many = kMaxTransparentLayers + 6;
+  const ShadedSample capped = shadeAlongZ(Layers(many));
+  const glm::vec3 expected = Layers(many).expected(kMaxTransparentLayers);
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(capped.rgba[c], expected[c], 1e-5f);
+  EXPECT_EQ(capped.rays, static_cast<std::uint32_t>(kMaxTransparentLayers));
+}
+
+// Coincident glyphs meet the ray at one distance: each is still composited once, so a layer's
+// next traversal must start short of the last hit, not at it.
+TEST(Transparency, CoincidentLayersAreEachCompositedOnce) {
+  for (const int count : {2, 3, 5}) {
+    const Layers layers(count, 0.0f, 0.5f);
+    const ShadedSample s = shadeAlongZ(layers);
+    const glm::vec3 expected = layers.expected(count);
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(s.rgba[c], expected[c], 1e-5f) << count;
+    EXPECT_EQ(s.rays, static_cast<std::uint32_t>(count + 1)) << count;
+  }
+}
 
 // The glyph kernels take single rays. Given a packet they must not throw through Embree (not
 // part of its contract): they count the refusal and return, and the packet query comes back.
@@ -1121,4 +1176,5 @@ TEST(EmbreeAdapter, APacketIsRefusedByTheKernelsNotThrownThroughEmbree) {
   EXPECT_TRUE(embree.occluded(ray, 0, 100));
 }
 
+}  // namespace
 }  // namespace gt::tracer

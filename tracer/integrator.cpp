@@ -19,6 +19,13 @@ constexpr float kOpaqueEnough = 1.0f / 65536.0f;
 // Two crossings of one context object this close (relative to the distance) are one crossing of
 // an edge or vertex that its primitives share: a few float ulps.
 constexpr float kSameCrossing = 16.0f * std::numeric_limits<float>::epsilon();
+// A transparent layer's next traversal starts this far (relative) short of the last hit, not at
+// 0: every surface nearer than the hit is composited already (the skip list keeps passing them
+// over), so the BVH culls them and L layers cost O(L) traversals, not O(L²). Short of the hit,
+// not at it, because the interval is open and a tie (two glyphs at one distance, an edge two
+// triangles share) must still be found; far more than the few ulps by which Embree's triangle
+// test rounds its comparison with tnear.
+constexpr float kRestartBehind = 1.0f / 4096.0f;
 // Separate streams of transparency coins for AO and shadow rays of the same sample.
 constexpr std::uint64_t kAmbientOcclusionSalt = 0xa0a0a0a0a0a0a0a1ULL;
 constexpr std::uint64_t kShadowSalt = 0x5bd1e9955bd1e995ULL;
@@ -195,10 +202,12 @@ ShadedSample Integrator::shade(const geometry::Ray& ray, std::uint64_t pixel,
   // both at the same distance, and must see the wall once.
   std::uint32_t lastObject = kNoObject;
   float lastT = 0.0f;
+  float tMin = 0.0f;
   while (layers < kMaxTransparentLayers && transmittance > kOpaqueEnough) {
     ++rays;
-    const auto hit = scene_.intersect(ray, 0.0f, kInfinity, kNoGlyph, composited.data(), layers);
+    const auto hit = scene_.intersect(ray, tMin, kInfinity, kNoGlyph, composited.data(), layers);
     if (!hit) break;
+    tMin = hit->t - kRestartBehind * hit->t;
     if (hit->object != kNoObject && hit->object == lastObject &&
         hit->t <= lastT + kSameCrossing * std::max(lastT, 1.0f)) {
       composited[static_cast<std::size_t>(layers++)] = hit->surface();
