@@ -19,6 +19,7 @@
 #include "scene/data_files.h"
 #include "scene/scene_parser.h"
 #include "tracer/sha256.h"
+#include "tracer/verify.h"
 
 namespace fs = std::filesystem;
 
@@ -182,6 +183,19 @@ INSTANTIATE_TEST_SUITE_P(
                              "--set output.pixel_type=float --set output.transparent=true "
                              "--set output.tiled=true --set output.tile_size=16"}),
     [](const ::testing::TestParamInfo<Format>& info) { return std::string(info.param.name); });
+
+// A --sample whose first tile lies rows past the render's window of two rows of tiles: the
+// window starts at the first tile drawn (the tiles before it are skipped, not waited for).
+TEST(Verify, ASampleFarBelowTheFirstRowIsReached) {
+  TempDir dir("glyphtrace-verify");
+  const fs::path image = dir / "v.png";
+  renderInto(dir, image, "--set output.tile_size=8");  // 8 x 6 tiles: the window is 16 of 48
+  std::uint64_t seed = 1;
+  while (gt::tracer::drawTiles(48, 2, seed).front() < 24) ++seed;
+  const RunResult r = verify(image, "--sample 2 --threads 2 --seed " + std::to_string(seed));
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(has(r.err, "identical (2 of 48 tiles re-rendered)")) << r.err;
+}
 
 // A tiled file is read a row of file tiles at a time, including the partial tiles at its right
 // and bottom edges when the size is not a multiple of the tile.

@@ -227,6 +227,11 @@ class TileComparer final : public TileSink {
     }
   }
 
+  // The first tile the comparison needs before any row is compared: the queue's window starts
+  // there, or a --sample whose first tile lies past the window would wait for it forever.
+  std::size_t firstNeeded() const {
+    return bands_.empty() ? tiles_.size() : static_cast<std::size_t>(bands_.front().row) * tilesX_;
+  }
   std::size_t received() const { return received_.load(); }
   std::size_t comparedTiles() const {
     std::lock_guard lock(mutex_);
@@ -469,6 +474,7 @@ VerifyResult ImageCheck::compare(const std::vector<std::size_t>& chosen,
   const std::size_t tilesX =
       (static_cast<std::size_t>(st.in->spec().width) + st.tileSize - 1) / st.tileSize;
   TileQueue queue(st.tiles.size(), kTileRowsInFlight * tilesX);
+  queue.retireBelow(comparer.firstNeeded());
   std::atomic<bool> stop{false};
   comparer.onRetire([&](std::size_t firstNeeded) { queue.retireBelow(firstNeeded); });
   comparer.onDifference([&] {
