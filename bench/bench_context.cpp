@@ -1,4 +1,4 @@
-// bench_context: what each kind of context object (tracer/context.h) costs the ambient-occlusion
+// bench_context: what each kind of context object (frame/context.h) costs the ambient-occlusion
 // rays of a glyph scene, as AO rays per second relative to the glyphs alone, measured in the
 // same run; with each variant's BVH build time, Embree memory and context primitive count.
 // docs/performance.md records the figures.

@@ -1,4 +1,4 @@
-// Context objects (tracer/context.h) in the preview, as ordinary GL geometry drawn into the
+// Context objects (frame/context.h) in the preview, as ordinary GL geometry drawn into the
 // glyphs' G-buffer and shaded by the same formula (two-sided, ambient part kept apart for SSAO):
 //
 // | object              | GL geometry                                               | colour |

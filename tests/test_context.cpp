@@ -1,4 +1,4 @@
-// Context geometry as the tracer will draw it (tracer/context.h), from the scene and a frame.
+// Context geometry as the tracer will draw it (frame/context.h), from the scene and a frame.
 #include <gtest/gtest.h>
 
 #include <cmath>

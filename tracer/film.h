@@ -31,7 +31,7 @@ struct PixelResult {
 };
 
 inline constexpr std::uint32_t kBackgroundId = 0xffffffffu;  // -1 as a signed 32-bit integer
-// Context object k (tracer/context.h) counts down from just below the background: −2 − k as a
+// Context object k (frame/context.h) counts down from just below the background: −2 − k as a
 // signed integer, far from any glyph index.
 constexpr std::uint32_t contextObjectId(std::uint32_t object) {
   return kBackgroundId - 1 - object;

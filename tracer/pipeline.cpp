@@ -24,8 +24,6 @@
 
 namespace gt::tracer {
 
-
-
 std::optional<ColorbarSpec> colorbarSpecFor(const scene::Scene& resolved) {
   const scene::ColorbarSettings& c = resolved.colorbar;
   if (!c.enabled) return std::nullopt;
@@ -78,7 +76,8 @@ std::string colorbarSvgFor(const frame::PreparedFrame& frame) {
 struct FrameRenderer::Parts {
   Parts(const frame::PreparedFrame& frame, const RenderControl& control)
       : legend(legendFor(frame.resolved)),
-        embree(frame.glyphs, frame::geometryParamsFor(frame.resolved), control.threads, frame.context),
+        embree(frame.glyphs, frame::geometryParamsFor(frame.resolved), control.threads,
+               frame.context),
         camera(frame.resolved.camera, frame.resolved.output.width, frame.resolved.output.height),
         sampler(frame.resolved.seed),
         integrator(embree, frame::shadingSettingsFor(frame.resolved), sampler),

@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "glyphtrace/version.h"
+#include "tracer/parallel.h"
 #include "tracer/sha256.h"
 
 namespace gt::tracer {
@@ -14,25 +15,6 @@ namespace {
 
 // Workers need a tile or two each in flight to stay busy while the writer catches up.
 constexpr std::size_t kMinWindowTilesPerThread = 2;
-
-std::size_t filePixelBytes(const std::filesystem::path& output, const OutputOptions& o) {
-  const ImageFormat format = formatForPath(output);
-  const scene::PixelType type = resolvePixelType(format, o.pixelType);
-  const std::size_t colour = o.transparent ? 4 : 3;
-  switch (format) {
-    case ImageFormat::Exr: {
-      const std::size_t c = type == scene::PixelType::Half ? 2 : 4;
-      // colour, N.xyz and AO in the colour type; Z float; id uint32.
-      return (colour + 4) * c + 4 + 4;
-    }
-    default: {
-      const std::size_t c = type == scene::PixelType::UInt8    ? 1
-                            : type == scene::PixelType::UInt16 ? 2
-                                                               : 4;
-      return colour * c;
-    }
-  }
-}
 
 }  // namespace
 
@@ -81,10 +63,8 @@ ImageLayout layoutFor(const frame::PreparedFrame& frame, const RenderControl& co
   l.tileSize = control.tileSize.value_or(s.output.tileSize);
   const OutputOptions out = outputOptionsFor(s, l.tileSize);
   l.tiled = out.tiled;
-  l.filePixelBytes = filePixelBytes(output, out);
-  l.threads = control.threads > 0
-                  ? control.threads
-                  : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  l.filePixelBytes = pixelLayoutFor(output, out).pixelBytes;
+  l.threads = resolveThreads(control.threads);
   l.checkpoint = options.checkpoint;
   const std::size_t tileBytes =
       static_cast<std::size_t>(l.tileSize) * l.tileSize * l.filePixelBytes;
@@ -167,7 +147,8 @@ FileRenderResult renderToFile(const frame::PreparedFrame& frame, const RenderCon
       throw;
     }
   } else {
-    // Local workers on their own threads; this thread serves the other ranks.
+    // Local workers beside this thread, which serves the other ranks: a plain thread, not a
+    // parallelFor iteration, because MPI is called from the main thread only (FUNNELED).
     std::exception_ptr localFailure;
     std::thread local([&] {
       try {
