@@ -1,5 +1,6 @@
 add_library(gt_scene STATIC
   scene.cpp
+  tick_format.cpp
   scene_parser.cpp
   data_source.cpp
   file_series.cpp

@@ -31,6 +31,7 @@
 
 #include "materials/colormap.h"
 #include "scene/filter_chain.h"
+#include "scene/tick_format.h"
 
 namespace gt::scene {
 namespace {
@@ -1681,8 +1682,10 @@ void readColorbar(TableReader r, ColorbarSettings& b, const fs::path& baseDir) {
   b.orientation = r.choice("orientation", kBarOrientationNames, b.orientation);
   b.length = r.number("length", openClosed(0.0, 1.0), b.length);
   b.thickness = r.number("thickness", openClosed(0.0, 0.5), b.thickness);
-  b.format =
-      r.string("format", b.format, "\"auto\" or a printf format for one double, e.g. \"%.2f\"");
+  constexpr const char* kFormats = "\"auto\" or a printf format for one double, e.g. \"%.2f\"";
+  b.format = r.string("format", b.format, kFormats);
+  if (const std::optional<std::string> problem = tickFormatProblem(b.format))
+    r.fail(r.node("format"), r.fullKey("format"), *problem, allowed(kFormats));
   b.background = r.boolean("background", b.background);
   const std::string svg = r.string("svg", "", "a file name ending in .svg");
   if (!svg.empty()) b.svg = resolvedPath(svg, baseDir);

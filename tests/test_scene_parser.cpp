@@ -1264,6 +1264,26 @@ TEST(Context, MistakesAreNamed) {
                        "colorbar.corner: \"middle\" is not one of the choices"));
 }
 
+// A bad tick format is the file's mistake, found where it is written, before any rendering.
+TEST(Context, ColorbarFormatErrorsCarryTheirPosition) {
+  EXPECT_EQ(errorOf("[colorbar]\ntitle = \"T\"\nformat = \"%d\"\n"),
+            "t.toml:3:10: colorbar.format: \"%d\" is not \"auto\" or a printf format with one "
+            "conversion %[flags][width][.precision] of f, F, e, E, g, G, a or A (e.g. \"%.3g\"); "
+            "'*', length modifiers and other conversions are not allowed; allowed: \"auto\" or a "
+            "printf format for one double, e.g. \"%.2f\"");
+  EXPECT_TRUE(contains(errorOf("[colorbar]\nformat = \"%.2f to %.2f\"\n"),
+                       "t.toml:2:10: colorbar.format: \"%.2f to %.2f\" must hold exactly one "
+                       "conversion such as %.3g (found 2)"));
+  EXPECT_TRUE(contains(errorOf("[colorbar]\nformat = \"%.99f\"\n"),
+                       "t.toml:2:10: colorbar.format: \"%.99f\": width and precision must be at "
+                       "most 60"));
+  EXPECT_TRUE(
+      contains(errorOf("[colorbar]\nformat = \"%.2f\"\n", {parseOverride("colorbar.format=%s")}),
+               "--set colorbar.format=%s: colorbar.format: \"%s\" is not \"auto\""));
+  for (const char* good : {"auto", "%.3g", "%+08.2f K", "%.0f%%"})
+    EXPECT_EQ(errorOf(std::string("[colorbar]\nformat = \"") + good + "\"\n"), "") << good;
+}
+
 TEST(FiltersAndVisibility, KeysParseAndValidate) {
   const Scene s = parseScene(
       "[filters]\norientation = \"displacement\"\ndisplace = 20\n"
