@@ -63,11 +63,13 @@ endif()
 configure_file(cmake/version.h.in ${CMAKE_BINARY_DIR}/generated/glyphtrace/version.h @ONLY)
 
 # Dependencies point downward only: materials and geometry know nothing of scenes;
-# scene uses materials (colormaps); tracer uses scene, geometry and materials; preview uses the
-# tracer's pipeline and camera (never the other way round); tools use all.
+# scene uses materials (colormaps); annotate (the legend, Cairo and Pango) uses scene and
+# materials; tracer uses annotate, scene, geometry and materials; preview uses the tracer's
+# pipeline and camera (never the other way round); tools use all.
 add_subdirectory(materials)
 add_subdirectory(geometry)
 add_subdirectory(scene)
+add_subdirectory(annotate)
 add_subdirectory(tracer)
 add_subdirectory(preview)
 add_subdirectory(tools)

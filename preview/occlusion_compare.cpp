@@ -13,6 +13,7 @@
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
 
+#include "annotate/colorbar.h"
 #include "materials/colormap.h"
 #include "preview/image_metrics.h"
 #include "preview/preview_renderer.h"
@@ -279,11 +280,11 @@ ComparisonFigure comparisonFigure(const OcclusionRenders& r, const OcclusionMetr
 
   ComparisonFigure figure;
   // The colorbar, laid out for a strip of barWidth × h to the right of the heatmap.
-  tracer::ColorbarSpec spec;
+  annotate::ColorbarSpec spec;
   spec.enabled = true;
   spec.title = "SSAO - true";
-  spec.corner = tracer::ColorbarCorner::TopLeft;
-  spec.orientation = tracer::ColorbarOrientation::Vertical;
+  spec.corner = scene::Corner::TopLeft;
+  spec.orientation = scene::BarOrientation::Vertical;
   spec.length = 0.8;
   spec.thickness = 0.15;
   spec.fontSize = 0.12;
@@ -291,8 +292,8 @@ ComparisonFigure comparisonFigure(const OcclusionRenders& r, const OcclusionMetr
   spec.tickCount = 5;
   spec.background = false;
   try {
-    const tracer::ColorbarRaster bar =
-        tracer::rasterizeColorbar(spec, diverging, -range, range, barWidth, h);
+    const annotate::ColorbarRaster bar =
+        annotate::rasterizeColorbar(spec, diverging, -range, range, barWidth, h);
     figure.warnings = bar.warnings;
     tracer::TileBuffer strip;
     strip.rect = {0, 0, barWidth, h};
@@ -303,7 +304,7 @@ ComparisonFigure comparisonFigure(const OcclusionRenders& r, const OcclusionMetr
       for (int x = 0; x < barWidth; ++x)
         canvas[static_cast<std::size_t>(labelHeight + y) * width + kPanels * w + x] =
             strip.at(x, y).rgba;
-  } catch (const tracer::ColorbarError& e) {
+  } catch (const annotate::ColorbarError& e) {
     figure.warnings.push_back(std::string("the heatmap's colorbar is left out: ") + e.what());
   }
 

@@ -431,7 +431,8 @@ struct ContextSettings {
   bool operator==(const ContextSettings&) const = default;
 };
 
-// [colorbar]: the legend of the glyphs' colormap and range (tracer/colorbar.h).
+// [colorbar]: the legend of the glyphs' colormap and range (docs/scene-format.md; drawn by
+// annotate/colorbar.h).
 enum class Corner { TopLeft, TopRight, BottomLeft, BottomRight };
 enum class BarOrientation { Vertical, Horizontal };
 struct ColorbarSettings {

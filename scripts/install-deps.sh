@@ -13,7 +13,8 @@ packages=(
   openimageio-tools  # libopenimageio-dev's CMake config names its binaries (/usr/bin/iconvert, ...)
   libtomlplusplus-dev libcli11-dev libgtest-dev libssl-dev
   libcgal-dev        # isosurface mesh processing (geometry/isosurface.cpp)
-  fonts-dejavu-core  # colorbar text (tracer/colorbar.cpp)
+  fonts-dejavu-core  # colorbar text (annotate/text.cpp)
+  libcairo2-dev libpango1.0-dev  # the colour legend's drawing and text layout (annotate/)
   tachyon            # the peer renderer that bench/ compares against
   libepoxy-dev libegl-dev libegl-mesa0 libgl1-mesa-dri  # the GL preview, headless on llvmpipe
   libglfw3-dev libimgui-dev                             # the preview's window and panels

@@ -412,6 +412,44 @@ TEST(Cli, ColorbarIsCompositedAndWrittenAsSvg) {
   EXPECT_NE(text.find("</svg>"), std::string::npos);
 }
 
+// The legend's text depends on the font file alone (annotate/text.h): a fontconfig setup that
+// maps "DejaVu Sans" to DejaVu Serif and switches antialiasing off and full hinting on, as a
+// user's ~/.config/fontconfig might, leaves every pixel as it was.
+TEST(Cli, ColorbarIgnoresTheUsersFontconfig) {
+  TempDir dir;
+  const fs::path conf = dir / "fonts.conf";
+  std::ofstream(conf) << R"(<?xml version="1.0"?>
+<!DOCTYPE fontconfig SYSTEM "urn:fontconfig:fonts.dtd">
+<fontconfig>
+  <dir>/usr/share/fonts</dir>
+  <match target="pattern">
+    <test name="family"><string>DejaVu Sans</string></test>
+    <edit name="family" mode="assign" binding="strong"><string>DejaVu Serif</string></edit>
+  </match>
+  <match target="font">
+    <edit name="antialias" mode="assign"><bool>false</bool></edit>
+    <edit name="hinting" mode="assign"><bool>true</bool></edit>
+    <edit name="hintstyle" mode="assign"><const>hintfull</const></edit>
+    <edit name="rgba" mode="assign"><const>rgb</const></edit>
+  </match>
+</fontconfig>
+)";
+  const std::string args =
+      " render " + quote(kExample) +
+      " --width 320 --height 240 --samples 1 --set lighting.ao.samples=1"
+      " --set colorbar.enabled=true --set 'colorbar.units=\"m/s\"' --quiet -o ";
+  const fs::path mine = dir / "mine.png", theirs = dir / "theirs.png";
+  ASSERT_EQ(glyphtrace(args + quote(mine.string())).code, 0);
+  const RunResult r = gt::test::run("FONTCONFIG_FILE=" + quote(conf.string()) +
+                                    " XDG_CONFIG_HOME=" + quote(dir.path().string()) + " " +
+                                    GT_BINARY + args + quote(theirs.string()));
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto a = openImage(mine);
+  auto b = openImage(theirs);
+  ASSERT_TRUE(a && b);
+  EXPECT_EQ(pixelsOf(*a), pixelsOf(*b));
+}
+
 // A context block is drawn; one that cannot be built fails before any pixel, naming its key.
 TEST(Cli, ContextObjectsRenderAndTheirMistakesAreNamed) {
   TempDir dir;

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <random>
 #include <set>
 #include <sstream>
@@ -14,11 +15,11 @@
 #include <vector>
 
 #include <OpenImageIO/imagebuf.h>
-#include <OpenImageIO/strutil.h>
 #include <gtest/gtest.h>
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
 
+#include "annotate/colorbar.h"
 #include "materials/colormap.h"
 #include "tracer/colorbar.h"
 #include "tracer/film.h"
@@ -28,6 +29,7 @@ namespace gt::tracer {
 namespace {
 
 namespace fs = std::filesystem;
+using namespace annotate;
 using materials::Colormap;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -317,108 +319,9 @@ TEST(ColorbarSpecTest, TitlesAndValidation) {
   rejects([](ColorbarSpec& s) { s.backgroundOpacity = 2.0f; }, "background_opacity");
   rejects([](ColorbarSpec& s) { s.foreground = glm::vec3(-1.0f); }, "foreground");
   rejects([](ColorbarSpec& s) { s.format = "%d"; }, "format");
-
-  EXPECT_EQ(colorbarCornerFromString("bottom-left"), ColorbarCorner::BottomLeft);
-  EXPECT_EQ(colorbarOrientationFromString("horizontal"), ColorbarOrientation::Horizontal);
-  EXPECT_THROW(colorbarCornerFromString("top"), std::invalid_argument);
-  EXPECT_THROW(colorbarOrientationFromString("diagonal"), std::invalid_argument);
 }
 
-// ---- SVG
-
-// A small XML 1.0 well-formedness check: one root, balanced and properly nested tags, quoted
-// attributes, no raw '<' in text or attributes, and '&' only in the predefined entities or
-// character references. Returns "" when well-formed, else what is wrong.
-std::string xmlProblem(const std::string& xml) {
-  std::vector<std::string> stack;
-  int roots = 0;
-  std::size_t i = 0;
-  auto checkText = [&](std::size_t from, std::size_t to) -> std::string {
-    for (std::size_t k = from; k < to; ++k) {
-      if (xml[k] == '<') return "raw '<' at " + std::to_string(k);
-      if (xml[k] == '&') {
-        const std::size_t semi = xml.find(';', k);
-        if (semi == std::string::npos || semi > to)
-          return "unterminated '&' at " + std::to_string(k);
-        const std::string ref = xml.substr(k + 1, semi - k - 1);
-        const bool named =
-            ref == "amp" || ref == "lt" || ref == "gt" || ref == "quot" || ref == "apos";
-        const bool numeric = ref.size() > 1 && ref[0] == '#';
-        if (!named && !numeric) return "unknown entity &" + ref + ";";
-      }
-      const auto c = static_cast<unsigned char>(xml[k]);
-      if (c < 0x20 && c != '\n' && c != '\r' && c != '\t') return "control character";
-    }
-    return "";
-  };
-  if (xml.rfind("<?xml", 0) == 0) i = xml.find("?>") + 2;
-  while (i < xml.size()) {
-    const std::size_t lt = xml.find('<', i);
-    const std::size_t textEnd = lt == std::string::npos ? xml.size() : lt;
-    if (std::string p = checkText(i, textEnd); !p.empty()) return p;
-    if (stack.empty() && xml.find_first_not_of(" \n\r\t", i) < textEnd) return "text outside root";
-    if (lt == std::string::npos) break;
-    // Find the tag's end, skipping quoted attribute values.
-    std::size_t k = lt + 1;
-    char quote = 0;
-    for (; k < xml.size(); ++k) {
-      if (quote) {
-        if (xml[k] == quote)
-          quote = 0;
-        else if (xml[k] == '<')
-          return "'<' inside an attribute";
-      } else if (xml[k] == '"' || xml[k] == '\'') {
-        quote = xml[k];
-      } else if (xml[k] == '>') {
-        break;
-      }
-    }
-    if (k >= xml.size()) return "unterminated tag";
-    std::string tag = xml.substr(lt + 1, k - lt - 1);
-    if (tag.empty()) return "empty tag";
-    if (tag[0] == '/') {
-      const std::string name = tag.substr(1);
-      if (stack.empty() || stack.back() != name) return "mismatched </" + name + ">";
-      stack.pop_back();
-    } else {
-      const bool selfClosing = tag.back() == '/';
-      if (selfClosing) tag.pop_back();
-      const std::string name = tag.substr(0, tag.find_first_of(" \n\t"));
-      // Attributes: name="value" pairs.
-      std::size_t a = name.size();
-      while (true) {
-        a = tag.find_first_not_of(" \n\t", a);
-        if (a == std::string::npos) break;
-        const std::size_t eq = tag.find('=', a);
-        if (eq == std::string::npos || eq + 1 >= tag.size() ||
-            (tag[eq + 1] != '"' && tag[eq + 1] != '\''))
-          return "unquoted attribute in <" + name + ">";
-        const std::size_t close = tag.find(tag[eq + 1], eq + 2);
-        if (close == std::string::npos) return "unterminated attribute in <" + name + ">";
-        if (std::string p = checkText(lt + 1 + eq + 2, lt + 1 + close); !p.empty())
-          return p + " in an attribute of <" + name + ">";
-        a = close + 1;
-      }
-      if (stack.empty()) ++roots;
-      if (!selfClosing) stack.push_back(name);
-    }
-    i = k + 1;
-  }
-  if (!stack.empty()) return "unclosed <" + stack.back() + ">";
-  if (roots != 1) return std::to_string(roots) + " root elements";
-  return "";
-}
-
-TEST(XmlChecker, CatchesTheMistakesItLooksFor) {
-  EXPECT_EQ(xmlProblem("<a x=\"1\"><b/>t &amp; u</a>"), "");
-  EXPECT_NE(xmlProblem("<a><b></a></b>"), "");
-  EXPECT_NE(xmlProblem("<a>x & y</a>"), "");
-  EXPECT_NE(xmlProblem("<a>x < y</a>"), "");
-  EXPECT_NE(xmlProblem("<a x=\"<\"/>"), "");
-  EXPECT_NE(xmlProblem("<a x=1/>"), "");
-  EXPECT_NE(xmlProblem("<a/><b/>"), "");
-  EXPECT_NE(xmlProblem("<a>"), "");
-}
+// ---- SVG, read back with Python's XML parser
 
 std::string runCommand(const std::string& command) {
   std::string out;
@@ -437,14 +340,6 @@ fs::path writeTemp(const std::string& name, const std::string& text) {
   return path;
 }
 
-std::size_t count(const std::string& haystack, const std::string& needle) {
-  std::size_t n = 0;
-  for (std::size_t at = haystack.find(needle); at != std::string::npos;
-       at = haystack.find(needle, at + 1))
-    ++n;
-  return n;
-}
-
 ColorbarSpec legendSpec() {
   ColorbarSpec spec;
   spec.enabled = true;
@@ -453,69 +348,123 @@ ColorbarSpec legendSpec() {
   return spec;
 }
 
-TEST(ColorbarSvg, IsWellFormedWithAFullGradient) {
-  ColorbarSpec spec = legendSpec();
-  spec.title = "a < b & \"c\" > 'd'\x01";
-  spec.units = "\xC2\xB5m/s\xC2\xB2";  // µm/s²
-  const std::string svg = colorbarSvg(spec, viridis(), -3.2e-4, 3.2e-4);
-  EXPECT_EQ(xmlProblem(svg), "");
-  EXPECT_EQ(count(svg, "<stop "), 256u);
-  EXPECT_NE(svg.find("font-family=\"DejaVu Sans\""), std::string::npos);
-  EXPECT_NE(svg.find("<linearGradient"), std::string::npos);
-  EXPECT_NE(svg.find("a &lt; b &amp; &quot;c&quot; &gt; &apos;d&apos;"), std::string::npos);
-  EXPECT_NE(svg.find("&#xB5;m/s"), std::string::npos);  // µ kept, as a reference
-  for (char c : svg) EXPECT_LT(static_cast<unsigned char>(c), 0x80u) << "non-ASCII byte";
-  // The gradient's ends are the colormap's ends, as 8-bit sRGB.
-  EXPECT_NE(svg.find("offset=\"0\" stop-color=\"#440154\""), std::string::npos);
-  EXPECT_NE(svg.find("offset=\"1\" stop-color=\"#fde725\""), std::string::npos);
-}
+// What an SVG shows, as Python's XML parser reads it: the glyphs (Cairo writes each as a <use>
+// of a <symbol> holding its outline, at the pen position), the fills and gradient stops as
+// 8-bit sRGB, and the metadata.
+struct SvgGlyph {
+  std::string id;
+  double x = 0.0, y = 0.0;                        // pen position
+  bool inked = false;                             // false for a blank glyph (a space)
+  double x0 = 0.0, y0 = 0.0, x1 = 0.0, y1 = 0.0;  // outline's box, pen position added
+};
+struct SvgColor {
+  int r = 0, g = 0, b = 0;
+  double opacity = 1.0;
+  double offset = 0.0;  // stops only
+};
+struct SvgFacts {
+  std::string error;  // the parser's complaint, if any
+  double width = 0.0, height = 0.0;
+  std::string viewBox, title, desc;
+  std::vector<SvgGlyph> glyphs;  // in document order
+  std::vector<SvgColor> fills, stops;
+};
 
-TEST(ColorbarSvg, ParsesWithPythonsXmlParser) {
-  ASSERT_TRUE(fs::exists("/usr/bin/python3"))
-      << "/usr/bin/python3 not installed (Debian: python3); run scripts/install-deps.sh";
-  for (const ColorbarOrientation o :
-       {ColorbarOrientation::Vertical, ColorbarOrientation::Horizontal}) {
-    ColorbarSpec spec = legendSpec();
-    spec.orientation = o;
-    spec.title = "<&>\"";
-    spec.units = "m/s\xC2\xB2";
-    const fs::path path = writeTemp("legend.svg", colorbarSvg(spec, viridis(), -3.2e-4, 3.2e-4));
-    // Prints the number of stops, then each <text>'s full text, one a line.
-    const std::string script =
-        "import sys, xml.etree.ElementTree as ET\n"
-        "root = ET.parse(sys.argv[1]).getroot()\n"
-        "ns = '{http://www.w3.org/2000/svg}'\n"
-        "assert root.tag == ns + 'svg', root.tag\n"
-        "print(len(root.findall('.//' + ns + 'stop')))\n"
-        "for t in root.iter(ns + 'text'): print(''.join(t.itertext()))\n";
-    const fs::path scriptPath = writeTemp("check_svg.py", script);
-    const std::string out =
-        runCommand("/usr/bin/python3 " + scriptPath.string() + " " + path.string() + " 2>&1");
-    std::vector<std::string> lines;
-    std::istringstream in(out);
-    for (std::string line; std::getline(in, line);) lines.push_back(line);
-    ASSERT_EQ(lines.size(), 1u + 7u + 1u) << out;
-    EXPECT_EQ(lines[0], "256");
-    const std::vector<std::string> labels = {std::string(kMinus) + "3",
-                                             std::string(kMinus) + "2",
-                                             std::string(kMinus) + "1",
-                                             "0",
-                                             "1",
-                                             "2",
-                                             "3"};
-    for (std::size_t i = 0; i < labels.size(); ++i) EXPECT_EQ(lines[1 + i], labels[i]);
-    // The exponent and the ² are superscript tspans: their text follows on.
-    EXPECT_EQ(lines[8], "<&>\" (10" + std::string(kMinus) + "4 m/s2)");
+SvgFacts readSvg(const std::string& svg) {
+  static const char* const kScript = R"py(
+import re, sys, xml.etree.ElementTree as ET
+svg = '{http://www.w3.org/2000/svg}'
+href = '{http://www.w3.org/1999/xlink}href'
+try:
+    root = ET.parse(sys.argv[1]).getroot()
+except ET.ParseError as e:
+    print('error', e); sys.exit(0)
+assert root.tag == svg + 'svg', root.tag
+print('size', root.get('width').removesuffix('px'), root.get('height').removesuffix('px'))
+print('viewbox', root.get('viewBox'))
+one = lambda tag: ''.join(root.find(svg + tag).itertext()).replace('\n', ' ')
+print('title', one('title'))
+print('desc', one('desc'))
+def rgb(style, key):
+    m = re.search(key + r':rgb\(([-\d.]+)%,([-\d.]+)%,([-\d.]+)%\)', style or '')
+    return None if m is None else [round(float(v) * 2.55) for v in m.groups()]
+boxes = {}
+for sym in root.iter(svg + 'symbol'):
+    nums = [float(v) for p in sym.iter(svg + 'path') for v in re.findall(r'[-\d.]+', p.get('d'))]
+    xs, ys = nums[0::2], nums[1::2]
+    boxes[sym.get('id')] = (min(xs), min(ys), max(xs), max(ys)) if xs else None
+for e in root.iter():
+    if e.tag == svg + 'use':
+        b = boxes[e.get(href).lstrip('#')]
+        x, y = float(e.get('x')), float(e.get('y'))
+        box = 'blank' if b is None else '%r %r %r %r' % (x + b[0], y + b[1], x + b[2], y + b[3])
+        print('glyph', e.get(href).lstrip('#'), repr(x), repr(y), box)
+    elif e.tag == svg + 'stop':
+        c = rgb(e.get('style'), 'stop-color')
+        print('stop', *c, 1, e.get('offset'))
+    else:
+        c = rgb(e.get('style'), 'fill')
+        if c is not None:
+            m = re.search(r'fill-opacity:([\d.]+)', e.get('style'))
+            print('fill', *c, m.group(1) if m else 1, 0)
+)py";
+  const fs::path script = writeTemp("read_svg.py", kScript);
+  const fs::path file = writeTemp("legend.svg", svg);
+  const std::string out =
+      runCommand("/usr/bin/python3 " + script.string() + " " + file.string() + " 2>&1");
+  SvgFacts facts;
+  std::istringstream in(out);
+  for (std::string line; std::getline(in, line);) {
+    std::istringstream words(line);
+    std::string kind;
+    words >> kind;
+    std::string rest;
+    std::getline(words >> std::ws, rest);
+    if (kind == "error") {
+      facts.error = rest;
+    } else if (kind == "size") {
+      std::istringstream(rest) >> facts.width >> facts.height;
+    } else if (kind == "viewbox") {
+      facts.viewBox = rest;
+    } else if (kind == "title") {
+      facts.title = rest;
+    } else if (kind == "desc") {
+      facts.desc = rest;
+    } else if (kind == "glyph") {
+      SvgGlyph g;
+      std::istringstream f(rest);
+      std::string first;
+      f >> g.id >> g.x >> g.y >> first;
+      g.inked = first != "blank";
+      if (g.inked) {
+        g.x0 = std::stod(first);
+        f >> g.y0 >> g.x1 >> g.y1;
+      }
+      facts.glyphs.push_back(g);
+    } else if (kind == "stop" || kind == "fill") {
+      SvgColor c;
+      std::istringstream(rest) >> c.r >> c.g >> c.b >> c.opacity >> c.offset;
+      (kind == "stop" ? facts.stops : facts.fills).push_back(c);
+    } else {
+      facts.error += "unexpected output: " + line + "\n";
+    }
   }
+  return facts;
 }
 
-TEST(ColorbarSvg, DegenerateAndBadRanges) {
-  const std::string one = colorbarSvg(legendSpec(), viridis(), 2.0, 2.0);
-  EXPECT_EQ(xmlProblem(one), "");
-  EXPECT_EQ(count(one, "<stop "), 0u);  // one colour, no gradient
-  EXPECT_NE(one.find("fill=\"#440154\""), std::string::npos);
-  EXPECT_THROW(colorbarSvg(legendSpec(), viridis(), kNaN, 1.0), ColorbarError);
-  EXPECT_THROW(colorbarSvg(legendSpec(), viridis(), 0.0, kInf), ColorbarError);
+// The code points of valid UTF-8 text (the layout's is).
+std::vector<std::uint32_t> codePoints(const std::string& utf8) {
+  std::vector<std::uint32_t> out;
+  for (std::size_t i = 0; i < utf8.size();) {
+    const auto b = static_cast<unsigned char>(utf8[i]);
+    const int extra = b < 0x80 ? 0 : b < 0xE0 ? 1 : b < 0xF0 ? 2 : 3;
+    std::uint32_t cp = extra == 0 ? b : b & (0x3F >> extra);
+    for (int k = 1; k <= extra; ++k)
+      cp = (cp << 6) | (static_cast<unsigned char>(utf8[i + k]) & 0x3F);
+    out.push_back(cp);
+    i += static_cast<std::size_t>(extra) + 1;
+  }
+  return out;
 }
 
 // ---- Raster
@@ -558,7 +507,7 @@ void fillFilm(ImageFilm& film, bool blank) {
   }
 }
 
-bool inside(const TileRect& r, int x, int y) {
+bool inside(const PixelRect& r, int x, int y) {
   return x >= r.x0 && x < r.x1 && y >= r.y0 && y < r.y1;
 }
 
@@ -583,7 +532,7 @@ TEST(ColorbarRaster, TopRightVerticalOnAPatternedFilm) {
   EXPECT_TRUE(warnings.empty());
   const ColorbarRaster raster = rasterizeColorbar(spec, viridis(), lo, hi, kW, kH);
   const ColorbarLayout& L = raster.layout;
-  const TileRect& box = L.box;
+  const PixelRect& box = L.box;
 
   // In the top-right corner, the margin away from both edges, within the image.
   const int margin = static_cast<int>(std::lround(spec.margin * kH));
@@ -609,7 +558,7 @@ TEST(ColorbarRaster, TopRightVerticalOnAPatternedFilm) {
   }
 
   // The bar: each row is the colormap at that row's value, lo at the bottom, opaque.
-  const TileRect& bar = L.bar;
+  const PixelRect& bar = L.bar;
   for (int y = bar.y0; y < bar.y1; ++y) {
     const float t = static_cast<float>((bar.y1 - y - 0.5) / bar.height());
     const glm::vec3 want = viridis()(t);
@@ -647,7 +596,7 @@ TEST(ColorbarRaster, TopRightVerticalOnAPatternedFilm) {
   }
 
   // Text: dark pixels in every label's box and the title's; none in the gaps between labels.
-  auto darkPixels = [&](const TileRect& r) {
+  auto darkPixels = [&](const PixelRect& r) {
     int n = 0;
     for (int y = r.y0; y < r.y1; ++y)
       for (int x = r.x0; x < r.x1; ++x) n += luminance(film.at(x, y).rgba) < 0.1f;
@@ -657,13 +606,13 @@ TEST(ColorbarRaster, TopRightVerticalOnAPatternedFilm) {
   EXPECT_EQ(L.labels.front(), "0");
   EXPECT_EQ(L.labels.back(), "2.5");
   for (std::size_t i = 0; i < L.labelBoxes.size(); ++i) {
-    const TileRect& b = L.labelBoxes[i];
+    const PixelRect& b = L.labelBoxes[i];
     EXPECT_GT(b.x0, bar.x1 + L.outlineWidth) << "label right of the ticks";
     EXPECT_TRUE(inside(box, b.x0, b.y0) && inside(box, b.x1 - 1, b.y1 - 1));
     EXPECT_GE(darkPixels(b), L.fontPixels) << L.labels[i];
     EXPECT_NEAR(0.5 * (b.y0 + b.y1), L.tickPositions[i], 0.15 * L.fontPixels + 1.0);
     if (i > 0) {
-      const TileRect gap{b.x0, L.labelBoxes[i].y1, b.x1, L.labelBoxes[i - 1].y0};
+      const PixelRect gap{b.x0, L.labelBoxes[i].y1, b.x1, L.labelBoxes[i - 1].y0};
       EXPECT_EQ(darkPixels(gap), 0) << "between " << L.labels[i - 1] << " and " << L.labels[i];
     }
   }
@@ -683,10 +632,10 @@ TEST(ColorbarRaster, WrittenPngHasTheColormapsSrgbValues) {
   ImageFilm film(kW, kH);
   fillFilm(film, true);
   ColorbarSpec spec = legendSpec();
-  spec.orientation = ColorbarOrientation::Horizontal;
-  spec.corner = ColorbarCorner::BottomLeft;
+  spec.orientation = scene::BarOrientation::Horizontal;
+  spec.corner = scene::Corner::BottomLeft;
   drawColorbar(film, spec, viridis(), -1.0, 1.0);
-  const TileRect bar = rasterizeColorbar(spec, viridis(), -1.0, 1.0, kW, kH).layout.bar;
+  const PixelRect bar = rasterizeColorbar(spec, viridis(), -1.0, 1.0, kW, kH).layout.bar;
   const fs::path png = fs::path(::testing::TempDir()) / "colorbar_test.png";
   ImageMetadata meta;
   meta.version = "test";
@@ -706,21 +655,21 @@ TEST(ColorbarRaster, WrittenPngHasTheColormapsSrgbValues) {
   fs::remove(png);
 }
 
-constexpr TileRect kNoBounds{std::numeric_limits<int>::max(), std::numeric_limits<int>::max(),
-                             std::numeric_limits<int>::min(), std::numeric_limits<int>::min()};
+constexpr PixelRect kNoBounds{std::numeric_limits<int>::max(), std::numeric_limits<int>::max(),
+                              std::numeric_limits<int>::min(), std::numeric_limits<int>::min()};
 
 bool transparentBlack(const glm::vec4& c) {
   return c.r == 0.0f && c.g == 0.0f && c.b == 0.0f && c.a == 0.0f;
 }
 
-void grow(TileRect& bounds, int x, int y) {
+void grow(PixelRect& bounds, int x, int y) {
   bounds = {std::min(bounds.x0, x), std::min(bounds.y0, y), std::max(bounds.x1, x + 1),
             std::max(bounds.y1, y + 1)};
 }
 
 // The pixels a raster changes (compositing skips its transparent black ones).
-TileRect touchedBounds(const ColorbarRaster& r) {
-  TileRect bounds = kNoBounds;
+PixelRect touchedBounds(const ColorbarRaster& r) {
+  PixelRect bounds = kNoBounds;
   for (int y = r.rect.y0; y < r.rect.y1; ++y)
     for (int x = r.rect.x0; x < r.rect.x1; ++x)
       if (!transparentBlack(
@@ -738,7 +687,7 @@ class BoundsSink final : public TileSink {
       for (int x = tile.rect.x0; x < tile.rect.x1; ++x)
         if (!transparentBlack(tile.at(x, y).rgba)) grow(bounds, x, y);
   }
-  TileRect bounds = kNoBounds;
+  PixelRect bounds = kNoBounds;
   int tiles = 0;
 };
 
@@ -754,7 +703,7 @@ TEST(ColorbarRaster, StreamedTilesChangeOnlyTheLegend) {
         TileBuffer{r, std::vector<PixelResult>(static_cast<std::size_t>(r.area()), blankPixel())});
   }
   EXPECT_EQ(bounds.tiles, static_cast<int>(tiles.size()));
-  const TileRect want = touchedBounds(raster);
+  const PixelRect want = touchedBounds(raster);
   EXPECT_EQ(bounds.bounds.x0, want.x0);
   EXPECT_EQ(bounds.bounds.y0, want.y0);
   EXPECT_EQ(bounds.bounds.x1, want.x1);
@@ -769,20 +718,20 @@ TEST(ColorbarRaster, ScalesWithTheResolution) {
   constexpr int kW = 800, kH = 600;
   // Tolerance at the small size: glyph advances are whole pixels at each size (hinting).
   constexpr double kTolerance = 3.0;
-  for (const ColorbarOrientation o :
-       {ColorbarOrientation::Vertical, ColorbarOrientation::Horizontal}) {
+  for (const scene::BarOrientation o :
+       {scene::BarOrientation::Vertical, scene::BarOrientation::Horizontal}) {
     for (const bool background : {true, false}) {
       ColorbarSpec spec = legendSpec();
       spec.orientation = o;
       spec.background = background;
-      spec.corner = ColorbarCorner::BottomRight;
+      spec.corner = scene::Corner::BottomRight;
       const ColorbarRaster small = rasterizeColorbar(spec, viridis(), 12.0, 1870.0, kW, kH);
       const ColorbarRaster big =
           rasterizeColorbar(spec, viridis(), 12.0, 1870.0, kW * kScale, kH * kScale);
-      const TileRect s = touchedBounds(small);
-      const TileRect b = touchedBounds(big);
+      const PixelRect s = touchedBounds(small);
+      const PixelRect b = touchedBounds(big);
       const std::string what =
-          std::string(o == ColorbarOrientation::Vertical ? "vertical" : "horizontal") +
+          std::string(o == scene::BarOrientation::Vertical ? "vertical" : "horizontal") +
           (background ? " with box" : " bare");
       EXPECT_NEAR(b.x0 / double(kScale), s.x0, kTolerance) << what;
       EXPECT_NEAR(b.y0 / double(kScale), s.y0, kTolerance) << what;
@@ -792,7 +741,7 @@ TEST(ColorbarRaster, ScalesWithTheResolution) {
       EXPECT_EQ(big.layout.bar.height(), kScale * small.layout.bar.height()) << what;
       EXPECT_EQ(big.layout.ticks, small.layout.ticks) << what;
       // Touched pixels stay within the reported box (equal to it with a background).
-      const TileRect& box = big.layout.box;
+      const PixelRect& box = big.layout.box;
       EXPECT_TRUE(b.x0 >= box.x0 && b.y0 >= box.y0 && b.x1 <= box.x1 && b.y1 <= box.y1) << what;
       if (background) {
         EXPECT_TRUE(b.x0 == box.x0 && b.y0 == box.y0 && b.x1 == box.x1 && b.y1 == box.y1) << what;
@@ -803,23 +752,23 @@ TEST(ColorbarRaster, ScalesWithTheResolution) {
 
 TEST(ColorbarRaster, EveryCornerAndOrientationFitsItsCorner) {
   constexpr int kW = 640, kH = 480;
-  for (const ColorbarCorner c : {ColorbarCorner::TopLeft, ColorbarCorner::TopRight,
-                                 ColorbarCorner::BottomLeft, ColorbarCorner::BottomRight}) {
-    for (const ColorbarOrientation o :
-         {ColorbarOrientation::Vertical, ColorbarOrientation::Horizontal}) {
+  for (const scene::Corner c : {scene::Corner::TopLeft, scene::Corner::TopRight,
+                                scene::Corner::BottomLeft, scene::Corner::BottomRight}) {
+    for (const scene::BarOrientation o :
+         {scene::BarOrientation::Vertical, scene::BarOrientation::Horizontal}) {
       ColorbarSpec spec = legendSpec();
       spec.corner = c;
       spec.orientation = o;
       const ColorbarRaster r = rasterizeColorbar(spec, viridis(), -3.2e-4, 3.2e-4, kW, kH);
-      const TileRect& box = r.layout.box;
+      const PixelRect& box = r.layout.box;
       const std::string what = "corner " + std::to_string(static_cast<int>(c)) + " orientation " +
                                std::to_string(static_cast<int>(o));
       // Fits: nothing clipped.
       EXPECT_TRUE(r.rect.x0 == box.x0 && r.rect.y0 == box.y0 && r.rect.x1 == box.x1 &&
                   r.rect.y1 == box.y1)
           << what;
-      const bool left = c == ColorbarCorner::TopLeft || c == ColorbarCorner::BottomLeft;
-      const bool top = c == ColorbarCorner::TopLeft || c == ColorbarCorner::TopRight;
+      const bool left = c == scene::Corner::TopLeft || c == scene::Corner::BottomLeft;
+      const bool top = c == scene::Corner::TopLeft || c == scene::Corner::TopRight;
       const int margin = static_cast<int>(std::lround(spec.margin * kH));
       EXPECT_EQ(left ? box.x0 : kW - box.x1, margin) << what;
       EXPECT_EQ(top ? box.y0 : kH - box.y1, margin) << what;
@@ -830,12 +779,12 @@ TEST(ColorbarRaster, EveryCornerAndOrientationFitsItsCorner) {
       // Labels never overlap each other or the title.
       for (std::size_t i = 0; i < r.layout.labelBoxes.size(); ++i) {
         for (std::size_t j = i + 1; j < r.layout.labelBoxes.size(); ++j) {
-          const TileRect& a = r.layout.labelBoxes[i];
-          const TileRect& b = r.layout.labelBoxes[j];
+          const PixelRect& a = r.layout.labelBoxes[i];
+          const PixelRect& b = r.layout.labelBoxes[j];
           EXPECT_TRUE(a.x1 <= b.x0 || b.x1 <= a.x0 || a.y1 <= b.y0 || b.y1 <= a.y0) << what;
         }
-        const TileRect& a = r.layout.labelBoxes[i];
-        const TileRect& t = r.layout.titleBox;
+        const PixelRect& a = r.layout.labelBoxes[i];
+        const PixelRect& t = r.layout.titleBox;
         EXPECT_TRUE(a.x1 <= t.x0 || t.x1 <= a.x0 || a.y1 <= t.y0 || t.y1 <= a.y0) << what;
       }
     }
@@ -844,7 +793,7 @@ TEST(ColorbarRaster, EveryCornerAndOrientationFitsItsCorner) {
 
 // Rows in the label's minus sign (left of its digits) that hold dark ink.
 int minusInkRows(const ColorbarRaster& r, std::size_t label) {
-  const TileRect& b = r.layout.labelBoxes[label];
+  const PixelRect& b = r.layout.labelBoxes[label];
   const int w = r.rect.width();
   int rows = 0;
   const int minusWidth = r.layout.fontPixels / 2;
@@ -867,6 +816,11 @@ TEST(ColorbarRaster, MinusSignIsABarWithoutAStem) {
   EXPECT_GE(rows, 1);
   // DejaVu's minus is about 0.09 em thick; a '+' would span about 0.6 em.
   EXPECT_LE(rows, static_cast<int>(0.2 * r.layout.fontPixels)) << rows << " dark rows";
+  // And as wide as a '+' (0.84 em of advance, about 0.6 em of ink), where a hyphen's ink is
+  // 0.3 em: the label "−3" is wider than "3" by more than a hyphen would add.
+  const PixelRect& minus3 = r.layout.labelBoxes.front();
+  const PixelRect& three = r.layout.labelBoxes.back();
+  EXPECT_GT(minus3.width() - three.width(), 0.6 * r.layout.fontPixels);
 }
 
 TEST(ColorbarRaster, DegenerateRangesAndTinyImages) {
@@ -878,7 +832,7 @@ TEST(ColorbarRaster, DegenerateRangesAndTinyImages) {
   // lo == hi: one tick, mid-bar, and the bar all the colour the glyphs got.
   const ColorbarRaster one = rasterizeColorbar(spec, viridis(), 4.0, 4.0, 800, 600);
   ASSERT_EQ(one.layout.labels, std::vector<std::string>{"4"});
-  const TileRect& bar = one.layout.bar;
+  const PixelRect& bar = one.layout.bar;
   EXPECT_NEAR(one.layout.tickPositions[0], 0.5 * (bar.y0 + bar.y1), 0.5);
   const int w = one.rect.width();
   for (int y = bar.y0; y < bar.y1; ++y) {
@@ -923,19 +877,50 @@ TEST(ColorbarRaster, FontsAndCharacters) {
   } catch (const ColorbarError& e) {
     EXPECT_NE(std::string(e.what()).find("NoSuchFont"), std::string::npos) << e.what();
   }
-  spec.font = "DejaVuSans";  // by name, on OIIO's font path
-  EXPECT_NO_THROW(rasterizeColorbar(spec, viridis(), 0.0, 1.0, 800, 600));
-
+  spec.font = writeTemp("not-a-font.ttf", "plain text").string();
+  EXPECT_THROW(rasterizeColorbar(spec, viridis(), 0.0, 1.0, 800, 600), ColorbarError);
+  // The default is DejaVu Sans by its file: naming the file gives the same pixels.
+  spec.font = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
+  const ColorbarRaster named = rasterizeColorbar(spec, viridis(), 0.0, 1.0, 800, 600);
   spec.font.clear();
-  spec.units = "m/s\xC2\xB2";  // superscripts are set from ASCII digits: no loss
-  EXPECT_TRUE(rasterizeColorbar(spec, viridis(), 0.0, 1.0, 800, 600).warnings.empty());
-  spec.units = "\xC2\xB5m/s";  // µ
-  const ColorbarRaster r = rasterizeColorbar(spec, viridis(), 0.0, 1.0, 800, 600);
-  // Either this OIIO draws it, or the legend says it could not.
-  std::vector<std::uint32_t> probe;
-  OIIO::Strutil::utf8_to_unicode("\xC2\xB5", probe);
-  const bool oiioDecodes = probe.size() == 1 && probe[0] == 0xB5;
-  EXPECT_EQ(r.warnings.empty(), oiioDecodes);
+  EXPECT_EQ(named.rgba, rasterizeColorbar(spec, viridis(), 0.0, 1.0, 800, 600).rgba);
+  // Another font file is another font.
+  spec.font = "/usr/share/fonts/truetype/dejavu/DejaVuSerif.ttf";
+  EXPECT_NE(named.rgba, rasterizeColorbar(spec, viridis(), 0.0, 1.0, 800, 600).rgba);
+  spec.font.clear();
+
+  // Superscripts, µ and the minus sign are in DejaVu Sans: no warning.
+  spec.units = "\xC2\xB5m/s\xC2\xB2 \xE2\x88\x92";
+  const ColorbarRaster latin = rasterizeColorbar(spec, viridis(), 0.0, 1.0, 800, 600);
+  EXPECT_TRUE(latin.warnings.empty()) << latin.warnings.front();
+  EXPECT_EQ(latin.layout.title, "|v| (\xC2\xB5m/s\xC2\xB2 \xE2\x88\x92)");
+  // A CJK character is not: it is drawn as a box, and the warning says so.
+  spec.units = "\xE6\xBC\xA2";
+  const ColorbarRaster cjk = rasterizeColorbar(spec, viridis(), 0.0, 1.0, 800, 600);
+  ASSERT_EQ(cjk.warnings.size(), 1u);
+  EXPECT_NE(cjk.warnings[0].find("drawn as boxes"), std::string::npos) << cjk.warnings[0];
+  // Control characters and bad UTF-8 do not break the line or the layout.
+  spec.units =
+      "a\nb\x01"
+      "c\xFF";
+  const ColorbarRaster odd = rasterizeColorbar(spec, viridis(), 0.0, 1.0, 800, 600);
+  EXPECT_EQ(odd.layout.title, "|v| (a b c\xEF\xBF\xBD)");
+  EXPECT_LT(odd.layout.titleBox.height(), 2 * odd.layout.fontPixels);
+}
+
+TEST(ColorbarRaster, SamePixelsEveryTime) {
+  // A fresh font map and layout each call; the font options fix everything else.
+  for (const scene::BarOrientation o :
+       {scene::BarOrientation::Vertical, scene::BarOrientation::Horizontal}) {
+    ColorbarSpec spec = legendSpec();
+    spec.orientation = o;
+    const ColorbarRaster a = rasterizeColorbar(spec, viridis(), -3.2e-4, 3.2e-4, 1024, 768);
+    const ColorbarRaster b = rasterizeColorbar(spec, viridis(), -3.2e-4, 3.2e-4, 1024, 768);
+    ASSERT_EQ(a.rgba.size(), b.rgba.size());
+    EXPECT_EQ(std::memcmp(a.rgba.data(), b.rgba.data(), a.rgba.size() * sizeof(glm::vec4)), 0);
+    EXPECT_EQ(colorbarSvg(spec, viridis(), -3.2e-4, 3.2e-4, 1024, 768),
+              colorbarSvg(spec, viridis(), -3.2e-4, 3.2e-4, 1024, 768));
+  }
 }
 
 TEST(ColorbarRaster, PosterSizeIsQuick) {
@@ -950,6 +935,174 @@ TEST(ColorbarRaster, PosterSizeIsQuick) {
   RecordProperty("poster_ms", static_cast<int>(seconds * 1e3));
   EXPECT_EQ(r.layout.fontPixels, static_cast<int>(std::lround(spec.fontSize * kH)));
   EXPECT_EQ(r.layout.bar.height(), static_cast<int>(std::lround(spec.length * kH)));
+}
+
+// ---- SVG
+
+bool sameColor(const SvgColor& c, int r, int g, int b) {
+  return c.r == r && c.g == g && c.b == b;
+}
+
+TEST(ColorbarSvg, IsWellFormedWithAFullGradient) {
+  ColorbarSpec spec = legendSpec();
+  spec.title = "a < b & \"c\" > 'd'\x01";
+  spec.units = "\xC2\xB5m/s\xC2\xB2";  // µm/s²
+  const std::string svg = colorbarSvg(spec, viridis(), -3.2e-4, 3.2e-4, 800, 600);
+  const ColorbarRaster r = rasterizeColorbar(spec, viridis(), -3.2e-4, 3.2e-4, 800, 600);
+  const SvgFacts f = readSvg(svg);
+  ASSERT_EQ(f.error, "") << svg.substr(0, 2000);
+  // One SVG unit per image pixel: the legend box's size.
+  EXPECT_EQ(f.width, r.layout.box.width());
+  EXPECT_EQ(f.height, r.layout.box.height());
+  EXPECT_EQ(f.viewBox, "0 0 " + std::to_string(r.layout.box.width()) + " " +
+                           std::to_string(r.layout.box.height()));
+  // The metadata reads back as the drawn text (the control character became a space).
+  EXPECT_EQ(f.title, "a < b & \"c\" > 'd'  (10\xE2\x81\xBB\xE2\x81\xB4 \xC2\xB5m/s\xC2\xB2)");
+  EXPECT_EQ(f.title, r.layout.title);
+  EXPECT_NE(f.desc.find("viridis over [-0.00032, 0.00032]"), std::string::npos) << f.desc;
+  EXPECT_NE(f.desc.find(std::string(kMinus) + "3, " + kMinus + "2, " + kMinus + "1, 0, 1, 2, 3"),
+            std::string::npos)
+      << f.desc;
+  // The gradient: 256 stops from the colormap's start to its end, as 8-bit sRGB.
+  ASSERT_EQ(f.stops.size(), 256u);
+  EXPECT_TRUE(sameColor(f.stops.front(), 0x44, 0x01, 0x54));
+  EXPECT_TRUE(sameColor(f.stops.back(), 0xfd, 0xe7, 0x25));
+  EXPECT_EQ(f.stops.front().offset, 0.0);
+  EXPECT_EQ(f.stops.back().offset, 1.0);
+  for (std::size_t i = 1; i < f.stops.size(); ++i)
+    EXPECT_GT(f.stops[i].offset, f.stops[i - 1].offset);
+  // The box: 80 % white.
+  ASSERT_FALSE(f.fills.empty());
+  EXPECT_TRUE(sameColor(f.fills.front(), 255, 255, 255));
+  EXPECT_NEAR(f.fills.front().opacity, 0.8, 1e-6);
+}
+
+PixelRect unite(const PixelRect& a, const PixelRect& b) {
+  return {std::min(a.x0, b.x0), std::min(a.y0, b.y0), std::max(a.x1, b.x1), std::max(a.y1, b.y1)};
+}
+
+// The rounded-out ink box of the raster's pixels with any coverage inside `r`.
+PixelRect inkIn(const ColorbarRaster& raster, const PixelRect& r) {
+  PixelRect bounds = kNoBounds;
+  const int w = raster.rect.width();
+  for (int y = std::max(r.y0, raster.rect.y0); y < std::min(r.y1, raster.rect.y1); ++y)
+    for (int x = std::max(r.x0, raster.rect.x0); x < std::min(r.x1, raster.rect.x1); ++x)
+      if (raster.rgba[static_cast<std::size_t>(y - raster.rect.y0) * w + (x - raster.rect.x0)].a >
+          0.0f)
+        grow(bounds, x, y);
+  return bounds;
+}
+
+::testing::AssertionResult within(const PixelRect& a, const PixelRect& b, int pixels) {
+  if (std::abs(a.x0 - b.x0) <= pixels && std::abs(a.y0 - b.y0) <= pixels &&
+      std::abs(a.x1 - b.x1) <= pixels && std::abs(a.y1 - b.y1) <= pixels)
+    return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure()
+         << "[" << a.x0 << ", " << a.x1 << ") x [" << a.y0 << ", " << a.y1 << ") against [" << b.x0
+         << ", " << b.x1 << ") x [" << b.y0 << ", " << b.y1 << ")";
+}
+
+TEST(ColorbarSvg, ShowsTheTicksAndLabelsTheRasterDraws) {
+  constexpr int kW = 1600, kH = 1200;
+  const double lo = -3.2e-4, hi = 3.2e-4;
+  for (const scene::BarOrientation o :
+       {scene::BarOrientation::Vertical, scene::BarOrientation::Horizontal}) {
+    const std::string what = o == scene::BarOrientation::Vertical ? "vertical" : "horizontal";
+    ColorbarSpec spec = legendSpec();
+    spec.orientation = o;
+    spec.background = false;  // every pixel with coverage is then the legend's own ink
+    spec.units = "m/s\xC2\xB2";
+    const ColorbarRaster r = rasterizeColorbar(spec, viridis(), lo, hi, kW, kH);
+    const SvgFacts f = readSvg(colorbarSvg(spec, viridis(), lo, hi, kW, kH));
+    ASSERT_EQ(f.error, "") << what;
+    const ColorbarLayout& L = r.layout;
+    ASSERT_EQ(L.ticks, niceTicks(lo, hi, spec.tickCount));
+    ASSERT_EQ(L.labels,
+              (std::vector<std::string>{std::string(kMinus) + "3", std::string(kMinus) + "2",
+                                        std::string(kMinus) + "1", "0", "1", "2", "3"}));
+    ASSERT_EQ(L.title, "|v| (10\xE2\x81\xBB\xE2\x81\xB4 m/s\xC2\xB2)");
+
+    // The texts as the layout placed them, in drawing order, in image pixels.
+    struct Text {
+      std::string text;
+      Pen pen;
+      PixelRect box;
+    };
+    std::vector<Text> texts;
+    for (std::size_t i = 0; i < L.labels.size(); ++i)
+      texts.push_back({L.labels[i], L.labelPens[i], L.labelBoxes[i]});
+    texts.push_back({L.title, L.titlePen, L.titleBox});
+    // The SVG's origin is the box's corner.
+    const double ox = L.box.x0, oy = L.box.y0;
+
+    // Each glyph belongs to the text whose baseline its pen is on, between the text's start
+    // and the end of its ink.
+    std::vector<std::vector<const SvgGlyph*>> glyphs(texts.size());
+    for (const SvgGlyph& g : f.glyphs) {
+      int owner = -1;
+      for (std::size_t k = 0; k < texts.size(); ++k) {
+        const Text& t = texts[k];
+        if (std::abs(g.y + oy - t.pen.baseline) < 1e-6 && g.x + ox > t.pen.x - 1e-6 &&
+            g.x + ox < t.box.x1)
+          owner = static_cast<int>(k);
+      }
+      ASSERT_GE(owner, 0) << what << ": a glyph at " << g.x << ", " << g.y << " is in no text";
+      glyphs[static_cast<std::size_t>(owner)].push_back(&g);
+    }
+
+    std::map<std::uint32_t, std::string> glyphOf;
+    std::map<std::string, std::uint32_t> characterOf;
+    for (std::size_t k = 0; k < texts.size(); ++k) {
+      const Text& t = texts[k];
+      const std::vector<std::uint32_t> cps = codePoints(t.text);
+      const std::vector<const SvgGlyph*>& mine = glyphs[k];
+      // One glyph per character, starting at the pen, left to right, and one glyph for each
+      // character throughout: the SVG spells the layout's text.
+      ASSERT_EQ(mine.size(), cps.size()) << what << ": " << t.text;
+      EXPECT_NEAR(mine.front()->x + ox, t.pen.x, 1e-6) << what << ": " << t.text;
+      PixelRect outline = kNoBounds;
+      for (std::size_t i = 0; i < cps.size(); ++i) {
+        if (i > 0) {
+          EXPECT_GT(mine[i]->x, mine[i - 1]->x) << t.text;
+        }
+        const auto [g, newCharacter] = glyphOf.emplace(cps[i], mine[i]->id);
+        EXPECT_EQ(g->second, mine[i]->id)
+            << what << ": U+" << std::hex << cps[i] << " in " << t.text;
+        const auto [c, newGlyph] = characterOf.emplace(mine[i]->id, cps[i]);
+        EXPECT_EQ(c->second, cps[i]) << what << ": glyph " << mine[i]->id << " in " << t.text;
+        if (!mine[i]->inked) continue;
+        outline = unite(outline, {static_cast<int>(std::floor(mine[i]->x0 + ox)),
+                                  static_cast<int>(std::floor(mine[i]->y0 + oy)),
+                                  static_cast<int>(std::ceil(mine[i]->x1 + ox)),
+                                  static_cast<int>(std::ceil(mine[i]->y1 + oy))});
+      }
+      // The ink: the SVG's outlines, the layout's box and the raster's pixels agree to a pixel
+      // (an outline's box is that of its points, and curves' control points may lie outside
+      // the curve); the raster's ink lies inside the layout's box.
+      EXPECT_TRUE(within(outline, t.box, 1)) << what << ": " << t.text;
+      const PixelRect around{t.box.x0 - 1, t.box.y0 - 1, t.box.x1 + 1, t.box.y1 + 1};
+      const PixelRect ink = inkIn(r, around);
+      ASSERT_LT(ink.x0, ink.x1) << what << ": no ink for " << t.text;
+      EXPECT_TRUE(ink.x0 >= t.box.x0 && ink.y0 >= t.box.y0 && ink.x1 <= t.box.x1 &&
+                  ink.y1 <= t.box.y1)
+          << what << ": " << t.text << ": " << within(ink, t.box, 0).message();
+      EXPECT_TRUE(within(ink, outline, 1)) << what << ": " << t.text;
+    }
+    // The labels' minus is U+2212, a glyph of its own; the exponent's is the superscript one.
+    EXPECT_TRUE(glyphOf.contains(0x2212)) << what;
+    EXPECT_TRUE(glyphOf.contains(0x207B)) << what;
+    EXPECT_FALSE(glyphOf.contains('-')) << what;
+  }
+}
+
+TEST(ColorbarSvg, DegenerateAndBadRanges) {
+  const SvgFacts one = readSvg(colorbarSvg(legendSpec(), viridis(), 2.0, 2.0));
+  ASSERT_EQ(one.error, "");
+  EXPECT_TRUE(one.stops.empty());  // one colour, no gradient
+  EXPECT_TRUE(std::any_of(one.fills.begin(), one.fills.end(),
+                          [](const SvgColor& c) { return sameColor(c, 0x44, 0x01, 0x54); }));
+  EXPECT_THROW(colorbarSvg(legendSpec(), viridis(), kNaN, 1.0), ColorbarError);
+  EXPECT_THROW(colorbarSvg(legendSpec(), viridis(), 0.0, kInf), ColorbarError);
 }
 
 }  // namespace

@@ -712,11 +712,11 @@ TEST(BasinExample, EveryElementIsVisibleWhereItIs) {
   scene::Scene noLegend = full;
   noLegend.colorbar.enabled = false;
   const Render bare = renderScene(noLegend);
-  const std::optional<ColorbarSpec> spec = colorbarSpecFor(rig.frame.resolved);
+  const std::optional<annotate::ColorbarSpec> spec = colorbarSpecFor(rig.frame.resolved);
   ASSERT_TRUE(spec);
-  const ColorbarRaster legend =
-      rasterizeColorbar(*spec, materials::Colormap::byName(full.glyphs.colormap), 0.0, 0.05,
-                        full.output.width, full.output.height);
+  const annotate::ColorbarRaster legend =
+      annotate::rasterizeColorbar(*spec, materials::Colormap::byName(full.glyphs.colormap), 0.0,
+                                  0.05, full.output.width, full.output.height);
   int inside = 0;
   for (int y = 0; y < all.height; ++y)
     for (int x = 0; x < all.width; ++x) {

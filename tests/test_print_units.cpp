@@ -420,10 +420,10 @@ Ink inkOf(const Linear& im) {
 // The colour legend is sized as fractions of the image, so it too is the same on the print at
 // any dpi, up to whole-pixel rounding: its bar, outline, ticks and text are laid out in whole
 // pixels at each size, so the 2x legend sits up to half a 1x pixel off the 1x one along its
-// edges, and its text is hinted differently. Its sizes also have floors in pixels (a 10-pixel
-// font, tracer/colorbar.cpp), so this holds from a short side of 455 pixels up; hence 1.5 in at
-// 304 dpi (456 pixels). The camera looks away from the data, so the legend is alone on the
-// background and exact at one sample per pixel.
+// edges, and its glyphs are placed on whole pixels at each size. Its sizes also have floors in
+// pixels (a 10-pixel font, annotate/colorbar.cpp), so this holds from a short side of 455 pixels
+// up; hence 1.5 in at 304 dpi (456 pixels). The camera looks away from the data, so the legend is
+// alone on the background and exact at one sample per pixel.
 TEST(TwiceTheDpi, TheLegendScalesWithThePrint) {
   constexpr double kLegendDpi = 304.0;
   const std::vector<Override> legend{parseOverride("colorbar.enabled=true"),
@@ -437,8 +437,8 @@ TEST(TwiceTheDpi, TheLegendScalesWithThePrint) {
   std::printf("legend 1x: [%d, %d) x [%d, %d), ink %.1f; 2x: [%d, %d) x [%d, %d), ink %.1f\n", a.x0,
               a.x1, a.y0, a.y1, a.total, b.x0, b.x1, b.y0, b.y1, b.total);
   ASSERT_GT(a.total, 0.0);
-  // Measured: the boxes agree to 2 pixels (the title's left end; hinted text does not scale
-  // exactly) and the ink to 2.9% (mostly the bar's thickness, 11.4 pixels rounded to 11 at 1x
+  // Measured: the boxes agree to 2 pixels (the title's left end; glyphs on whole pixels do not
+  // scale exactly) and the ink to 2.7% (mostly the bar's thickness, 11.4 pixels rounded to 11 at 1x
   // and 22.8 to 23 at 2x). A legend that does not scale with the print, as below its pixel
   // floors (2 x 1.5 in at 200 and 400 dpi), is 16 pixels and 25% of its ink off.
   constexpr int kMaxOffset = 3;     // 1x pixels, each edge of the box

@@ -3,7 +3,7 @@ add_library(gt_tracer STATIC
   renderer.cpp image_output.cpp sha256.cpp pipeline.cpp colorbar.cpp context.cpp tile_queue.cpp checkpoint.cpp render_job.cpp memory_estimate.cpp)
 target_include_directories(gt_tracer PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(gt_tracer
-  PUBLIC gt_scene gt_geometry gt_materials glm::glm embree TBB::tbb OpenImageIO::OpenImageIO
+  PUBLIC gt_annotate gt_scene gt_geometry gt_materials glm::glm embree TBB::tbb OpenImageIO::OpenImageIO
   PRIVATE OpenSSL::Crypto ZLIB::ZLIB)
 
 if(GLYPHTRACE_MPI)

@@ -138,40 +138,27 @@ ShadingSettings shadingSettingsFor(const scene::Scene& resolved) {
   return out;
 }
 
-std::optional<ColorbarSpec> colorbarSpecFor(const scene::Scene& resolved) {
+std::optional<annotate::ColorbarSpec> colorbarSpecFor(const scene::Scene& resolved) {
   const scene::ColorbarSettings& c = resolved.colorbar;
   if (!c.enabled) return std::nullopt;
   if (resolved.glyphs.color)
     throw scene::SceneError(
         "colorbar: the glyphs have one constant colour (glyphs.color), so there is no colormap "
         "to explain; allowed: remove glyphs.color, or the [colorbar] table");
-  ColorbarSpec spec;
+  annotate::ColorbarSpec spec;
   spec.enabled = true;
   spec.title = c.title.value_or(resolved.glyphs.colorBy);
   spec.units = c.units;
-  switch (c.corner) {
-    case scene::Corner::TopLeft:
-      spec.corner = ColorbarCorner::TopLeft;
-      break;
-    case scene::Corner::TopRight:
-      spec.corner = ColorbarCorner::TopRight;
-      break;
-    case scene::Corner::BottomLeft:
-      spec.corner = ColorbarCorner::BottomLeft;
-      break;
-    case scene::Corner::BottomRight:
-      spec.corner = ColorbarCorner::BottomRight;
-      break;
-  }
-  spec.orientation = c.orientation == scene::BarOrientation::Vertical
-                         ? ColorbarOrientation::Vertical
-                         : ColorbarOrientation::Horizontal;
+  spec.corner = c.corner;
+  spec.orientation = c.orientation;
   spec.length = c.length;
   spec.thickness = c.thickness;
   spec.format = c.format;
   spec.background = c.background;
+  // The parser has checked a scene file's keys, with their positions; a scene built in code
+  // gets the same checks here.
   try {
-    validateColorbarSpec(spec);
+    annotate::validateColorbarSpec(spec);
   } catch (const std::invalid_argument& e) {
     throw scene::SceneError(e.what());
   }
@@ -180,11 +167,11 @@ std::optional<ColorbarSpec> colorbarSpecFor(const scene::Scene& resolved) {
 
 std::string colorbarSvgFor(const PreparedFrame& frame) {
   const scene::Scene& s = frame.resolved;
-  const std::optional<ColorbarSpec> spec = colorbarSpecFor(s);
+  const std::optional<annotate::ColorbarSpec> spec = colorbarSpecFor(s);
   if (!spec) return {};
   const glm::dvec2 range = s.glyphs.colorRange.value_or(glm::dvec2(0.0, 1.0));
-  return colorbarSvg(*spec, materials::Colormap::byName(s.glyphs.colormap), range.x, range.y,
-                     s.output.width, s.output.height);
+  return annotate::colorbarSvg(*spec, materials::Colormap::byName(s.glyphs.colormap), range.x,
+                               range.y, s.output.width, s.output.height);
 }
 
 struct FrameRenderer::Parts {
@@ -197,12 +184,12 @@ struct FrameRenderer::Parts {
         filter(frame.resolved.output.filter,
                static_cast<float>(frame.resolved.output.filterRadius)),
         renderer(camera, integrator, filter, sampler, settingsFor(frame.resolved, control)) {}
-  static std::optional<ColorbarRaster> legendFor(const scene::Scene& s) {
-    const std::optional<ColorbarSpec> spec = colorbarSpecFor(s);
+  static std::optional<annotate::ColorbarRaster> legendFor(const scene::Scene& s) {
+    const std::optional<annotate::ColorbarSpec> spec = colorbarSpecFor(s);
     if (!spec) return std::nullopt;
     const glm::dvec2 range = s.glyphs.colorRange.value_or(glm::dvec2(0.0, 1.0));
-    return rasterizeColorbar(*spec, materials::Colormap::byName(s.glyphs.colormap), range.x,
-                             range.y, s.output.width, s.output.height);
+    return annotate::rasterizeColorbar(*spec, materials::Colormap::byName(s.glyphs.colormap),
+                                       range.x, range.y, s.output.width, s.output.height);
   }
   static RenderSettings settingsFor(const scene::Scene& s, const RenderControl& control) {
     RenderSettings settings;
@@ -218,7 +205,7 @@ struct FrameRenderer::Parts {
   }
 
   // Legend first: a bad font fails before the BVH is built, not after.
-  std::optional<ColorbarRaster> legend;
+  std::optional<annotate::ColorbarRaster> legend;
   EmbreeScene embree;
   Camera camera;
   Sampler sampler;

@@ -75,7 +75,7 @@ struct RenderResult {
 
 // The legend of the resolved scene's glyph colours ([colorbar]); nullopt when it is off.
 // Throws scene::SceneError when the glyphs have one constant colour (nothing to explain).
-std::optional<ColorbarSpec> colorbarSpecFor(const scene::Scene& resolved);
+std::optional<annotate::ColorbarSpec> colorbarSpecFor(const scene::Scene& resolved);
 
 // Everything one frame's render needs, built once: the Embree scene, camera, integrator and
 // renderer, and the rasterised legend. Shared by renderFrame (an image in memory), renderToFile
