@@ -36,7 +36,9 @@ target_include_directories(gt_preview PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_BINAR
 target_link_libraries(gt_preview PUBLIC gt_tracer PRIVATE PkgConfig::EPOXY)
 # SSAO, and `glyphtrace compare`'s SSAO-versus-true-AO report (OpenImageIO for its labels).
 target_sources(gt_preview PRIVATE ssao_pass.cpp occlusion_compare.cpp)
-target_link_libraries(gt_preview PRIVATE OpenImageIO::OpenImageIO)
+# nlohmann-json writes its metrics file (header-only).
+find_package(nlohmann_json REQUIRED)
+target_link_libraries(gt_preview PRIVATE OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json)
 
 # The interactive window (preview/window.h): GLFW and Dear ImGui (Debian's static libimgui.a,
 # which holds the GLFW and OpenGL 3 backends); only `glyphtrace preview` links it.

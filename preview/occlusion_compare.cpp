@@ -8,10 +8,10 @@
 #include <limits>
 #include <span>
 #include <stdexcept>
-#include <string_view>
 
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
+#include <nlohmann/json.hpp>
 
 #include "annotate/colorbar.h"
 #include "materials/colormap.h"
@@ -44,29 +44,10 @@ double seconds(std::chrono::steady_clock::duration d) {
   return std::chrono::duration<double>(d).count();
 }
 
-std::string number(double v) {
-  if (!std::isfinite(v)) return "null";
-  char text[40];
-  std::snprintf(text, sizeof text, "%.9g", v);
-  return text;
-}
-
-std::string jsonString(std::string_view s) {
-  std::string out = "\"";
-  for (const char c : s) {
-    const auto u = static_cast<unsigned char>(c);
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (u < 0x20) {
-      char escape[8];
-      std::snprintf(escape, sizeof escape, "\\u%04x", u);
-      out += escape;
-    } else {
-      out += c;
-    }
-  }
-  return out + "\"";
+// JSON has no NaN or infinity: a metric without a value (an empty bin's) is null.
+nlohmann::ordered_json number(double v) {
+  if (!std::isfinite(v)) return nullptr;
+  return v;
 }
 
 glm::vec4 grey(float srgb) {
@@ -183,33 +164,32 @@ OcclusionMetrics compareOcclusion(const OcclusionRenders& r, int depthBins) {
 }
 
 std::string toJson(const OcclusionMetrics& m) {
-  std::string j = "{\n";
-  j += "  \"scene\": " + jsonString(m.scene) + ",\n";
-  j += "  \"method\": " + jsonString(m.method) + ",\n";
-  j += "  \"width\": " + std::to_string(m.width) + ",\n";
-  j += "  \"height\": " + std::to_string(m.height) + ",\n";
-  j += "  \"pixels\": " + std::to_string(m.pixels) + ",\n";
-  j += "  \"rmse\": " + number(m.rmse) + ",\n";
-  j += "  \"mean_signed_error\": " + number(m.meanSignedError) + ",\n";
-  j += "  \"ssim\": " + number(m.ssim) + ",\n";
-  j += "  \"correlation\": " + number(m.correlation) + ",\n";
-  j += "  \"mean_ssao_visibility\": " + number(m.meanSsao) + ",\n";
-  j += "  \"mean_true_visibility\": " + number(m.meanTrue) + ",\n";
-  j += "  \"near_depth\": " + number(m.nearDepth) + ",\n";
-  j += "  \"far_depth\": " + number(m.farDepth) + ",\n";
-  j += "  \"preview_seconds\": " + number(m.previewSeconds) + ",\n";
-  j += "  \"trace_seconds\": " + number(m.traceSeconds) + ",\n";
-  j += "  \"depth_bins\": [";
-  for (std::size_t b = 0; b < m.bins.size(); ++b) {
-    const DepthBin& bin = m.bins[b];
-    j += b == 0 ? "\n" : ",\n";
-    j += "    {\"near\": " + number(bin.nearDepth) + ", \"far\": " + number(bin.farDepth) +
-         ", \"count\": " + std::to_string(bin.count) +
-         ", \"mean_signed_error\": " + number(bin.meanSignedError) +
-         ", \"rmse\": " + number(bin.rmse) + "}";
+  nlohmann::ordered_json j;  // ordered: the fields in the order of the struct
+  j["scene"] = m.scene;
+  j["method"] = m.method;
+  j["width"] = m.width;
+  j["height"] = m.height;
+  j["pixels"] = m.pixels;
+  j["rmse"] = number(m.rmse);
+  j["mean_signed_error"] = number(m.meanSignedError);
+  j["ssim"] = number(m.ssim);
+  j["correlation"] = number(m.correlation);
+  j["mean_ssao_visibility"] = number(m.meanSsao);
+  j["mean_true_visibility"] = number(m.meanTrue);
+  j["near_depth"] = number(m.nearDepth);
+  j["far_depth"] = number(m.farDepth);
+  j["preview_seconds"] = number(m.previewSeconds);
+  j["trace_seconds"] = number(m.traceSeconds);
+  j["depth_bins"] = nlohmann::ordered_json::array();
+  for (const DepthBin& bin : m.bins) {
+    j["depth_bins"].push_back({{"near", number(bin.nearDepth)},
+                               {"far", number(bin.farDepth)},
+                               {"count", bin.count},
+                               {"mean_signed_error", number(bin.meanSignedError)},
+                               {"rmse", number(bin.rmse)}});
   }
-  j += m.bins.empty() ? "]\n" : "\n  ]\n";
-  return j + "}\n";
+  // Scene paths need not be UTF-8: replace what is not, rather than throw.
+  return j.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
 }
 
 std::string summaryText(const OcclusionMetrics& m) {

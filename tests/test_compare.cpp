@@ -11,7 +11,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <map>
+#include <limits>
 #include <memory>
 #include <numbers>
 #include <sstream>
@@ -19,6 +19,7 @@
 #include <vector>
 
 #include <glm/geometric.hpp>
+#include <nlohmann/json.hpp>
 
 #include "cli_support.h"
 #include "preview/gl_context.h"
@@ -165,10 +166,39 @@ TEST(CompareOcclusion, MetricsHaveEveryFieldAndBinTheErrorByDepth) {
   ASSERT_TRUE(figure.film);
   EXPECT_GT(figure.film->width(), 5 * 80);
   EXPECT_GT(figure.film->height(), 64);
-  const std::string json = toJson(m);
-  for (const char* key : {"\"rmse\"", "\"mean_signed_error\"", "\"ssim\"", "\"correlation\"",
-                          "\"depth_bins\"", "\"count\""})
-    EXPECT_NE(json.find(key), std::string::npos) << key;
+  // The JSON holds the metrics exactly (doubles round-trip), in the order of the struct.
+  const nlohmann::ordered_json json = nlohmann::ordered_json::parse(toJson(m));
+  EXPECT_EQ(json.begin().key(), "scene");
+  EXPECT_EQ(json.at("rmse").get<double>(), m.rmse);
+  EXPECT_EQ(json.at("mean_signed_error").get<double>(), m.meanSignedError);
+  EXPECT_EQ(json.at("ssim").get<double>(), m.ssim);
+  EXPECT_EQ(json.at("correlation").get<double>(), m.correlation);
+  EXPECT_EQ(json.at("pixels").get<std::size_t>(), m.pixels);
+  ASSERT_EQ(json.at("depth_bins").size(), m.bins.size());
+  for (std::size_t b = 0; b < m.bins.size(); ++b) {
+    EXPECT_EQ(json.at("depth_bins")[b].at("count").get<std::size_t>(), m.bins[b].count);
+    EXPECT_EQ(json.at("depth_bins")[b].at("near").get<double>(), m.bins[b].nearDepth);
+  }
+}
+
+TEST(OcclusionMetricsJson, EmptyBinsAreNullAndTextIsEscaped) {
+  OcclusionMetrics m;
+  m.scene = "dir/\"odd\"\\name\t\x01.toml";
+  m.method = "off";
+  m.bins.resize(2);
+  m.bins[0].count = 3;
+  m.bins[0].rmse = 0.25;
+  m.bins[1].meanSignedError = m.bins[1].rmse = std::numeric_limits<double>::quiet_NaN();
+  m.ssim = std::numeric_limits<double>::infinity();
+  const nlohmann::json json = nlohmann::json::parse(toJson(m));
+  EXPECT_EQ(json.at("scene"), m.scene);
+  EXPECT_TRUE(json.at("ssim").is_null());
+  EXPECT_EQ(json.at("depth_bins")[0].at("rmse"), 0.25);
+  EXPECT_TRUE(json.at("depth_bins")[1].at("rmse").is_null());
+  EXPECT_TRUE(json.at("depth_bins")[1].at("mean_signed_error").is_null());
+  // A scene path that is not UTF-8 is written with a replacement character, not refused.
+  m.scene = "caf\xE9.toml";
+  EXPECT_EQ(nlohmann::json::parse(toJson(m)).at("scene"), "caf\xEF\xBF\xBD.toml");
 }
 
 // ------------------------------------------------------------------------------ SSAO
@@ -273,135 +303,6 @@ TEST(Ssao, ThesisFarPlaneBeforeTheNearOneIsAnError) {
 
 // ------------------------------------------------------------------------------ the CLI
 
-// A small JSON reader, enough to check that the file parses and to read its fields.
-struct Json {
-  enum class Kind { Null, Bool, Number, String, Array, Object } kind = Kind::Null;
-  double number = 0.0;
-  std::string text;
-  std::vector<Json> items;
-  std::map<std::string, Json> fields;
-};
-
-class JsonReader {
- public:
-  explicit JsonReader(std::string text) : s_(std::move(text)) {}
-  Json document() {
-    Json v = value();
-    space();
-    if (i_ != s_.size()) fail("trailing characters");
-    return v;
-  }
-
- private:
-  [[noreturn]] void fail(const std::string& what) {
-    throw std::runtime_error("JSON: " + what + " at offset " + std::to_string(i_));
-  }
-  void space() {
-    while (i_ < s_.size() && std::isspace(static_cast<unsigned char>(s_[i_]))) ++i_;
-  }
-  void expect(char c) {
-    space();
-    if (i_ >= s_.size() || s_[i_] != c) fail(std::string("expected '") + c + "'");
-    ++i_;
-  }
-  bool word(const char* w) {
-    const std::string_view v(w);
-    if (s_.compare(i_, v.size(), v) != 0) return false;
-    i_ += v.size();
-    return true;
-  }
-  std::string string() {
-    expect('"');
-    std::string out;
-    while (i_ < s_.size() && s_[i_] != '"') {
-      if (static_cast<unsigned char>(s_[i_]) < 0x20) fail("control character in a string");
-      if (s_[i_] == '\\') {
-        if (++i_ >= s_.size()) fail("unterminated escape");
-        if (s_[i_] == 'u') {
-          if (i_ + 4 >= s_.size()) fail("short \\u escape");
-          out += static_cast<char>(std::stoi(s_.substr(i_ + 1, 4), nullptr, 16));
-          i_ += 5;
-          continue;
-        }
-        out += s_[i_] == 'n' ? '\n' : s_[i_] == 't' ? '\t' : s_[i_];
-        ++i_;
-        continue;
-      }
-      out += s_[i_++];
-    }
-    if (i_ >= s_.size()) fail("unterminated string");
-    ++i_;
-    return out;
-  }
-  Json value() {
-    space();
-    if (i_ >= s_.size()) fail("unexpected end");
-    Json v;
-    const char c = s_[i_];
-    if (c == '{') {
-      v.kind = Json::Kind::Object;
-      ++i_;
-      space();
-      if (i_ < s_.size() && s_[i_] == '}') {
-        ++i_;
-        return v;
-      }
-      while (true) {
-        space();
-        const std::string key = string();
-        expect(':');
-        v.fields[key] = value();
-        space();
-        if (i_ < s_.size() && s_[i_] == ',') {
-          ++i_;
-          continue;
-        }
-        expect('}');
-        return v;
-      }
-    }
-    if (c == '[') {
-      v.kind = Json::Kind::Array;
-      ++i_;
-      space();
-      if (i_ < s_.size() && s_[i_] == ']') {
-        ++i_;
-        return v;
-      }
-      while (true) {
-        v.items.push_back(value());
-        space();
-        if (i_ < s_.size() && s_[i_] == ',') {
-          ++i_;
-          continue;
-        }
-        expect(']');
-        return v;
-      }
-    }
-    if (c == '"') {
-      v.kind = Json::Kind::String;
-      v.text = string();
-      return v;
-    }
-    if (word("null")) return v;
-    if (word("true") || word("false")) {
-      v.kind = Json::Kind::Bool;
-      return v;
-    }
-    const char* begin = s_.c_str() + i_;
-    char* end = nullptr;
-    v.number = std::strtod(begin, &end);
-    if (end == begin || !std::isfinite(v.number)) fail("expected a value");
-    v.kind = Json::Kind::Number;
-    i_ += static_cast<std::size_t>(end - begin);
-    return v;
-  }
-
-  std::string s_;
-  std::size_t i_ = 0;
-};
-
 using gt::test::glyphtrace;
 using gt::test::quote;
 using gt::test::RunResult;
@@ -421,32 +322,32 @@ TEST(CompareCli, WritesTheFigureAndJsonWithEveryField) {
   std::ifstream in(json);
   std::stringstream text;
   text << in.rdbuf();
-  const Json doc = JsonReader(text.str()).document();
-  ASSERT_EQ(doc.kind, Json::Kind::Object);
+  const nlohmann::json doc = nlohmann::json::parse(text.str());  // throws if it does not parse
+  ASSERT_TRUE(doc.is_object());
   for (const char* key :
        {"scene", "method", "width", "height", "pixels", "rmse", "mean_signed_error", "ssim",
         "correlation", "mean_ssao_visibility", "mean_true_visibility", "near_depth", "far_depth",
         "preview_seconds", "trace_seconds", "depth_bins"})
-    EXPECT_TRUE(doc.fields.contains(key)) << key;
-  EXPECT_EQ(doc.fields.at("method").text, "thesis");
-  EXPECT_EQ(doc.fields.at("width").number, 96.0);
-  EXPECT_EQ(doc.fields.at("height").number, 64.0);
+    EXPECT_TRUE(doc.contains(key)) << key;
+  EXPECT_EQ(doc.at("method"), "thesis");
+  EXPECT_EQ(doc.at("width"), 96);
+  EXPECT_EQ(doc.at("height"), 64);
   for (const char* key : {"rmse", "mean_signed_error", "ssim", "correlation"})
-    EXPECT_EQ(doc.fields.at(key).kind, Json::Kind::Number) << key;
-  EXPECT_GT(doc.fields.at("pixels").number, 100.0);
-  const Json& bins = doc.fields.at("depth_bins");
-  ASSERT_EQ(bins.kind, Json::Kind::Array);
-  ASSERT_EQ(bins.items.size(), 8u);
-  double counted = 0.0;
-  for (const Json& bin : bins.items) {
+    EXPECT_TRUE(doc.at(key).is_number()) << key;
+  EXPECT_GT(doc.at("pixels").get<double>(), 100.0);
+  const nlohmann::json& bins = doc.at("depth_bins");
+  ASSERT_TRUE(bins.is_array());
+  ASSERT_EQ(bins.size(), 8u);
+  std::uint64_t counted = 0;
+  for (const nlohmann::json& bin : bins) {
     for (const char* key : {"near", "far", "count", "mean_signed_error", "rmse"})
-      EXPECT_TRUE(bin.fields.contains(key)) << key;
-    counted += bin.fields.at("count").number;
-    if (bin.fields.at("count").number > 0) {
-      EXPECT_EQ(bin.fields.at("rmse").kind, Json::Kind::Number);
+      EXPECT_TRUE(bin.contains(key)) << key;
+    counted += bin.at("count").get<std::uint64_t>();
+    if (bin.at("count").get<std::uint64_t>() > 0) {
+      EXPECT_TRUE(bin.at("rmse").is_number());
     }
   }
-  EXPECT_EQ(counted, doc.fields.at("pixels").number);
+  EXPECT_EQ(counted, doc.at("pixels").get<std::uint64_t>());
 }
 
 TEST(CompareCli, ErrorsAreNamedAndExitOne) {
