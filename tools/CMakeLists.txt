@@ -9,7 +9,10 @@ file(RELATIVE_PATH commands_module_dir "/${CMAKE_INSTALL_BINDIR}"
 # both renderers.
 add_library(gt_compare STATIC occlusion_compare.cpp)
 target_include_directories(gt_compare PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(gt_compare PUBLIC gt_preview gt_tracer PRIVATE OpenImageIO::OpenImageIO)
+# nlohmann-json writes its metrics file (header-only).
+find_package(nlohmann_json REQUIRED)
+target_link_libraries(gt_compare PUBLIC gt_preview gt_tracer
+  PRIVATE OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json)
 
 # The commands module: every subcommand and the whole rendering stack (tools/command_line.h).
 add_library(glyphtrace_commands MODULE commands_module.cpp render_command.cpp
