@@ -572,7 +572,8 @@ class Window {
   std::uint64_t requestId_ = 0;
   std::optional<std::size_t> timestepCount_;
   double loadedTime_ = 0.0;
-  fs::path path_;  // where Save writes
+  fs::path path_;         // where Save writes
+  std::string fileText_;  // the file's text as loaded or last saved: Save edits it in place
   std::string saveAsPath_;
   std::vector<bool> hiddenIsosurfaces_, hiddenLattices_, hiddenSlices_, hiddenPlanes_;
 
@@ -623,7 +624,8 @@ Window::Window(const scene::Scene& scene, const WindowOptions& options)
       imgui_(handle_.window),
       loaded_(scene),
       edited_(scene),
-      path_(options.sceneFile) {
+      path_(options.sceneFile),
+      fileText_(scene.sourceText) {
   if (epoxy_gl_version() < kGlMajor * 10 + kGlMinor)
     throw WindowError("preview: the window's OpenGL is " + std::to_string(epoxy_gl_version() / 10) +
                       "." + std::to_string(epoxy_gl_version() % 10) + "; the preview needs " +
@@ -922,13 +924,15 @@ void Window::save(const fs::path& path) {
   }
   try {
     const fs::path target = fs::absolute(path);
-    const scene::Scene s = effective();
-    saveScene(s, target);
+    const SavedScene written = saveScene(effective(), target, fileText_);
     path_ = target;
+    fileText_ = written.text;
     edited_.sourcePath = target;
     saved_ = effective();
-    setStatus("saved " + target.string(), false);
-    if (!options_.quiet) std::fprintf(stderr, "glyphtrace: saved %s\n", target.c_str());
+    std::string message = "saved " + target.string();
+    if (!written.rewritten.empty()) message += " (every key written: " + written.rewritten + ")";
+    setStatus(message, false);
+    if (!options_.quiet) std::fprintf(stderr, "glyphtrace: %s\n", message.c_str());
   } catch (const std::exception& e) {
     setStatus(std::string("save: ") + e.what(), true);
   }
@@ -1239,8 +1243,9 @@ void Window::filePanel() {
   ImGui::SameLine();
   if (ImGui::Button("Save as")) save(saveAsPath_);
   helpMarker(
-      "Writes every key of the scene, defaults filled in (comments are not kept), atomically. "
-      "Ctrl+Shift+S saves to this path. Hidden context objects are left out.");
+      "Edits only the keys that changed in the file as loaded (comments, order and untouched "
+      "values are kept), atomically. Ctrl+Shift+S saves to this path. Hidden context objects "
+      "are left out.");
 }
 
 void Window::renderPanel() {

@@ -8,6 +8,7 @@
 #include <glm/geometric.hpp>
 #include <glm/trigonometric.hpp>
 
+#include "scene/scene_file_edit.h"
 #include "scene/scene_parser.h"
 #include "tracer/image_output.h"
 
@@ -187,10 +188,22 @@ scene::Scene validated(const scene::Scene& edited) {
   return out;
 }
 
-void saveScene(const scene::Scene& scene, const fs::path& path) {
-  const std::string text = scene::toToml(scene);
-  scene::parseScene(text, path.string(), {}, fs::absolute(path).parent_path());
-  tracer::writeTextFile(path, text);
+SavedScene saveScene(const scene::Scene& scene, const fs::path& path, const std::string& fileText) {
+  const fs::path baseDir = fs::absolute(path).parent_path();
+  SavedScene out;
+  out.text = scene::toToml(scene);
+  scene::parseScene(out.text, path.string(), {}, baseDir);
+  if (fileText.empty()) {
+    out.rewritten = "no file text to keep";
+  } else {
+    try {
+      out.text = scene::editSceneText(fileText, scene, path.string(), baseDir);
+    } catch (const scene::SceneError& e) {
+      out.rewritten = e.what();
+    }
+  }
+  tracer::writeTextFile(path, out.text);
+  return out;
 }
 
 }  // namespace gt::preview

@@ -10,6 +10,7 @@
 #pragma once
 
 #include <filesystem>
+#include <string>
 
 #include "scene/scene.h"
 
@@ -64,8 +65,19 @@ void applyRedrawEdits(scene::Scene& resolved, const scene::Scene& edited);
 inline constexpr const char* kEditedSceneName = "the edited scene";
 scene::Scene validated(const scene::Scene& edited);
 
-// Writes toToml(scene) to `path` atomically (tracer::writeTextFile), after checking that it
-// parses back (validated); throws scene::SceneError or tracer::OutputError.
-void saveScene(const scene::Scene& scene, const std::filesystem::path& path);
+// What saveScene wrote.
+struct SavedScene {
+  std::string text;       // the file's new text
+  std::string rewritten;  // why the whole scene was written (toToml); empty: only changed keys
+};
+
+// Writes `scene` to `path` atomically (tracer::writeTextFile), after checking that it parses
+// back (validated); throws scene::SceneError (nothing written) or tracer::OutputError. With
+// `fileText`, the text the scene was loaded from (or last saved as), the file keeps that text:
+// only the keys whose values changed are edited (scene::editSceneText), so comments, order and
+// untouched values stay byte for byte. Without it, or where editSceneText cannot, the file is
+// toToml(scene): every key, defaults filled in, no comments.
+SavedScene saveScene(const scene::Scene& scene, const std::filesystem::path& path,
+                     const std::string& fileText = {});
 
 }  // namespace gt::preview

@@ -1,6 +1,7 @@
 add_library(gt_scene STATIC
   scene.cpp
   scene_parser.cpp
+  scene_file_edit.cpp
   data_source.cpp
   file_series.cpp
   data_files.cpp
@@ -18,10 +19,11 @@ add_library(gt_scene STATIC
 target_include_directories(gt_scene PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gt_scene PUBLIC gt_materials glm::glm TBB::tbb)
 
-# toml++ is used header-only in the one file that includes it, so that floats are written with
-# std::to_chars (shortest round-trip form: 0.35, not 0.34999999999999998). Debian's compiled
-# libtomlplusplus is built without TOML_FLOAT_CHARCONV, which GCC 12 supports.
+# toml++ is used header-only in the two files that include it (the parser and the in-place
+# editor of scene files), so that floats are written with std::to_chars (shortest round-trip
+# form: 0.35, not 0.34999999999999998). Debian's compiled libtomlplusplus is built without
+# TOML_FLOAT_CHARCONV, which GCC 12 supports.
 target_include_directories(gt_scene PRIVATE
   $<TARGET_PROPERTY:tomlplusplus::tomlplusplus,INTERFACE_INCLUDE_DIRECTORIES>)
-set_source_files_properties(scene_parser.cpp PROPERTIES
+set_source_files_properties(scene_parser.cpp scene_file_edit.cpp PROPERTIES
   COMPILE_DEFINITIONS "TOML_HEADER_ONLY=1;TOML_FLOAT_CHARCONV=1;TOML_INT_CHARCONV=1")

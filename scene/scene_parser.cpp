@@ -26,11 +26,11 @@
 #include <unordered_map>
 #include <utility>
 
-#include <toml++/toml.h>
 #include <glm/geometric.hpp>
 
 #include "materials/colormap.h"
 #include "scene/filter_chain.h"
+#include "scene/toml_format.h"
 
 namespace gt::scene {
 namespace {
@@ -2164,12 +2164,8 @@ std::string toToml(const Scene& scene) {
                    {"colorbar", writeColorbar(scene.colorbar)},
                    {"lighting", writeLighting(scene.lighting)},
                    {"preview", writePreview(scene.preview)}};
-  // Basic strings only: toml++ 3.3 writes literal and multi-line strings that do not read back
-  // (parsing drops a leading newline, and a ''' inside ends the string early).
-  constexpr toml::format_flags kFlags =
-      toml::format_flags::allow_unicode_strings | toml::format_flags::indentation;
   std::ostringstream out;
-  out << toml::toml_formatter(root, kFlags) << '\n';
+  out << toml::toml_formatter(root, kTomlWriteFlags) << '\n';
   return out.str();
 }
 

@@ -18,6 +18,7 @@ gt_add_test(test_geometry_shapes SOURCES test_geometry_shapes.cpp LIBS gt_geomet
 gt_add_test(test_geometry_prisms SOURCES test_geometry_prisms.cpp LIBS gt_geometry)
 gt_add_test(test_quake SOURCES test_quake.cpp LIBS gt_scene)
 gt_add_test(test_scene_parser SOURCES test_scene_parser.cpp LIBS gt_scene)
+gt_add_test(test_scene_file_edit SOURCES test_scene_file_edit.cpp LIBS gt_scene)
 gt_add_test(test_print_units SOURCES test_print_units.cpp LIBS gt_tracer)
 gt_add_test(test_filters SOURCES test_filters.cpp LIBS gt_scene)
 gt_add_test(test_tracer SOURCES test_tracer.cpp LIBS gt_tracer)

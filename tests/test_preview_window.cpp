@@ -72,6 +72,13 @@ scene::Scene withoutSource(scene::Scene s) {
   return s;
 }
 
+std::string readFile(const fs::path& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
 // ------------------------------------------------------------------------------ no display
 
 TEST(WindowCamera, HorizontalDragTurnsTheEyeAboutUpThroughLookAt) {
@@ -223,20 +230,49 @@ TEST(WindowSave, SavedFilesReloadToTheSameParameters) {
     s.preview.ssao.method = scene::SsaoMethod::Thesis;
     s.data.time = 0.45;
     const fs::path out = dir.path / (std::string("saved-") + name);
-    saveScene(s, out);
+    const SavedScene written = saveScene(s, out, s.sourceText);
+    EXPECT_EQ(written.rewritten, "");
+    // The file's comments stay, in order, starting where they did.
+    std::istringstream lines(s.sourceText);
+    std::size_t at = 0;
+    for (std::string line; std::getline(lines, line);) {
+      if (line.rfind('#', 0) != 0) continue;
+      const std::size_t found = written.text.find(line + "\n", at);
+      ASSERT_NE(found, std::string::npos) << "lost '" << line << "'";
+      if (at == 0) {
+        EXPECT_EQ(found, 0u);
+      }
+      at = found + line.size();
+    }
     const scene::Scene back = scene::loadScene(out);
+    EXPECT_EQ(back.sourceText, written.text);
     EXPECT_EQ(scene::toToml(back), scene::toToml(s));  // readable when it fails
     EXPECT_EQ(withoutSource(back), withoutSource(s));
     EXPECT_FALSE(fs::exists(tracer::temporaryPathFor(out)));
     // And again: a saved file saves to the same bytes.
     const fs::path again = dir.path / (std::string("again-") + name);
-    saveScene(back, again);
+    saveScene(back, again, back.sourceText);
     std::ifstream f1(out), f2(again);
     std::stringstream t1, t2;
     t1 << f1.rdbuf();
     t2 << f2.rdbuf();
     EXPECT_EQ(t1.str(), t2.str());
   }
+}
+
+TEST(WindowSave, WithoutTheFileTextOrWhereItCannotBeEditedEveryKeyIsWritten) {
+  const TempDir dir;
+  const std::string text =
+      "# a print\nformat = 1\n[output]\nprint = { width = \"4in\", height = \"3in\", dpi = 80 }\n"
+      "[data]\ndims = [4, 4, 4]\n";
+  const fs::path out = dir.path / "print.toml";
+  scene::Scene s = scene::parseScene(text, out.string(), {}, dir.path);
+  s.output.width = 300;  // beside the print: the text cannot say it in place
+  const SavedScene written = saveScene(s, out, text);
+  EXPECT_NE(written.rewritten.find("output.width"), std::string::npos) << written.rewritten;
+  EXPECT_EQ(written.text, scene::toToml(s));
+  EXPECT_EQ(readFile(out), written.text);
+  EXPECT_EQ(saveScene(s, out).rewritten, "no file text to keep");
 }
 
 TEST(WindowSave, AnInvalidSceneIsNotWritten) {
@@ -349,13 +385,6 @@ std::string run(const std::string& command) {
   return out;
 }
 
-std::string readText(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 TEST(WindowUnderXvfb, LeftDragOrbitsAndCtrlSSavesTheCamera) {
   // Declared dependencies (scripts/install-deps.sh): missing ones fail, never skip.
   ASSERT_TRUE(onPath("Xvfb") && onPath("xdotool"))
@@ -367,16 +396,16 @@ TEST(WindowUnderXvfb, LeftDragOrbitsAndCtrlSSavesTheCamera) {
   const fs::path scenePath = dir.path / "window-test.toml";
   {
     std::ofstream f(scenePath);
-    f << "format = 1\n"
+    f << "# A hand-written scene: Ctrl+S keeps this comment.\nformat = 1\n"
          "[output]\nwidth = 320\nheight = 240\nsamples = 4\n"
-         "[camera]\nposition = [3000.0, -2000.0, 1500.0]\nlook_at = [450.0, 350.0, 250.0]\n"
-         "up = [0.0, 0.0, 1.0]\nfov = 40\n"
+         "[camera]\nposition = [3000.0, -2000.0, 1500.0]  # the eye\n"
+         "look_at = [450.0, 350.0, 250.0]\nup = [0.0, 0.0, 1.0]\nfov = 40  # degrees\n"
          "[data]\nsource = \"quake\"\ntime = 0.6\ndims = [10, 8, 6]\n"
          "[glyphs]\nshape = \"sphere\"\ntexture = \"diffuse\"\nscale = \"uniform\"\n"
          "[lighting.ao]\nsamples = 0\n";
   }
   const scene::Scene original = scene::loadScene(scenePath);
-  const std::string originalText = readText(scenePath);
+  const std::string originalText = readFile(scenePath);
 
   const fs::path log = dir.path / "glyphtrace.log";
   // In the sanitizer build, LeakSanitizer reports 2 x 56 bytes at the exit of any process that
@@ -392,7 +421,7 @@ TEST(WindowUnderXvfb, LeftDragOrbitsAndCtrlSSavesTheCamera) {
                              " timeout 30 xdotool search --sync --onlyvisible --name 'glyphtrace "
                              "preview: window-test.toml'"
                              " 2>/dev/null | head -n 1");
-  ASSERT_FALSE(id.empty()) << "no window appeared; log:\n" << readText(log);
+  ASSERT_FALSE(id.empty()) << "no window appeared; log:\n" << readFile(log);
   const std::string window = id.substr(0, id.find('\n'));
 
   // A 200-pixel drag to the right over the view (right of the 420-pixel panel), in steps.
@@ -416,15 +445,15 @@ TEST(WindowUnderXvfb, LeftDragOrbitsAndCtrlSSavesTheCamera) {
 
   // The save is an atomic rename: the file is either the old one or the new one.
   const auto end = std::chrono::steady_clock::now() + 20s;
-  while (readText(scenePath) == originalText && std::chrono::steady_clock::now() < end)
+  while (readFile(scenePath) == originalText && std::chrono::steady_clock::now() < end)
     std::this_thread::sleep_for(50ms);
-  ASSERT_NE(readText(scenePath), originalText) << "Ctrl+S saved nothing; log:\n" << readText(log);
+  ASSERT_NE(readFile(scenePath), originalText) << "Ctrl+S saved nothing; log:\n" << readFile(log);
 
   std::system((xdo + "key ctrl+q").c_str());
-  ASSERT_TRUE(app.wait(15s)) << "Ctrl+Q did not close the window; log:\n" << readText(log);
+  ASSERT_TRUE(app.wait(15s)) << "Ctrl+Q did not close the window; log:\n" << readFile(log);
   EXPECT_TRUE(WIFEXITED(app.status()) && WEXITSTATUS(app.status()) == 0)
       << "status " << app.status() << "; log:\n"
-      << readText(log);
+      << readFile(log);
 
   const scene::Scene saved = scene::loadScene(scenePath);
   const glm::dvec3 lookAt = *original.camera.lookAt;
@@ -440,7 +469,19 @@ TEST(WindowUnderXvfb, LeftDragOrbitsAndCtrlSSavesTheCamera) {
   scene::Scene expected = original;
   expected.camera.position = saved.camera.position;
   EXPECT_EQ(withoutSource(saved), withoutSource(expected));
-  EXPECT_NE(readText(log).find("saved"), std::string::npos) << readText(log);
+  EXPECT_NE(readFile(log).find("saved"), std::string::npos) << readFile(log);
+  // Only the position's value changed in the file; its comment and every other line stayed.
+  const std::string savedText = readFile(scenePath);
+  const std::string positionLine = "position = [3000.0, -2000.0, 1500.0]  # the eye\n";
+  const std::size_t at = originalText.find(positionLine);
+  ASSERT_NE(at, std::string::npos);
+  EXPECT_EQ(savedText.substr(0, at), originalText.substr(0, at));
+  const std::size_t lineEnd = savedText.find('\n', at);
+  ASSERT_NE(lineEnd, std::string::npos);
+  EXPECT_EQ(savedText.substr(lineEnd + 1), originalText.substr(at + positionLine.size()));
+  const std::string line = savedText.substr(at, lineEnd - at);
+  EXPECT_EQ(line.substr(0, 12), "position = [") << line;
+  EXPECT_EQ(line.substr(line.size() - 12), "]  # the eye") << line;
 }
 
 TEST(WindowUnderXvfb, NoDisplayFailsNamingDisplayAndOffscreen) {
@@ -451,8 +492,8 @@ TEST(WindowUnderXvfb, NoDisplayFailsNamingDisplayAndOffscreen) {
   Child app({GT_BINARY, "preview", scenePath.string()}, {"DISPLAY=", "WAYLAND_DISPLAY="}, log);
   ASSERT_TRUE(app.started());
   ASSERT_TRUE(app.wait(30s));
-  EXPECT_TRUE(WIFEXITED(app.status()) && WEXITSTATUS(app.status()) == 1) << readText(log);
-  const std::string text = readText(log);
+  EXPECT_TRUE(WIFEXITED(app.status()) && WEXITSTATUS(app.status()) == 1) << readFile(log);
+  const std::string text = readFile(log);
   EXPECT_NE(text.find("DISPLAY"), std::string::npos) << text;
   EXPECT_NE(text.find("--offscreen"), std::string::npos) << text;
 }
