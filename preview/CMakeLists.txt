@@ -17,7 +17,8 @@ set(GT_GLSL_SOURCES
   preview/shaders/ssao_hemisphere.frag
   preview/shaders/ssao_blur.frag
   preview/shaders/context.vert
-  preview/shaders/context.frag)
+  preview/shaders/context.frag
+  preview/shaders/display.frag)
 set(GT_GLSL_HEADER ${CMAKE_BINARY_DIR}/generated/preview/glsl_sources.h)
 list(TRANSFORM GT_GLSL_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/ OUTPUT_VARIABLE GT_GLSL_PATHS)
 # A ';' would split the command line: the script gets the list joined by ','.
@@ -42,5 +43,6 @@ target_link_libraries(gt_preview PRIVATE OpenImageIO::OpenImageIO)
 # which holds the GLFW and OpenGL 3 backends); only `glyphtrace preview` links it.
 find_package(glfw3 REQUIRED)
 pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
-add_library(gt_preview_window STATIC window.cpp window_model.cpp)
+add_library(gt_preview_window STATIC
+  window.cpp window_edits.cpp window_panels.cpp window_background.cpp window_model.cpp)
 target_link_libraries(gt_preview_window PUBLIC gt_preview PRIVATE glfw PkgConfig::IMGUI PkgConfig::EPOXY)
