@@ -2,8 +2,9 @@
 // and its base colour. The texture direction (the parameter called `normal` below, n in the
 // thesis) is the surface normal on smooth shapes and the axial projection of the hit point on
 // arrows, triglyphs and twigs (geometry/texture_direction.h; docs/rendering.md has the table);
-// the lighting never sees it. The GL preview will carry GLSL twins of these beside this file,
-// and will need each shape's TextureDirection() as well.
+// the lighting never sees it. The GL preview has GLSL twins of these beside this file
+// (materials/textures.glsl), and of each shape's TextureDirection() in
+// preview/shaders/shapes.glsl.
 //
 // | texture | thesis  | parameters                        |
 // |---------|---------|-----------------------------------|

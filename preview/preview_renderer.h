@@ -82,7 +82,7 @@ class PreviewRenderer {
   PreviewRenderer(const PreviewRenderer&) = delete;
   PreviewRenderer& operator=(const PreviewRenderer&) = delete;
 
-  // The glyphs (and, later, context objects) of a prepared frame; uploads them.
+  // The glyphs and context objects of a prepared frame; uploads them.
   void setFrame(const tracer::PreparedFrame& frame);
   // Draws the frame with `resolved`'s camera, shading and lighting into the renderer's own
   // framebuffer of (width · supersample) × (height · supersample); read() averages each

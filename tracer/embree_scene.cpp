@@ -569,7 +569,7 @@ EmbreeScene::EmbreeScene(const scene::GlyphSet& glyphs, const GlyphGeometryParam
   scene_ = rtcNewScene(device_);
   // No RTC_SCENE_FLAG_COMPACT: for user geometry its only effect is BVH4 instead of BVH8 on AVX
   // CPUs, which cost 15% of the primary and 20% of the AO throughput for 14 bytes per glyph;
-  // two-glyph leaves (above) save more than that (docs/performance.md).
+  // leaves of up to three glyphs (above) save more than that (docs/performance.md).
   rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_NONE);
   rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_MEDIUM);
 

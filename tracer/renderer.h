@@ -67,8 +67,8 @@ class Renderer {
   RenderStats render(TileSink& sink,
                      const std::function<void(const RenderProgress&)>& progress = {},
                      const std::atomic<bool>* cancel = nullptr) const;
-  // The same with a queue and reuse. An exception from the sink or `reuse` (a failed write)
-  // stops every worker and is rethrown here, after they have all finished.
+  // The same with the job's queue and skip test. An exception from the sink or `skip` (a
+  // failed write) stops every worker and is rethrown here, after they have all finished.
   RenderStats render(const RenderJob& job) const;
 
   // The tiles of this render, row-major; tile k of render() is tiles()[k].
