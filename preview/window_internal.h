@@ -29,7 +29,8 @@ using Clock = std::chrono::steady_clock;
 
 inline constexpr float kPanelWidth = 420.0f;  // the side panel, in screen coordinates
 inline constexpr double kDefaultPlayFps = 8.0;
-// The tracer render's size, and the preview's resolution, as fractions of the view.
+// The tracer render's size as a fraction of output.width x output.height, and the preview's
+// resolution as a fraction of its place in the window.
 inline constexpr const char* kRenderScaleNames[] = {"100 %", "50 %", "25 %"};
 inline constexpr double kRenderScales[] = {1.0, 0.5, 0.25};
 inline constexpr const char* kPreviewScaleNames[] = {"100 %", "50 %", "25 %"};

@@ -177,6 +177,31 @@ TEST(SceneFileEdit, InlineTablesAndMultiLineArraysAreEditedAsValues) {
   EXPECT_EQ(lines, expected);
 }
 
+TEST(SceneFileEdit, DottedKeysGetDottedKeysAndATableImpliedByItsSubTableGetsItsHeader) {
+  const std::string text =
+      "format = 1\n"
+      "camera.fov = 30  # dotted\n"
+      "data.dims = [4, 4, 4]\n"
+      "\n"
+      "[glyphs.arrow]  # [glyphs] itself is only implied\n"
+      "shaft_ratio = 0.2\n";
+  const fs::path file = fs::temp_directory_path() / "dotted.toml";
+  Scene s = parseScene(text, file.string(), {}, file.parent_path());
+  s.camera.lookAt = glm::dvec3(1.0, 2.0, 3.0);
+  s.glyphs.jitter = 0.25;
+  const std::vector<std::string> expected = {"format = 1",
+                                             "camera.fov = 30  # dotted",
+                                             "data.dims = [4, 4, 4]",
+                                             "camera.look_at = [ 1.0, 2.0, 3.0 ]",
+                                             "",
+                                             "[glyphs.arrow]  # [glyphs] itself is only implied",
+                                             "shaft_ratio = 0.2",
+                                             "",
+                                             "[glyphs]",
+                                             "jitter = 0.25"};
+  EXPECT_EQ(linesOf(edited(text, s, file)), expected);
+}
+
 TEST(SceneFileEdit, AnOptionalSetBackToItsDefaultLosesItsLine) {
   const std::string text =
       "format = 1\n"
