@@ -12,8 +12,16 @@
 // save) is in preview/window_model.h, testable without a display.
 #pragma once
 
+#include <atomic>
+#include <cstddef>
 #include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
 
+#include <glm/vec4.hpp>
+
+#include "frame/prepared_frame.h"
 #include "preview/gl_context.h"
 #include "scene/scene.h"
 
@@ -26,10 +34,26 @@ class WindowError : public GlError {
   using GlError::GlError;
 };
 
+// A ray-traced image of a frame, for the window's Render (Ctrl+R), shown beside the preview.
+struct TracedImage {
+  int width = 0, height = 0;
+  std::vector<glm::vec4> rgba;  // linear, premultiplied, row-major from the top row
+  double seconds = 0.0;
+  bool cancelled = false;
+  std::vector<std::string> warnings;  // e.g. legend text the font could not show
+};
+// Renders `frame` (its resolved output size) on `threads` threads; calls `progress(done,
+// total)` after each tile, from any thread, and stops early once `cancel` is set. The preview
+// does not link the tracer (docs/architecture.md): `glyphtrace preview` (tools/) passes one.
+using TraceFrame = std::function<TracedImage(
+    const frame::PreparedFrame& frame, int threads, const std::atomic<bool>& cancel,
+    const std::function<void(std::size_t done, std::size_t total)>& progress)>;
+
 struct WindowOptions {
   std::filesystem::path sceneFile;  // where Ctrl+S saves; shown in the title
   int width = 1280, height = 800;   // the window's initial size in screen coordinates
   bool quiet = false;               // no messages on stderr
+  TraceFrame trace;                 // empty: the window offers no tracer render
 };
 
 // Opens the window and runs until it is closed (or Ctrl+Q). `scene` is the scene as loaded

@@ -62,8 +62,7 @@ void FramePreparer::loop() {
         out.timestepCount = scene::makeDataSource(request.scene.data)->timestepCount();
         sequence = std::make_unique<frame::FrameSequence>(request.scene);
       }
-      out.frame =
-          std::make_shared<const frame::PreparedFrame>(sequence->prepare(request.timestep));
+      out.frame = std::make_shared<const frame::PreparedFrame>(sequence->prepare(request.timestep));
     } catch (const std::exception& e) {
       out.error = e.what();
       out.frame.reset();
@@ -78,32 +77,28 @@ void FramePreparer::loop() {
     wake_();
   }
 }
-std::thread startBackgroundRender(std::shared_ptr<const frame::PreparedFrame> frame,
+std::thread startBackgroundRender(TraceFrame trace,
+                                  std::shared_ptr<const frame::PreparedFrame> frame,
                                   std::shared_ptr<BackgroundRender> state, int threads,
                                   std::function<void()> wake) {
-  return std::thread(
-      [frame = std::move(frame), state = std::move(state), threads, wake = std::move(wake)] {
-        try {
-          tracer::RenderControl control;
-          control.threads = threads;
-          control.cancel = &state->cancel;
-          control.progress = [&state, &wake](const tracer::RenderProgress& p) {
-            state->tilesTotal = p.tilesTotal;
-            state->tilesDone = p.tilesDone;
-            wake();
-          };
-          tracer::RenderResult result = tracer::renderFrame(*frame, control);
-          const std::lock_guard lock(state->mutex);
-          state->film = std::move(result.film);
-          state->stats = result.stats;
-          state->warnings = std::move(result.warnings);
-        } catch (const std::exception& e) {
-          const std::lock_guard lock(state->mutex);
-          state->error = e.what();
-        }
-        state->finished = true;
-        wake();
-      });
+  return std::thread([trace = std::move(trace), frame = std::move(frame), state = std::move(state),
+                      threads, wake = std::move(wake)] {
+    try {
+      TracedImage image = trace(*frame, threads, state->cancel,
+                                [&state, &wake](std::size_t done, std::size_t total) {
+                                  state->tilesTotal = total;
+                                  state->tilesDone = done;
+                                  wake();
+                                });
+      const std::lock_guard lock(state->mutex);
+      state->image = std::move(image);
+    } catch (const std::exception& e) {
+      const std::lock_guard lock(state->mutex);
+      state->error = e.what();
+    }
+    state->finished = true;
+    wake();
+  });
 }
 
 }  // namespace gt::preview

@@ -1,7 +1,7 @@
 // What the preview window (preview/window.h) runs off its UI thread: FramePreparer prepares
 // frames (frame::FrameSequence) as the scene is edited, and a BackgroundRender is one
-// tracer::renderFrame shown beside the preview. Neither touches GL or GLFW: each reports through
-// a `wake` callback, with which the window wakes its event loop to poll them.
+// ray-traced image (WindowOptions::trace) shown beside the preview. Neither touches GL or GLFW:
+// each reports through a `wake` callback, with which the window wakes its event loop to poll them.
 #pragma once
 
 #include <atomic>
@@ -16,9 +16,9 @@
 #include <thread>
 #include <vector>
 
+#include "frame/prepared_frame.h"
+#include "preview/window.h"
 #include "scene/scene.h"
-#include "tracer/film.h"
-#include "tracer/pipeline.h"
 
 namespace gt::preview {
 
@@ -70,17 +70,16 @@ struct BackgroundRender {
   std::atomic<std::size_t> tilesDone{0}, tilesTotal{0};
   std::atomic<bool> cancel{false}, finished{false};
   std::mutex mutex;  // guards what follows until `finished` is set
-  std::unique_ptr<tracer::ImageFilm> film;
-  tracer::RenderStats stats;
-  std::vector<std::string> warnings;
+  std::optional<TracedImage> image;
   std::string error;
   int width = 0, height = 0, samples = 0;
   std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
 };
 
-// Starts tracer::renderFrame of `frame` on `threads` threads, filling in `state` (`wake` after
-// each tile and at the end); join the thread once state->finished is set.
-std::thread startBackgroundRender(std::shared_ptr<const frame::PreparedFrame> frame,
+// Starts `trace` of `frame` on `threads` threads, filling in `state` (`wake` after each tile and
+// at the end); join the thread once state->finished is set.
+std::thread startBackgroundRender(TraceFrame trace,
+                                  std::shared_ptr<const frame::PreparedFrame> frame,
                                   std::shared_ptr<BackgroundRender> state, int threads,
                                   std::function<void()> wake);
 

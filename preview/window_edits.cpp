@@ -190,6 +190,10 @@ void Window::save(const fs::path& path) {
 }
 
 void Window::startRender() {
+  if (!options_.trace) {
+    setStatus("render: this window has no tracer", true);
+    return;
+  }
   if (render_ && !render_->finished) return;
   if (!frame_ || preparer_->busy()) {
     renderQueued_ = true;  // starts when the frame being prepared arrives
@@ -210,8 +214,8 @@ void Window::startRender() {
   render_ = state;
   const int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency() - 1));
   // One core left to the window.
-  renderThread_ =
-      startBackgroundRender(std::move(job), state, threads, [] { glfwPostEmptyEvent(); });
+  renderThread_ = startBackgroundRender(options_.trace, std::move(job), state, threads,
+                                        [] { glfwPostEmptyEvent(); });
 
   setStatus("rendering " + std::to_string(out.width) + " x " + std::to_string(out.height) + ", " +
                 std::to_string(out.samples) + " samples per pixel",
@@ -235,41 +239,32 @@ void Window::pollRender() {
     setStatus("render: " + render_->error, true);
     return;
   }
-  if (render_->stats.cancelled || !render_->film) {
+  if (!render_->image || render_->image->cancelled) {
     setStatus("render cancelled", false);
     return;
   }
-  const tracer::ImageFilm& film = *render_->film;
-  std::vector<float> pixels(static_cast<std::size_t>(film.width()) * film.height() * 4);
-  for (int y = 0; y < film.height(); ++y)
-    for (int x = 0; x < film.width(); ++x) {
-      const glm::vec4& c = film.at(x, y).rgba;
-      float* p = &pixels[(static_cast<std::size_t>(y) * film.width() + x) * 4];
-      p[0] = c.r;
-      p[1] = c.g;
-      p[2] = c.b;
-      p[3] = c.a;
-    }
+  const TracedImage& image = *render_->image;
   if (gl_.renderTexture == 0) glGenTextures(1, &gl_.renderTexture);
   glBindTexture(GL_TEXTURE_2D, gl_.renderTexture);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, film.width(), film.height(), 0, GL_RGBA, GL_FLOAT,
-               pixels.data());
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, image.width, image.height, 0, GL_RGBA, GL_FLOAT,
+               image.rgba.data());
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
   glBindTexture(GL_TEXTURE_2D, 0);
-  renderWidth_ = film.width();
-  renderHeight_ = film.height();
+  renderWidth_ = image.width;
+  renderHeight_ = image.height;
   showRender_ = true;
   char summary[160];
   std::snprintf(summary, sizeof summary, "render: %d x %d, %d spp, %.2f s", render_->width,
-                render_->height, render_->samples, render_->stats.seconds);
+                render_->height, render_->samples, image.seconds);
   renderSummary_ = summary;
   std::string text = summary;
-  for (const std::string& w : render_->warnings) text += "; warning: " + w;
+  for (const std::string& w : image.warnings) text += "; warning: " + w;
   setStatus(text, false);
+  if (!options_.quiet) std::fprintf(stderr, "glyphtrace: %s\n", text.c_str());
 }
 
 }  // namespace gt::preview::ui

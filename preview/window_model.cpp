@@ -8,9 +8,9 @@
 #include <glm/geometric.hpp>
 #include <glm/trigonometric.hpp>
 
+#include "scene/output_file.h"
 #include "scene/scene_file_edit.h"
 #include "scene/scene_parser.h"
-#include "tracer/image_output.h"
 
 namespace gt::preview {
 namespace fs = std::filesystem;
@@ -202,7 +202,7 @@ SavedScene saveScene(const scene::Scene& scene, const fs::path& path, const std:
       out.rewritten = e.what();
     }
   }
-  tracer::writeTextFile(path, out.text);
+  scene::writeTextFile(path, out.text);
   return out;
 }
 

@@ -71,8 +71,8 @@ struct SavedScene {
   std::string rewritten;  // why the whole scene was written (toToml); empty: only changed keys
 };
 
-// Writes `scene` to `path` atomically (tracer::writeTextFile), after checking that it parses
-// back (validated); throws scene::SceneError (nothing written) or tracer::OutputError. With
+// Writes `scene` to `path` atomically (scene::writeTextFile), after checking that it parses
+// back (validated); throws scene::SceneError (nothing written) or scene::OutputError. With
 // `fileText`, the text the scene was loaded from (or last saved as), the file keeps that text:
 // only the keys whose values changed are edited (scene::editSceneText), so comments, order and
 // untouched values stay byte for byte. Without it, or where editSceneText cannot, the file is

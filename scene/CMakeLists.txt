@@ -1,5 +1,6 @@
 add_library(gt_scene STATIC
   scene.cpp
+  output_file.cpp
   tick_format.cpp
   scene_parser.cpp
   scene_file_edit.cpp

@@ -55,3 +55,10 @@ add_test(NAME Install.RendersFromThePrefix
           -DSCENE=${PROJECT_SOURCE_DIR}/examples/quake.toml
           -P ${CMAKE_CURRENT_SOURCE_DIR}/install_check.cmake)
 set_tests_properties(Install.RendersFromThePrefix PROPERTIES TIMEOUT 300)
+
+# The layers (docs/architecture.md): the preview's libraries link no tracer, so a program built
+# on them alone (test_preview_window links gt_preview_window and nothing else of ours) loads
+# neither Embree nor MPI nor OpenSSL.
+add_test(NAME Layers.ThePreviewLinksNoTracer
+  COMMAND sh -c "ldd \"$1\" | grep -E 'libembree|libmpi|libcrypto' && exit 1 || exit 0" sh
+          $<TARGET_FILE:test_preview_window>)

@@ -248,7 +248,7 @@ TEST(WindowSave, SavedFilesReloadToTheSameParameters) {
     EXPECT_EQ(back.sourceText, written.text);
     EXPECT_EQ(scene::toToml(back), scene::toToml(s));  // readable when it fails
     EXPECT_EQ(withoutSource(back), withoutSource(s));
-    EXPECT_FALSE(fs::exists(tracer::temporaryPathFor(out)));
+    EXPECT_FALSE(fs::exists(scene::temporaryPathFor(out)));
     // And again: a saved file saves to the same bytes.
     const fs::path again = dir.path / (std::string("again-") + name);
     saveScene(back, again, back.sourceText);
@@ -383,6 +383,43 @@ std::string run(const std::string& command) {
   while (std::fgets(buffer, sizeof buffer, pipe) != nullptr) out += buffer;
   pclose(pipe);
   return out;
+}
+
+// Ctrl+R ray-traces the frame beside the preview: the tracer reaches the window as the callback
+// that `glyphtrace preview` passes in (the preview's libraries do not link the tracer).
+TEST(WindowUnderXvfb, CtrlRRendersWithTheTracer) {
+  ASSERT_TRUE(onPath("Xvfb") && onPath("xdotool"))
+      << "needs Xvfb and xdotool (Debian: xvfb, xdotool); run scripts/install-deps.sh";
+  const TempDir dir;
+  const VirtualDisplay display(dir.path);
+  ASSERT_GE(display.number, 0) << "no Xvfb display could be started";
+  const fs::path scenePath = dir.path / "render-test.toml";
+  {
+    std::ofstream f(scenePath);
+    f << "format = 1\n[output]\nwidth = 160\nheight = 120\nsamples = 1\n"
+         "[data]\nsource = \"quake\"\ntime = 0.6\ndims = [8, 6, 4]\n"
+         "[lighting.ao]\nsamples = 1\n";
+  }
+  const fs::path log = dir.path / "glyphtrace.log";
+  Child app({GT_BINARY, "preview", scenePath.string()},
+            {"DISPLAY=" + display.name(), "LSAN_OPTIONS=detect_leaks=0"}, log);
+  ASSERT_TRUE(app.started());
+  const std::string xdo = "DISPLAY=" + display.name() + " xdotool ";
+  const std::string id = run("DISPLAY=" + display.name() +
+                             " timeout 30 xdotool search --sync --onlyvisible --name 'glyphtrace "
+                             "preview: render-test.toml' 2>/dev/null | head -n 1");
+  ASSERT_FALSE(id.empty()) << "no window appeared; log:\n" << readFile(log);
+  std::this_thread::sleep_for(500ms);
+  ASSERT_EQ(std::system((xdo + "key ctrl+r").c_str()), 0);
+  const auto end = std::chrono::steady_clock::now() + 120s;
+  while (readFile(log).find("glyphtrace: render: ") == std::string::npos &&
+         std::chrono::steady_clock::now() < end)
+    std::this_thread::sleep_for(100ms);
+  const std::string text = readFile(log);
+  std::system((xdo + "key ctrl+q").c_str());
+  EXPECT_TRUE(app.wait(15s)) << "Ctrl+Q did not close the window; log:\n" << readFile(log);
+  EXPECT_NE(text.find("glyphtrace: render: "), std::string::npos) << "no render; log:\n" << text;
+  EXPECT_EQ(text.find("no tracer"), std::string::npos) << text;
 }
 
 TEST(WindowUnderXvfb, LeftDragOrbitsAndCtrlSSavesTheCamera) {

@@ -31,7 +31,7 @@ int runCompare(const CompareOptions& o) {
     tracer::checkOutputWritable(figurePath);
     const scene::PixelType pixelType =
         tracer::resolvePixelType(tracer::formatForPath(figurePath), scene::PixelType::Auto);
-    if (!o.json.empty()) tracer::checkFileWritable(fs::absolute(o.json));
+    if (!o.json.empty()) scene::checkFileWritable(fs::absolute(o.json));
     scene.output.file = figurePath;
 
     const frame::PreparedFrame frame = frame::prepareFrame(scene);
@@ -49,7 +49,7 @@ int runCompare(const CompareOptions& o) {
     tracer::OutputOptions output;
     output.pixelType = pixelType;
     tracer::writeImage(figurePath, *figure.film, output, metadata);
-    if (!o.json.empty()) tracer::writeTextFile(fs::absolute(o.json), toJson(metrics));
+    if (!o.json.empty()) scene::writeTextFile(fs::absolute(o.json), toJson(metrics));
     if (!o.quiet) {
       std::fputs(summaryText(metrics).c_str(), stdout);
       for (const std::string& w : figure.warnings)

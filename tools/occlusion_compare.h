@@ -23,7 +23,7 @@
 //   const tools::OcclusionRenders r = tools::renderOcclusionPair(frame, 2, control);
 //   const tools::OcclusionMetrics m = tools::compareOcclusion(r);
 //   tracer::writeImage("report.png", *tools::comparisonFigure(r, m).film, {}, metadata);
-//   tracer::writeTextFile("metrics.json", tools::toJson(m));
+//   scene::writeTextFile("metrics.json", tools::toJson(m));
 #pragma once
 
 #include <cstddef>

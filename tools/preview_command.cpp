@@ -1,8 +1,10 @@
 #include "tools/preview_command.h"
 
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 
 #include "preview/gl_context.h"
 #include "preview/preview_renderer.h"
@@ -31,6 +33,32 @@ tracer::ImageFilm filmOf(const preview::PreviewImage& image) {
   return film;
 }
 
+// The window's Render (Ctrl+R): the tracer, which the preview library does not link.
+preview::TracedImage traceForWindow(const frame::PreparedFrame& frame, int threads,
+                                    const std::atomic<bool>& cancel,
+                                    const std::function<void(std::size_t, std::size_t)>& progress) {
+  tracer::RenderControl control;
+  control.threads = threads;
+  control.cancel = &cancel;
+  control.progress = [&progress](const tracer::RenderProgress& p) {
+    progress(p.tilesDone, p.tilesTotal);
+  };
+  tracer::RenderResult result = tracer::renderFrame(frame, control);
+  preview::TracedImage image;
+  image.seconds = result.stats.seconds;
+  image.cancelled = result.stats.cancelled;
+  image.warnings = std::move(result.warnings);
+  if (result.film && !image.cancelled) {
+    const tracer::ImageFilm& film = *result.film;
+    image.width = film.width();
+    image.height = film.height();
+    image.rgba.reserve(static_cast<std::size_t>(image.width) * image.height);
+    for (int y = 0; y < film.height(); ++y)
+      for (int x = 0; x < film.width(); ++x) image.rgba.push_back(film.at(x, y).rgba);
+  }
+  return image;
+}
+
 }  // namespace
 
 int runPreview(const PreviewOptions& o) {
@@ -42,6 +70,7 @@ int runPreview(const PreviewOptions& o) {
     scene::Scene scene = scene::loadScene(o.scene, overrides);
     if (o.offscreen.empty()) {
       preview::WindowOptions window;
+      window.trace = traceForWindow;
       window.sceneFile = fs::absolute(o.scene);
       window.quiet = o.quiet;
       return preview::runWindow(scene, window);

@@ -158,7 +158,7 @@ int renderOnRank(const RenderOptions& o, tracer::MpiSession* mpi, int rank, int 
     const fs::path outputPath = scene.output.file;
     tracer::checkOutputWritable(outputPath);
     if (scene.colorbar.enabled && scene.colorbar.svg)
-      tracer::checkFileWritable(*scene.colorbar.svg);
+      scene::checkFileWritable(*scene.colorbar.svg);
     tracer::resolvePixelType(tracer::formatForPath(outputPath), scene.output.pixelType);
 
     tracer::RenderControl control;
@@ -280,7 +280,7 @@ int renderOnRank(const RenderOptions& o, tracer::MpiSession* mpi, int rank, int 
       for (const std::string& w : result.warnings)
         std::fprintf(stderr, "glyphtrace: warning: colorbar: %s\n", w.c_str());
       if (frame.resolved.colorbar.svg) {
-        tracer::writeTextFile(*frame.resolved.colorbar.svg, tracer::colorbarSvgFor(frame));
+        scene::writeTextFile(*frame.resolved.colorbar.svg, tracer::colorbarSvgFor(frame));
         if (!quiet)
           std::fprintf(stderr, "glyphtrace: wrote %s\n", frame.resolved.colorbar.svg->c_str());
       }

@@ -37,15 +37,13 @@ OIIO_NAMESPACE_BEGIN
 class ImageSpec;  // OpenImageIO/imageio.h, which only readMetadata's callers need
 OIIO_NAMESPACE_END
 
+#include "scene/output_file.h"
 #include "scene/scene.h"
 #include "tracer/film.h"
 
 namespace gt::tracer {
 
-class OutputError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+using scene::OutputError;  // scene/output_file.h: the error of every output file
 
 enum class ImageFormat { Png, Tiff, Exr };
 
@@ -58,8 +56,6 @@ scene::PixelType resolvePixelType(ImageFormat format, scene::PixelType requested
 // Fails early (before rendering) when the output cannot be written: missing folder, a folder
 // in the way, no write permission, or an unsupported extension.
 void checkOutputWritable(const std::filesystem::path& path);
-// The same checks for any file (no image format): the folder exists and is writable.
-void checkFileWritable(const std::filesystem::path& path);
 
 struct ImageMetadata {
   std::string version;
@@ -167,12 +163,5 @@ std::vector<unsigned char> encodeForFile(const std::filesystem::path& path,
 // A whole film through ImageWriter.
 void writeImage(const std::filesystem::path& path, const ImageFilm& film,
                 const OutputOptions& options, const ImageMetadata& metadata);
-
-// The temporary name used while writing `path` (same folder, same extension).
-std::filesystem::path temporaryPathFor(const std::filesystem::path& path);
-
-// Writes `text` (e.g. an SVG legend) to a temporary file beside `path` and renames it into
-// place, so a failure never leaves a half-written file; throws OutputError naming the path.
-void writeTextFile(const std::filesystem::path& path, const std::string& text);
 
 }  // namespace gt::tracer
