@@ -1,7 +1,9 @@
-// Shared by the text readers (scene/table_reader.cpp, scene/vtk_reader.cpp): a whole file in
-// one buffer, and lists of names for messages.
+// Shared by the text readers (scene/table_reader.cpp, scene/vtk_reader.cpp) and the image
+// metadata parsers (tracer/image_output.cpp, tracer/verify.cpp): a whole file in one buffer,
+// its lines, and lists of names for messages.
 #pragma once
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -9,6 +11,7 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "scene/field_reader.h"
 
@@ -35,6 +38,18 @@ inline FileBuffer readWholeFile(const std::filesystem::path& path) {
     throw DataError(path.string() + ": read failed after " + std::to_string(in.gcount()) + " of " +
                     std::to_string(size) + " bytes");
   return buffer;
+}
+
+// The lines of `text`, without their '\n'; a text ending in '\n' ends in an empty line.
+inline std::vector<std::string> splitLines(std::string_view text) {
+  std::vector<std::string> lines;
+  std::size_t begin = 0;
+  while (begin <= text.size()) {
+    const std::size_t end = std::min(text.find('\n', begin), text.size());
+    lines.emplace_back(text.substr(begin, end - begin));
+    begin = end + 1;
+  }
+  return lines;
 }
 
 // "a, b, c".

@@ -23,6 +23,7 @@
 #include <glm/common.hpp>
 
 #include "materials/colormap.h"
+#include "scene/text_input.h"
 
 namespace gt::tracer {
 namespace fs = std::filesystem;
@@ -98,17 +99,6 @@ bool isKey(std::string_view s) {
   });
 }
 
-std::vector<std::string> linesOf(const std::string& text) {
-  std::vector<std::string> lines;
-  std::size_t begin = 0;
-  while (begin <= text.size()) {
-    const std::size_t end = std::min(text.find('\n', begin), text.size());
-    lines.push_back(text.substr(begin, end - begin));
-    begin = end + 1;
-  }
-  return lines;
-}
-
 std::uint64_t parseSeed(const std::string& text) {
   std::uint64_t seed = 0;
   const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), seed);
@@ -125,7 +115,7 @@ std::optional<ImageMetadata> fromDescription(const std::string& text) {
   if (at == std::string::npos) return std::nullopt;
   ImageMetadata m;
   m.resolvedScene = text.substr(at + marker.size());
-  const std::vector<std::string> lines = linesOf(text.substr(0, at));
+  const std::vector<std::string> lines = scene::text::splitLines(text.substr(0, at));
   m.version = lines.front().substr(kBlockHead.size());
   std::vector<std::pair<std::string, std::string>> values;
   for (std::size_t i = 1; i < lines.size(); ++i) {

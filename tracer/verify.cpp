@@ -21,6 +21,7 @@
 #include <glm/vec2.hpp>
 
 #include "scene/scene_parser.h"
+#include "scene/text_input.h"
 #include "tracer/pipeline.h"
 #include "tracer/tile_queue.h"
 
@@ -39,17 +40,6 @@ constexpr std::size_t kTileRowsInFlight = 2;
 // Significant digits that tell neighbouring 8- and 16-bit codes apart (1/65535 ≈ 1.5e-5).
 constexpr int kIntegerCodeDigits = 7;
 constexpr std::size_t kValueText = 64;  // room for any value printed below
-
-std::vector<std::string> linesOf(const std::string& text) {
-  std::vector<std::string> lines;
-  std::size_t begin = 0;
-  while (begin <= text.size()) {
-    const std::size_t end = std::min(text.find('\n', begin), text.size());
-    lines.push_back(text.substr(begin, end - begin));
-    begin = end + 1;
-  }
-  return lines;
-}
 
 const char* formatNameOf(ImageFormat format) {
   switch (format) {
@@ -361,7 +351,7 @@ class TileComparer final : public TileSink {
 std::vector<DataFileRecord> parseDataFiles(const std::string& text, const fs::path& image) {
   std::vector<DataFileRecord> files;
   if (text.empty()) return files;
-  const std::vector<std::string> lines = linesOf(text);
+  const std::vector<std::string> lines = scene::text::splitLines(text);
   for (std::size_t i = 0; i < lines.size(); ++i) {
     const std::string& line = lines[i];
     if (line.empty()) continue;
