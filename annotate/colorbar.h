@@ -4,7 +4,7 @@
 //
 // The keys of a scene's [colorbar] table, their defaults, ranges and meaning are documented in
 // docs/scene-format.md; tracer/pipeline.cpp maps them onto ColorbarSpec. The spec's other fields
-// have no scene key: programs set them (the SSAO comparison figure, preview/occlusion_compare).
+// have no scene key: programs set them (the SSAO comparison figure, tools/occlusion_compare).
 // Every size is a fraction of the image, so a legend looks the same on a preview and on a
 // 20,000-pixel poster; pixel minimums keep it legible on small images.
 //

@@ -92,7 +92,7 @@ std::vector<fs::path> dataFilesOf(const Scene& resolved) {
       files.push_back(plane.image);
     } else if (plane.kind == PlaneKind::Fault) {
       // The fault's own series at the timestep nearest the frame's time, held at its ends
-      // (tracer/context.cpp).
+      // (frame/context.cpp).
       const std::unique_ptr<FieldReader> reader = makeFieldReader(plane.data);
       const auto count = static_cast<std::int64_t>(reader->timestepCount());
       const std::int64_t k = std::clamp<std::int64_t>(

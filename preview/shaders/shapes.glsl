@@ -37,7 +37,7 @@ const float GT_NO_EDGE = 1e30;  // GtHit.edge of shapes without edges
 // geometry::kPoleBand (texture_direction.h).
 const float GT_POLE_BAND = 1e-5;
 
-// tracer::GlyphGeometryParams, as uniforms.
+// frame::GlyphGeometryParams, as uniforms.
 uniform float uEllipsoidRatio;
 uniform float uCometHeadRatio;
 uniform float uArrowShaftRatio;
