@@ -97,7 +97,7 @@
 #include <glm/trigonometric.hpp>
 #include <glm/vec3.hpp>
 
-#include "scene/filters.h"
+#include "scene/scene_defaults.h"
 #include "scene/quake_source.h"
 #include "scene/scene.h"
 #include "scene/scene_parser.h"
@@ -159,7 +159,7 @@ constexpr int kQuickSmallSize = 1024, kQuickLargeSize = 2048;
 // 3 % of the print's 33,376 tiles: a 95 % interval of about ±4 % on the render time, for 8 s of
 // rendering.
 constexpr int kDefaultSampleTiles = 1000;
-// The print's camera: from the default framing's direction (scene/filters.cpp, kDefaultViewFrom),
+// The print's camera: from the default framing's direction (scene/scene_defaults.cpp, kDefaultViewFrom),
 // with its margin, but fitted to the grid's box rather than to the box's bounding sphere.
 const glm::dvec3 kViewFrom{-1.0, -2.0, 1.2};
 constexpr double kFramingMargin = 1.08;

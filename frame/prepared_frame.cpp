@@ -4,6 +4,8 @@
 
 #include <glm/common.hpp>
 
+#include "scene/scene_defaults.h"
+
 namespace gt::frame {
 
 FrameSequence::FrameSequence(const scene::Scene& scene) : scene_(scene), chain_(scene) {}

@@ -8,8 +8,9 @@
 #include <vector>
 
 #include "frame/context.h"
+#include "scene/field_stats.h"
 #include "scene/filter_chain.h"
-#include "scene/filters.h"
+#include "scene/glyph_builder.h"
 #include "scene/glyph_set.h"
 #include "scene/scene.h"
 #include "scene/vector_field.h"

@@ -14,7 +14,10 @@ add_library(gt_scene STATIC
   vtk_reader.cpp
   table_reader.cpp
   quake_source.cpp
-  filters.cpp
+  field_stats.cpp
+  scene_defaults.cpp
+  depth_cue.cpp
+  glyph_builder.cpp
   visibility_functions.cpp
   derived_fields.cpp
   glyph_set.cpp)

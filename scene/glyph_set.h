@@ -1,5 +1,5 @@
 // The glyph set: one record per drawn glyph, structure-of-arrays, built from a vector field by
-// the filters in scene/filters.h. The tracer and the GL preview both consume it.
+// the filters in scene/glyph_builder.h. The tracer and the GL preview both consume it.
 //
 // 28 bytes per glyph: centre (3 floats), direction (octahedral, 2 × 16 bits), size, magnitude
 // and colour. The colour is the filters' final word on the glyph's look: the colormap of its

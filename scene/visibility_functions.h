@@ -1,6 +1,6 @@
 // Visibility functions beyond the smooth operators, and colour jitter: pure per-glyph functions
 // of the thesis's §2.5.2 (Bézier editor), §2.5.3 (linear history), §2.5.4 (orientation
-// difference) and §3.4 (colour jitter). §2.5.1's operators live in scene/filters.h.
+// difference) and §3.4 (colour jitter). §2.5.1's operators live in scene/glyph_builder.h.
 //
 // Every visibility function returns a value in [0, 1] (§2.6: "one scalar value of visibility in
 // the range 0 to 1"); a non-finite input or result gives 0, i.e. the glyph is not drawn, which is
@@ -164,7 +164,7 @@ float orientationDifferenceVisibility(const glm::vec3& previous, const glm::vec3
 // §3.4 used a linear congruential generator seeded with the position; we hash instead
 // (splitmix64), because an LCG's first output is an affine function of its seed, so glyphs in
 // a row would get brightnesses in arithmetic progression (stripes) rather than noise. The hash
-// stream differs from jitterOffset's (scene/filters.h), so a glyph's brightness does not
+// stream differs from jitterOffset's (scene/glyph_builder.h), so a glyph's brightness does not
 // follow its position offset.
 
 inline constexpr double kColorJitterMaxAmount = 1.0;  // keeps the factor >= 0

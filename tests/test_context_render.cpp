@@ -21,7 +21,8 @@
 
 #include "geometry/isosurface.h"
 #include "materials/colormap.h"
-#include "scene/filters.h"
+#include "scene/depth_cue.h"
+#include "scene/glyph_builder.h"
 #include "scene/scene_parser.h"
 #include "tracer/camera.h"
 #include "frame/context.h"

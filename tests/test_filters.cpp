@@ -1,6 +1,7 @@
-// Tests for the filter stage (scene/filters.h): visibility mappings, jitter, glyph building,
-// field statistics and data-dependent defaults. Expectations are derived independently (double
-// precision formulas, a hand-written pinhole camera), never copied from the implementation.
+// Tests for the filter stage (scene/field_stats.h, scene/scene_defaults.h, scene/glyph_builder.h):
+// visibility mappings, jitter, glyph building, field statistics and data-dependent defaults.
+// Expectations are derived independently (double precision formulas, a hand-written pinhole
+// camera), never copied from the implementation.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -18,9 +19,11 @@
 #include <glm/vec3.hpp>
 
 #include "materials/colormap.h"
-#include "scene/filters.h"
+#include "scene/field_stats.h"
+#include "scene/glyph_builder.h"
 #include "scene/glyph_set.h"
 #include "scene/scene.h"
+#include "scene/scene_defaults.h"
 #include "scene/vector_field.h"
 
 namespace gt::scene {

@@ -33,7 +33,7 @@
 #include "preview/glyph_buffer.h"
 #include "preview/image_metrics.h"
 #include "preview/preview_renderer.h"
-#include "scene/filters.h"
+#include "scene/depth_cue.h"
 #include "tracer/camera.h"
 #include "tracer/embree_scene.h"
 #include "tracer/pipeline.h"

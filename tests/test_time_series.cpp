@@ -11,7 +11,7 @@
 #include "scene/data_source.h"
 #include "scene/field_reader.h"
 #include "scene/filter_chain.h"
-#include "scene/filters.h"
+#include "scene/field_stats.h"
 #include "scene/quake_source.h"
 #include "scene/time_series.h"
 

@@ -24,7 +24,7 @@
 #include <glm/vector_relational.hpp>
 
 #include "scene/derived_fields.h"
-#include "scene/filters.h"
+#include "scene/glyph_builder.h"
 #include "scene/vector_field.h"
 #include "scene/visibility_functions.h"
 

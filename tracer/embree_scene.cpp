@@ -19,7 +19,6 @@
 #include "geometry/square.h"
 #include "geometry/triglyph.h"
 #include "geometry/twig.h"
-#include "scene/filters.h"
 
 namespace gt::tracer {
 namespace {

@@ -9,7 +9,8 @@
 #include <glm/geometric.hpp>
 
 #include "geometry/frame.h"
-#include "scene/filters.h"
+#include "scene/depth_cue.h"
+#include "scene/glyph_builder.h"
 
 namespace gt::tracer {
 namespace {

@@ -14,7 +14,6 @@
 
 #include "frame/prepared_frame.h"
 #include "scene/filter_chain.h"
-#include "scene/filters.h"
 #include "scene/glyph_set.h"
 #include "scene/scene.h"
 #include "scene/vector_field.h"

@@ -1,0 +1,182 @@
+#include "scene/glyph_builder.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <glm/geometric.hpp>
+
+#include "materials/colormap.h"
+#include "scene/depth_cue.h"
+#include "scene/field_stats.h"
+#include "scene/visibility_functions.h"
+
+namespace gt::scene {
+namespace {
+
+std::uint64_t splitmix(std::uint64_t z) {
+  z += 0x9e3779b97f4a7c15ULL;
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+
+double unitFromBits(std::uint64_t bits) {
+  return static_cast<double>(bits >> 11) * 0x1p-53;  // 53 random bits in [0, 1)
+}
+
+}  // namespace
+
+float visibility(ScaleMapping mapping, float scaleFactor, float normalizedMagnitude) {
+  const float s = scaleFactor;
+  const float x = std::max(normalizedMagnitude, 0.0f);
+  float v = 1.0f;
+  switch (mapping) {
+    case ScaleMapping::Linear:
+      v = s * x;
+      break;
+    case ScaleMapping::Power:
+      v = std::pow(x, s);
+      break;
+    case ScaleMapping::Exponential: {
+      // In double, and for s > 0 as e^{s(x−1)}·(1 − e^{−sx})/(1 − e^{−s}): e^s overflows float
+      // for s > 88.7, which made every x below 1 come out as 0 or 1.
+      const double sd = s;
+      const double xd = x;
+      v = sd > 0.0 ? static_cast<float>(std::exp(sd * (xd - 1.0)) *
+                                        (std::expm1(-sd * xd) / std::expm1(-sd)))
+                   : static_cast<float>(std::expm1(sd * xd) / std::expm1(sd));
+      break;
+    }
+    case ScaleMapping::Log:
+      v = std::log1p(s * x) / std::log1p(s);
+      break;
+    case ScaleMapping::Uniform:
+    // The curve and the temporal functions need more than x (control points, history):
+    // buildGlyphs evaluates them itself (scene/visibility_functions.h) and never asks here.
+    case ScaleMapping::Bezier:
+    case ScaleMapping::LinearHistory:
+    case ScaleMapping::OrientationDifference:
+      v = 1.0f;
+      break;
+  }
+  return std::isfinite(v) ? std::clamp(v, 0.0f, 1.0f) : 1.0f;
+}
+
+glm::vec3 jitterOffset(std::uint64_t pointIndex, std::uint64_t seed, const glm::dvec3& spacing,
+                       double amount) {
+  const std::uint64_t h0 = splitmix(seed ^ splitmix(pointIndex));
+  const std::uint64_t h1 = splitmix(h0);
+  const std::uint64_t h2 = splitmix(h1);
+  const glm::dvec3 u(unitFromBits(h0), unitFromBits(h1), unitFromBits(h2));
+  return glm::vec3((2.0 * u - 1.0) * amount * spacing);
+}
+
+materials::ColorMapping colorMappingFor(const Scene& resolved) {
+  const GlyphSettings& g = resolved.glyphs;
+  materials::ColorMapping m;
+  if (g.color) {
+    m.constant = materials::srgbToLinear(glm::vec3(*g.color));
+    return m;
+  }
+  const glm::dvec2 range = g.colorRange.value_or(glm::dvec2(0.0, 1.0));
+  m.colormap = &materials::Colormap::byName(g.colormap);
+  m.lo = static_cast<float>(range.x);
+  m.hi = static_cast<float>(range.y);
+  return m;
+}
+
+GlyphSet buildGlyphs(const Scene& scene, const VectorField& field, GlyphBuildReport* report,
+                     std::vector<std::uint32_t>* sourceIndex) {
+  return buildGlyphs(scene, magnitudesOf(field), report, sourceIndex);
+}
+
+GlyphSet buildGlyphs(const Scene& scene, const FilteredField& frame, GlyphBuildReport* report,
+                     std::vector<std::uint32_t>* sourceIndex) {
+  const VectorField& field = frame.field;
+  const GlyphSettings& g = scene.glyphs;
+  const float baseSize = static_cast<float>(g.size.value_or(1.0));
+  const double magMax = g.magnitudeMax.value_or(1.0);
+  const bool jitter = g.jitter > 0.0 && field.grid.has_value();
+  const bool colorJitter = g.colorJitter.amount > 0.0;
+  const materials::ColorMapping coloring = colorMappingFor(scene);
+  const bool opacityFromVisibility = g.visibilityTo != VisibilityTarget::Scale;
+  const float constantOpacity = static_cast<float>(g.opacity);
+  // §3.5's fog of science: opacity falls off with the glyph's distance from the camera.
+  const DepthCueSettings& fog = scene.lighting.fog;
+  const glm::dvec3 eye = scene.camera.position.value_or(glm::dvec3(0.0));
+  const auto fogAt = [&](const glm::vec3& p) {
+    return fog.enabled ? depthCueFactor(fog, glm::length(glm::dvec3(p) - eye)) : 1.0f;
+  };
+
+  // The visibility of point i in [0, 1] (§2.5), from the function the scene names.
+  const auto visibilityAt = [&](std::size_t i) -> float {
+    const double x = static_cast<double>(frame.scaleInput[i]) / magMax;
+    switch (g.scale) {
+      case ScaleMapping::Bezier:
+        return bezierVisibility(std::abs(x), g.bezier);
+      case ScaleMapping::LinearHistory:
+        return linearHistoryVisibility(static_cast<double>(frame.twoBack[i]) / magMax,
+                                       static_cast<double>(frame.oneBack[i]) / magMax, x,
+                                       g.history);
+      case ScaleMapping::OrientationDifference:
+        return frame.history[i];
+      default:
+        return visibility(g.scale, static_cast<float>(g.scaleFactor),
+                          static_cast<float>(std::abs(x)));
+    }
+  };
+
+  GlyphBuildReport local;
+  GlyphSet set;
+  if (sourceIndex) sourceIndex->clear();
+  set.reserve(field.vectors.size());
+  for (std::size_t i = 0; i < field.vectors.size(); ++i) {
+    const glm::vec3& v = field.vectors[i];
+    glm::vec3 p = field.positions[i];
+    if (!finite3(v) || !finite3(p)) {
+      ++local.skippedNonFinite;
+      continue;
+    }
+    if (!std::isfinite(frame.scaleInput[i]) || !std::isfinite(frame.colorValue[i])) {
+      ++local.skippedNonFiniteQuantity;
+      continue;
+    }
+    if (jitter) p += jitterOffset(i, scene.seed, field.grid->spacing, g.jitter);
+    const float brightness =
+        colorJitter ? colorJitterFactor(i, scene.seed, g.colorJitter.amount) : 1.0f;
+    const glm::vec3 colour = coloring(frame.colorValue[i]) * brightness;
+    const double norm = magnitudeOf(v);
+    const float magnitude = static_cast<float>(norm);
+    if (norm == 0.0) {
+      if (g.zeroVectors == ZeroVectorLook::Hide) {
+        ++local.hiddenZero;
+        continue;
+      }
+      // No direction, so no visibility either: a dot at the constant opacity.
+      set.push(p, glm::vec3(0.0f), 0.0f, baseSize * kZeroDotScale,
+               packColor(coloring(0.0f) * brightness, constantOpacity * fogAt(p)));
+      if (sourceIndex) sourceIndex->push_back(static_cast<std::uint32_t>(i));
+      continue;
+    }
+    const float vis = visibilityAt(i);
+    if (!(vis > 0.0f) || vis < static_cast<float>(g.minScale)) {
+      ++local.culledSmall;
+      continue;
+    }
+    // With visibility driving opacity only, every drawn glyph keeps the full size.
+    const float scale = g.visibilityTo == VisibilityTarget::Opacity ? 1.0f : vis;
+    const float opacity =
+        (opacityFromVisibility ? constantOpacity * vis : constantOpacity) * fogAt(p);
+    set.push(p, glm::vec3(glm::dvec3(v) / norm), magnitude, baseSize * scale,
+             packColor(colour, opacity));
+    if (sourceIndex) sourceIndex->push_back(static_cast<std::uint32_t>(i));
+  }
+  if (report) *report = local;
+  return set;
+}
+
+}  // namespace gt::scene
