@@ -18,7 +18,7 @@ namespace gt::frame {
 namespace {
 
 // The low and high ends of a default colour range: the robust quantiles of the finite values
-// (as the glyphs' ranges, scene/filters.h), so one outlier does not wash out the rest.
+// (as the glyphs' ranges, scene/field_stats.h), so one outlier does not wash out the rest.
 constexpr double kRangeQuantile = 0.995;
 
 glm::dvec2 robustRange(std::vector<float> values, const std::string& field) {
@@ -119,8 +119,7 @@ ContextObject lattice(const scene::LatticeSettings& s, const std::string& label,
                       double glyphSize) {
   const scene::GridGeometry& g = requireGrid(data, label);
   geometry::LatticeOptions options;
-  options.kind = s.kind == scene::LatticeKind::Full ? geometry::LatticeKind::Full
-                                                    : geometry::LatticeKind::Kelp;
+  options.kind = s.kind;
   options.density = s.density;
   ContextObject o;
   o.kind = ContextObject::Kind::Tubes;

@@ -16,23 +16,7 @@ constexpr int kTriglyphCelBands = 3;
 ShadingSettings shadingSettingsFor(const scene::Scene& resolved) {
   const scene::Scene& s = resolved;
   ShadingSettings out;
-  switch (s.glyphs.texture) {
-    case scene::Texture::Flat:
-      out.texture = materials::TextureKind::Flat;
-      break;
-    case scene::Texture::Diffuse:
-      out.texture = materials::TextureKind::Diffuse;
-      break;
-    case scene::Texture::Dipole:
-      out.texture = materials::TextureKind::Dipole;
-      break;
-    case scene::Texture::Cross:
-      out.texture = materials::TextureKind::Cross;
-      break;
-    case scene::Texture::Rings:
-      out.texture = materials::TextureKind::Rings;
-      break;
-  }
+  out.texture = s.glyphs.texture;
   const scene::DipoleSettings& d = s.glyphs.dipole;
   out.textures.dipole = {static_cast<float>(d.exponent), static_cast<float>(d.ka),
                          static_cast<float>(d.kd), static_cast<float>(d.ks)};

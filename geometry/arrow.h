@@ -21,6 +21,7 @@
 #include <glm/common.hpp>
 #include <glm/exponential.hpp>
 
+#include "geometry/glyph_kinds.h"
 #include "geometry/ray.h"
 #include "geometry/texture_direction.h"
 
@@ -35,8 +36,6 @@ struct ArrowCrossings {
 
   void add(float value) { t[count++] = value; }
 };
-
-enum class ArrowBase { Centred, AtCentre };
 
 class Arrow {
  public:

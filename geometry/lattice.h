@@ -86,9 +86,9 @@
 
 #include <glm/vec3.hpp>
 
-namespace gt::geometry {
+#include "geometry/glyph_kinds.h"
 
-enum class LatticeKind { Full, Kelp };
+namespace gt::geometry {
 
 struct LatticeOptions {
   LatticeKind kind = LatticeKind::Kelp;

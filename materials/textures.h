@@ -22,6 +22,8 @@
 #include <glm/geometric.hpp>
 #include <glm/vec3.hpp>
 
+#include "materials/texture_kind.h"
+
 namespace gt::materials {
 
 struct DipoleParams {
@@ -36,7 +38,6 @@ inline constexpr DipoleParams kSphereDipole{10.0f, 0.8f, 0.3f, 0.8f};
 inline constexpr DipoleParams kEllipsoidDipole{100.0f, 0.7f, 0.4f, 0.6f};
 
 // Does the texture want the scene's lighting applied on top (flat does not)?
-enum class TextureKind { Flat, Diffuse, Dipole, Cross, Rings };
 inline bool isLit(TextureKind kind) {
   return kind != TextureKind::Flat;
 }

@@ -5,6 +5,7 @@
 #include <imgui_stdlib.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -16,6 +17,7 @@
 
 #include "materials/colormap.h"
 #include "preview/window_internal.h"
+#include "scene/scene_enums.h"
 
 namespace gt::preview::ui {
 namespace {
@@ -57,10 +59,13 @@ bool colorEdit(const char* label, glm::dvec3& c) {
   return true;
 }
 
+// A combo box over every value of an enum, named as the scene file spells them (one list:
+// scene/scene_enums.h), so the window offers exactly what the parser accepts.
 template <class E, std::size_t N>
-bool enumCombo(const char* label, E& value, const char* const (&names)[N]) {
+bool enumCombo(const char* label, E& value, const std::array<scene::EnumName<E>, N>& names) {
+  const std::array<const char*, N> items = scene::namesAsCStrings(names);
   int index = static_cast<int>(value);
-  if (!ImGui::Combo(label, &index, names, static_cast<int>(N))) return false;
+  if (!ImGui::Combo(label, &index, items.data(), static_cast<int>(N))) return false;
   value = static_cast<E>(index);
   return true;
 }
@@ -127,35 +132,6 @@ void helpMarker(const char* text) {
   ImGui::TextDisabled("(?)");
   if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", text);
 }
-
-// Names in enum order (scene/scene.h), as the scene file spells them.
-constexpr const char* kShapeNames[] = {"sphere",   "ellipsoid", "comet", "arrow",
-                                       "triglyph", "square",    "twig"};
-constexpr const char* kTextureNames[] = {"flat", "diffuse", "dipole", "cross", "rings"};
-constexpr const char* kScaleNames[] = {
-    "linear",  "log",    "power",          "exponential",
-    "uniform", "bezier", "linear_history", "orientation_difference"};
-constexpr const char* kVisibilityToNames[] = {"scale", "opacity", "both"};
-constexpr const char* kZeroVectorNames[] = {"hide", "dot"};
-constexpr const char* kAutoRangeNames[] = {"frame", "series"};
-constexpr const char* kHaloStyleNames[] = {"none", "hard", "soft"};
-constexpr const char* kHaloUnitNames[] = {"size", "pixels"};
-constexpr const char* kArrowBaseNames[] = {"centred", "at_centre"};
-constexpr const char* kOrientationNames[] = {"velocity", "acceleration", "displacement", "curl",
-                                             "magnitude_gradient"};
-constexpr const char* kMetricNames[] = {"spherical", "angle"};
-constexpr const char* kAoModeNames[] = {"darken", "lighten"};
-constexpr const char* kSsaoMethodNames[] = {"thesis", "hemisphere"};
-constexpr const char* kContextTextureNames[] = {"diffuse", "flat"};
-constexpr const char* kFilterNames[] = {"box", "tent", "gaussian", "mitchell", "blackman_harris"};
-constexpr const char* kStfNames[] = {"gaussian", "brune"};
-
-static_assert(static_cast<int>(scene::GlyphShape::Twig) == 6);
-static_assert(static_cast<int>(scene::ScaleMapping::OrientationDifference) == 7);
-static_assert(static_cast<int>(scene::OrientationSource::MagnitudeGradient) == 4);
-static_assert(static_cast<int>(scene::PixelFilter::BlackmanHarris) == 4);
-static_assert(static_cast<int>(scene::SsaoMethod::Hemisphere) == 1);
-static_assert(static_cast<int>(scene::ContextTexture::Flat) == 1);
 
 constexpr const char* kHelpText =
     "Mouse (over the preview)\n"
@@ -361,9 +337,9 @@ void Window::glyphPanel(scene::Scene& s) {
   scene::GlyphSettings& g = s.glyphs;
   const scene::GlyphSettings& r = displayed_.glyphs;
   const scene::GlyphShape before = g.shape;
-  if (enumCombo("shape", g.shape, kShapeNames) && g.dipole == scene::defaultDipole(before))
+  if (enumCombo("shape", g.shape, scene::kShapeNames) && g.dipole == scene::defaultDipole(before))
     g.dipole = scene::defaultDipole(g.shape);  // the shape's own constants, unless set
-  enumCombo("texture", g.texture, kTextureNames);
+  enumCombo("texture", g.texture, scene::kTextureNames);
   optionalDouble("base size", g.size, r.size.value_or(1.0));
   switch (g.shape) {
     case scene::GlyphShape::Ellipsoid:
@@ -376,7 +352,7 @@ void Window::glyphPanel(scene::Scene& s) {
       sliderDouble("shaft ratio", g.arrow.shaftRatio, 0.01, 1.0);
       sliderDouble("head length ratio", g.arrow.headLengthRatio, 0.01, 2.0);
       sliderDouble("head radius ratio", g.arrow.headRadiusRatio, 0.01, 1.0);
-      enumCombo("arrow base", g.arrow.base, kArrowBaseNames);
+      enumCombo("arrow base", g.arrow.base, scene::kArrowBaseNames);
       break;
     case scene::GlyphShape::Triglyph:
       sliderDouble("radius ratio", g.triglyph.radiusRatio, 0.01, 1.0);
@@ -392,15 +368,15 @@ void Window::glyphPanel(scene::Scene& s) {
       break;
   }
   section("visibility");
-  enumCombo("scale mapping", g.scale, kScaleNames);
+  enumCombo("scale mapping", g.scale, scene::kScaleNames);
   dragDouble("scale factor", g.scaleFactor);
   textField("scale by", g.scaleBy);
   helpMarker("magnitude, a component (vx, vy, vz), a derived field or a scalar of the data; Enter");
   optionalDouble("magnitude max", g.magnitudeMax, r.magnitudeMax.value_or(1.0));
   sliderDouble("min scale", g.minScale, 0.0, 1.0);
-  enumCombo("visibility to", g.visibilityTo, kVisibilityToNames);
+  enumCombo("visibility to", g.visibilityTo, scene::kVisibilityTargetNames);
   sliderDouble("opacity", g.opacity, 0.0, 1.0);
-  enumCombo("zero vectors", g.zeroVectors, kZeroVectorNames);
+  enumCombo("zero vectors", g.zeroVectors, scene::kZeroVectorNames);
   if (g.scale == scene::ScaleMapping::Bezier) {
     std::vector<glm::dvec2>& points = g.bezier.points;
     for (std::size_t i = 0; i < points.size(); ++i) {
@@ -417,7 +393,7 @@ void Window::glyphPanel(scene::Scene& s) {
     dragDouble("history s", g.history.s, 0.01);
     dragDouble("history c", g.history.c, 0.01);
   } else if (g.scale == scene::ScaleMapping::OrientationDifference) {
-    enumCombo("metric", g.orientationDifference.metric, kMetricNames);
+    enumCombo("metric", g.orientationDifference.metric, scene::kOrientationMetricNames);
   }
   section("placement");
   sliderDouble("jitter", g.jitter, 0.0, 0.5);
@@ -461,16 +437,16 @@ void Window::colourPanel(scene::Scene& s) {
   textField("colour by", g.colorBy);
   helpMarker("magnitude, a component, a derived field or a scalar of the data; Enter");
   optionalVec2("range", g.colorRange, r.colorRange.value_or(glm::dvec2(0.0, 1.0)));
-  enumCombo("auto range", g.autoRange, kAutoRangeNames);
+  enumCombo("auto range", g.autoRange, scene::kAutoRangeNames);
   sliderDouble("colour jitter", g.colorJitter.amount, 0.0, 1.0);
 }
 
 void Window::haloPanel(scene::Scene& s) {
   if (!ImGui::CollapsingHeader("Halos")) return;
   scene::HaloSettings& h = s.glyphs.halo;
-  enumCombo("halo", h.style, kHaloStyleNames);
+  enumCombo("halo", h.style, scene::kHaloStyleNames);
   dragDouble("halo width", h.width, 0.005, 0.0, 100.0);
-  enumCombo("width units", h.units, kHaloUnitNames);
+  enumCombo("width units", h.units, scene::kHaloUnitNames);
   colorEdit("halo colour", h.color);
   ImGui::Checkbox("casts AO (tracer)", &h.castsAo);
   ImGui::Checkbox("casts shadows (tracer)", &h.castsShadows);
@@ -490,7 +466,7 @@ void Window::lightingPanel(scene::Scene& s) {
   helpMarker("The tracer's AO rays per camera sample; 0 turns AO off (SSAO too).");
   optionalDouble("AO distance", l.ao.distance, r.ao.distance.value_or(1.0));
   sliderDouble("AO strength", l.ao.strength, 0.0, 1.0);
-  enumCombo("AO mode", l.ao.mode, kAoModeNames);
+  enumCombo("AO mode", l.ao.mode, scene::kAoModeNames);
   const auto cue = [](const char* name, scene::DepthCueSettings& c,
                       const scene::DepthCueSettings& resolved) {
     ImGui::PushID(name);
@@ -512,7 +488,7 @@ void Window::ssaoPanel(scene::Scene& s) {
   scene::SsaoSettings& a = s.preview.ssao;
   const scene::SsaoSettings& r = displayed_.preview.ssao;
   ImGui::Checkbox("enabled", &a.enabled);
-  enumCombo("method", a.method, kSsaoMethodNames);
+  enumCombo("method", a.method, scene::kSsaoMethodNames);
   dragInt("samples", a.samples, 1, 256);
   const double radius = r.radius.value_or(displayed_.lighting.ao.distance.value_or(1.0));
   optionalDouble("radius", a.radius, radius);
@@ -546,7 +522,7 @@ void Window::contextPanel(scene::Scene& s) {
       sliderDouble("opacity", items[i].opacity, 0.0, 1.0);
       ImGui::SameLine();
       ImGui::SetNextItemWidth(80.0f);
-      enumCombo("##texture", items[i].texture, kContextTextureNames);
+      enumCombo("##texture", items[i].texture, scene::kContextTextureNames);
       ImGui::PopID();
       ImGui::PopID();
     }
@@ -568,7 +544,7 @@ void Window::contextPanel(scene::Scene& s) {
 
 void Window::filterPanel(scene::Scene& s) {
   if (!ImGui::CollapsingHeader("Filters")) return;
-  enumCombo("orientation", s.filters.orientation, kOrientationNames);
+  enumCombo("orientation", s.filters.orientation, scene::kOrientationNames);
   dragDouble("displace", s.filters.displace, 0.01);
   helpMarker("Positions move by displace x displacement (0: off).");
 }
@@ -586,7 +562,7 @@ void Window::dataPanel(scene::Scene& s) {
   ImGui::DragInt3("dims", &q.dims.x, 0.2f, 2, 512);
   dragVec3("spacing", q.spacing);
   dragVec3("origin", q.origin);
-  enumCombo("source time function", q.stf, kStfNames);
+  enumCombo("source time function", q.stf, scene::kStfNames);
   dragDouble("duration", q.duration, 0.001, 1e-6, 100.0);
   sliderDouble("strike", q.strike, 0.0, 360.0, "%.1f");
   sliderDouble("dip", q.dip, 0.0, 90.0, "%.1f");
@@ -604,7 +580,7 @@ void Window::outputPanel(scene::Scene& s) {
   dragInt("width", o.width, 1, 65536, 1.0f);
   dragInt("height", o.height, 1, 65536, 1.0f);
   dragInt("samples", o.samples, 1, 65536);
-  enumCombo("pixel filter", o.filter, kFilterNames);
+  enumCombo("pixel filter", o.filter, scene::kPixelFilterNames);
   colorEdit("background", o.background);
   ImGui::Checkbox("transparent", &o.transparent);
   if (frame_) ImGui::TextDisabled("writes %s", o.file.c_str());

@@ -15,6 +15,8 @@
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
+#include "geometry/glyph_kinds.h"
+#include "materials/texture_kind.h"
 #include "scene/visibility_functions.h"
 
 namespace gt::scene {
@@ -195,8 +197,9 @@ struct DataSettings {
 };
 
 enum class GlyphShape { Sphere, Ellipsoid, Comet, Arrow, Triglyph, Square, Twig };
-enum class ArrowBase { Centred, AtCentre };
-enum class Texture { Flat, Diffuse, Dipole, Cross, Rings };
+// One enum per concept, in the lowest layer that needs it.
+using ArrowBase = geometry::ArrowBase;
+using Texture = materials::TextureKind;
 // The visibility function of §2.5: the smooth operators of §2.5.1 of a quantity (scale_by),
 // the Bézier curve of §2.5.2, and the temporal ones of §2.5.3 and §2.5.4.
 enum class ScaleMapping {
@@ -366,7 +369,7 @@ struct IsosurfaceSettings {
 };
 
 // [[context.lattice]] (§3.1): lines through the (displaced) grid points.
-enum class LatticeKind { Full, Kelp };
+using LatticeKind = geometry::LatticeKind;
 struct LatticeSettings {
   LatticeKind kind = LatticeKind::Kelp;
   double density = 12.0;               // §3.1: samples = max(⌊density·dim/max(dims)⌋, 2)

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "materials/colormap.h"
+#include "scene/scene_enums.h"
 #include "scene/scene_parser.h"
 
 namespace gt::scene {
@@ -1401,6 +1402,71 @@ TEST(GlyphTextures, CrossAndRingParametersParseAndValidate) {
     }
   }
   EXPECT_THROW(parseScene("[glyphs.cross]\narm_angle = 50\n", "x.toml"), SceneError);
+}
+
+}  // namespace
+}  // namespace gt::scene
+
+namespace gt::scene {
+namespace {
+
+// Every value of every enumerated key (scene/scene_enums.h, the one list the parser, toToml and
+// the preview's combos share) is accepted by the parser as named there, written back by toToml
+// under the same name, and reads back as the same scene.
+template <class E, std::size_t N>
+void expectEveryNameRoundTrips(const std::string& key, const std::array<EnumName<E>, N>& names,
+                               const std::string& context = "") {
+  const std::string base = "format = 1\n" + context;
+  const std::string leaf = key.substr(key.rfind('.') + 1);
+  for (const EnumName<E>& entry : names) {
+    SCOPED_TRACE(key + " = " + std::string(entry.name));
+    const std::vector<Override> set{{key, "\"" + std::string(entry.name) + "\""}};
+    Scene parsed;
+    try {
+      parsed = parseScene(base, kName, set);
+    } catch (const SceneError& e) {
+      ADD_FAILURE() << e.what();
+      continue;
+    }
+    const std::string written = toToml(parsed);
+    EXPECT_TRUE(contains(written, leaf + " = \"" + std::string(entry.name) + "\""));
+    expectSameScene(parseScene(written, kName), parsed);
+  }
+}
+
+TEST(SceneEnums, EveryNameIsReadWrittenAndReadBack) {
+  expectEveryNameRoundTrips("output.filter", kPixelFilterNames);
+  expectEveryNameRoundTrips("camera.projection", kProjectionNames);
+  expectEveryNameRoundTrips("glyphs.shape", kShapeNames);
+  expectEveryNameRoundTrips("glyphs.texture", kTextureNames);
+  expectEveryNameRoundTrips("glyphs.visibility_to", kVisibilityTargetNames);
+  expectEveryNameRoundTrips("glyphs.zero_vectors", kZeroVectorNames);
+  // "series" is a known name that the analytic quake (which has no end) refuses for itself.
+  static_assert(kAutoRangeNames[0].value == AutoRange::Frame);
+  expectEveryNameRoundTrips("glyphs.auto_range", std::array{kAutoRangeNames[0]});
+  EXPECT_TRUE(contains(errorOf("format = 1\n", {{"glyphs.auto_range", "\"series\""}}),
+                       "the analytic quake has no end"));
+  expectEveryNameRoundTrips("glyphs.halo.style", kHaloStyleNames);
+  expectEveryNameRoundTrips("glyphs.halo.units", kHaloUnitNames, "[output]\ndpi = 300\n");
+  expectEveryNameRoundTrips("glyphs.arrow.base", kArrowBaseNames);
+  expectEveryNameRoundTrips("glyphs.scale", kScaleNames);
+  expectEveryNameRoundTrips("filters.orientation", kOrientationNames);
+  expectEveryNameRoundTrips("lighting.ao.mode", kAoModeNames);
+  expectEveryNameRoundTrips("preview.ssao.method", kSsaoMethodNames);
+  expectEveryNameRoundTrips("colorbar.corner", kCornerNames);
+  expectEveryNameRoundTrips("colorbar.orientation", kBarOrientationNames);
+  expectEveryNameRoundTrips("data.stf", kStfNames);
+}
+
+// The preview's combo boxes index the same lists by the enum's value (scene_enums.h asserts
+// the order); their C strings are the names themselves.
+TEST(SceneEnums, ComboNamesAreTheParsersNames) {
+  const auto filters = namesAsCStrings(kPixelFilterNames);
+  ASSERT_EQ(filters.size(), kPixelFilterNames.size());
+  for (std::size_t i = 0; i < filters.size(); ++i)
+    EXPECT_EQ(std::string(filters[i]), std::string(kPixelFilterNames[i].name));
+  EXPECT_EQ(std::string(filters[static_cast<int>(PixelFilter::BlackmanHarris)]), "blackman-harris");
+  EXPECT_EQ(namesAsCStrings(kHaloUnitNames).size(), 5u);  // size, pixels and three print units
 }
 
 }  // namespace
