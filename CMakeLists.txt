@@ -79,6 +79,10 @@ add_subdirectory(tracer)
 add_subdirectory(preview)
 add_subdirectory(tools)
 
+include(cmake/layers.cmake)
+gt_write_layers(${CMAKE_BINARY_DIR}/layers.txt gt_materials gt_geometry gt_scene gt_frame gt_annotate
+  gt_tracer gt_preview gt_preview_window)
+
 if(GLYPHTRACE_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)

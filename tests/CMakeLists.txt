@@ -9,7 +9,8 @@ function(gt_add_test name)
     GT_FIXTURES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fixtures"
     GT_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples"
     GT_BINARY="$<TARGET_FILE:glyphtrace>")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600
+    ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
 endfunction()
 
 gt_add_test(test_materials SOURCES test_materials.cpp LIBS gt_materials)
@@ -56,9 +57,8 @@ add_test(NAME Install.RendersFromThePrefix
           -P ${CMAKE_CURRENT_SOURCE_DIR}/install_check.cmake)
 set_tests_properties(Install.RendersFromThePrefix PROPERTIES TIMEOUT 300)
 
-# The layers (docs/architecture.md): the preview's libraries link no tracer, so a program built
-# on them alone (test_preview_window links gt_preview_window and nothing else of ours) loads
-# neither Embree nor MPI nor OpenSSL.
-add_test(NAME Layers.ThePreviewLinksNoTracer
-  COMMAND sh -c "ldd \"$1\" | grep -E 'libembree|libmpi|libcrypto' && exit 1 || exit 0" sh
-          $<TARGET_FILE:test_preview_window>)
+# The layers (docs/architecture.md), as CMake resolves every library's links: see
+# tests/layers_check.cmake for what may not link what.
+add_test(NAME Layers.DependenciesRunDownward
+  COMMAND ${CMAKE_COMMAND} -DLAYERS=${CMAKE_BINARY_DIR}/layers.txt
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/layers_check.cmake)
