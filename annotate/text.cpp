@@ -79,6 +79,15 @@ TextSetter::TextSetter(const std::string& fontFile, int pixelsPerEm) : pixelsPer
     throw ColorbarError("colorbar: this Pango has no FreeType font map");
   }
   pango_fc_font_map_set_config(PANGO_FC_FONT_MAP(fontMap_), source.config);
+  // Pango 1.50 starts a thread ("[pango] FcInit") that loads the system font configuration
+  // when its first font map is made, and nothing we call later waits for it. A process that
+  // exits while it runs (a small render is done in less time) can crash in libc, or in
+  // LeakSanitizer's stop-the-world, after its image is written. Listing the families waits for
+  // that thread (ensure_families), so it is over before any legend is drawn.
+  PangoFontFamily** families = nullptr;
+  int familyCount = 0;
+  pango_font_map_list_families(fontMap_, &families, &familyCount);
+  g_free(families);
   context_ = pango_font_map_create_context(fontMap_);
 
   cairo_font_options_t* options = cairo_font_options_create();
