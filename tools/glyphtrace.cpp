@@ -12,6 +12,18 @@
 
 #include "tools/command_line.h"
 
+#if defined(__SANITIZE_ADDRESS__)
+// Sanitizer builds only: LeakSanitizer's exit-time check crashes ("Tracer caught signal 11")
+// now and then in a process that has dlopen'd the commands module, after the command has
+// finished and written its output (GCC 12's sanitizer runtime on Debian 12's glibc; seen in
+// the fresh-root suite, never in the test programs that link the libraries directly). The
+// glyphtrace process skips that check; AddressSanitizer and UBSan still run in it, and the
+// test programs still check every library for leaks in process.
+extern "C" const char* __asan_default_options() {
+  return "detect_leaks=0";
+}
+#endif
+
 namespace {
 
 namespace fs = std::filesystem;
