@@ -84,12 +84,12 @@
 
 #include <glm/geometric.hpp>
 
+#include "frame/context.h"
 #include "geometry/ray.h"
 #include "materials/textures.h"
 #include "scene/scene.h"
 #include "scene/scene_parser.h"
 #include "tracer/camera.h"
-#include "frame/context.h"
 #include "tracer/embree_scene.h"
 #include "tracer/integrator.h"
 #include "tracer/pipeline.h"
@@ -101,8 +101,8 @@
 
 namespace {
 
-using gt::geometry::Ray;
 using gt::frame::ContextObject;
+using gt::geometry::Ray;
 using gt::tracer::EmbreeScene;
 using gt::tracer::Integrator;
 using gt::tracer::SpawnPoint;

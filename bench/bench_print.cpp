@@ -97,9 +97,9 @@
 #include <glm/trigonometric.hpp>
 #include <glm/vec3.hpp>
 
-#include "scene/scene_defaults.h"
 #include "scene/quake_source.h"
 #include "scene/scene.h"
+#include "scene/scene_defaults.h"
 #include "scene/scene_parser.h"
 #include "tracer/checkpoint.h"
 #include "tracer/film.h"
@@ -159,8 +159,9 @@ constexpr int kQuickSmallSize = 1024, kQuickLargeSize = 2048;
 // 3 % of the print's 33,376 tiles: a 95 % interval of about ±4 % on the render time, for 8 s of
 // rendering.
 constexpr int kDefaultSampleTiles = 1000;
-// The print's camera: from the default framing's direction (scene/scene_defaults.cpp, kDefaultViewFrom),
-// with its margin, but fitted to the grid's box rather than to the box's bounding sphere.
+// The print's camera: from the default framing's direction (scene/scene_defaults.cpp,
+// kDefaultViewFrom), with its margin, but fitted to the grid's box rather than to the box's
+// bounding sphere.
 const glm::dvec3 kViewFrom{-1.0, -2.0, 1.2};
 constexpr double kFramingMargin = 1.08;
 constexpr int kFitIterations = 100;  // bisection steps for the camera distance (to rounding)

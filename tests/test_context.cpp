@@ -5,8 +5,8 @@
 
 #include <glm/geometric.hpp>
 
-#include "scene/field_reader.h"
 #include "frame/context.h"
+#include "scene/field_reader.h"
 #include "tracer/pipeline.h"
 
 namespace gt::tracer {
@@ -31,7 +31,8 @@ TEST(Context, BasinIsosurfaceSitsAtTheIsovalue) {
   iso.value = 2500.0;
   s.context.isosurfaces.push_back(iso);
   const frame::PreparedFrame frame = frame::prepareFrame(s);
-  const std::vector<frame::ContextObject> objects = frame::buildContext(frame.resolved, *frame.data, frame.field);
+  const std::vector<frame::ContextObject> objects =
+      frame::buildContext(frame.resolved, *frame.data, frame.field);
   ASSERT_EQ(objects.size(), 1u);
   const geometry::TriangleMesh& mesh = objects[0].mesh;
   ASSERT_FALSE(mesh.empty());
@@ -50,7 +51,8 @@ TEST(Context, LatticeFollowsTheDisplacedGlyphPositions) {
   kelp.density = 5.0;
   s.context.lattices.push_back(kelp);
   const frame::PreparedFrame frame = frame::prepareFrame(s);
-  const std::vector<frame::ContextObject> objects = frame::buildContext(frame.resolved, *frame.data, frame.field);
+  const std::vector<frame::ContextObject> objects =
+      frame::buildContext(frame.resolved, *frame.data, frame.field);
   ASSERT_EQ(objects.size(), 1u);
   const geometry::LatticeLines& lines = objects[0].tubes;
   ASSERT_FALSE(lines.vertices.empty());
@@ -69,7 +71,8 @@ TEST(Context, BoxHasTwelveEdgesOnTheGridBounds) {
   scene::Scene s = basinScene();
   s.context.box.enabled = true;
   const frame::PreparedFrame frame = frame::prepareFrame(s);
-  const std::vector<frame::ContextObject> objects = frame::buildContext(frame.resolved, *frame.data, frame.field);
+  const std::vector<frame::ContextObject> objects =
+      frame::buildContext(frame.resolved, *frame.data, frame.field);
   ASSERT_EQ(objects.size(), 1u);
   const geometry::LatticeLines& box = objects[0].tubes;
   ASSERT_EQ(box.segmentStarts.size(), 12u);
@@ -88,7 +91,8 @@ TEST(Context, SliceColourIsTheColormapOfTheInterpolatedField) {
   slice.colorRange = glm::dvec2(500, 3500);
   s.context.slices.push_back(slice);
   const frame::PreparedFrame frame = frame::prepareFrame(s);
-  const std::vector<frame::ContextObject> objects = frame::buildContext(frame.resolved, *frame.data, frame.field);
+  const std::vector<frame::ContextObject> objects =
+      frame::buildContext(frame.resolved, *frame.data, frame.field);
   ASSERT_EQ(objects.size(), 1u);
   const frame::ContextQuad& q = objects[0].quad;
   ASSERT_EQ(q.width, 21);

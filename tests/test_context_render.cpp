@@ -19,13 +19,13 @@
 #include <OpenImageIO/imageio.h>
 #include <glm/geometric.hpp>
 
+#include "frame/context.h"
 #include "geometry/isosurface.h"
 #include "materials/colormap.h"
 #include "scene/depth_cue.h"
 #include "scene/glyph_builder.h"
 #include "scene/scene_parser.h"
 #include "tracer/camera.h"
-#include "frame/context.h"
 #include "tracer/embree_scene.h"
 #include "tracer/integrator.h"
 #include "tracer/pipeline.h"
@@ -64,7 +64,7 @@ struct Rig {
 };
 
 frame::ContextObject quadObject(glm::vec3 origin, glm::vec3 edgeU, glm::vec3 edgeV, glm::vec3 color,
-                         float opacity = 1.0f) {
+                                float opacity = 1.0f) {
   frame::ContextObject o;
   o.kind = frame::ContextObject::Kind::Quad;
   o.label = "test.quad";
@@ -446,7 +446,8 @@ struct FrameRig {
   std::unique_ptr<Camera> camera;
   explicit FrameRig(const scene::Scene& s) : frame(frame::prepareFrame(s)) {
     const scene::Scene& r = frame.resolved;
-    embree = std::make_unique<EmbreeScene>(frame.glyphs, frame::geometryParamsFor(r), 1, frame.context);
+    embree =
+        std::make_unique<EmbreeScene>(frame.glyphs, frame::geometryParamsFor(r), 1, frame.context);
     sampler = std::make_unique<Sampler>(r.seed);
     integrator = std::make_unique<Integrator>(*embree, frame::shadingSettingsFor(r), *sampler);
     camera = std::make_unique<Camera>(r.camera, r.output.width, r.output.height);

@@ -10,8 +10,8 @@
 
 #include "scene/data_source.h"
 #include "scene/field_reader.h"
-#include "scene/filter_chain.h"
 #include "scene/field_stats.h"
+#include "scene/filter_chain.h"
 #include "scene/quake_source.h"
 #include "scene/time_series.h"
 

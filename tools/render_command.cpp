@@ -157,8 +157,7 @@ int renderOnRank(const RenderOptions& o, tracer::MpiSession* mpi, int rank, int 
     if (!o.output.empty()) scene.output.file = fs::absolute(o.output);
     const fs::path outputPath = scene.output.file;
     tracer::checkOutputWritable(outputPath);
-    if (scene.colorbar.enabled && scene.colorbar.svg)
-      scene::checkFileWritable(*scene.colorbar.svg);
+    if (scene.colorbar.enabled && scene.colorbar.svg) scene::checkFileWritable(*scene.colorbar.svg);
     tracer::resolvePixelType(tracer::formatForPath(outputPath), scene.output.pixelType);
 
     tracer::RenderControl control;

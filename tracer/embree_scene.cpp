@@ -511,7 +511,6 @@ glm::vec3 EmbreeScene::textureDirection(std::uint32_t glyph, const glm::vec3& p,
   return normal;
 }
 
-
 void throwOnEmbreeError(RTCDevice device, const char* what) {
   const RTCError err = rtcGetDeviceError(device);
   if (err != RTC_ERROR_NONE) {
@@ -580,8 +579,9 @@ EmbreeScene::EmbreeScene(const scene::GlyphSet& glyphs, const frame::GlyphGeomet
     }
     if (params_.halo) attachHalos(data, count);
   }
-  opaque_ = opaque &&
-            std::ranges::all_of(context_, [](const frame::ContextObject& o) { return o.opacity >= 1.0f; });
+  opaque_ = opaque && std::ranges::all_of(context_, [](const frame::ContextObject& o) {
+              return o.opacity >= 1.0f;
+            });
   attachContext();
   rtcCommitScene(scene_);
   throwOnEmbreeError(device_, "building the glyph BVH");

@@ -22,12 +22,12 @@
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
+#include "frame/context.h"
+#include "frame/glyph_geometry.h"
 #include "geometry/arrow.h"
 #include "geometry/ray.h"
 #include "scene/glyph_set.h"
 #include "scene/scene.h"
-#include "frame/context.h"
-#include "frame/glyph_geometry.h"
 
 namespace gt::tracer {
 
@@ -45,7 +45,6 @@ constexpr SurfaceId glyphSurface(std::uint32_t glyph) {
 constexpr SurfaceId contextSurface(std::uint32_t object, std::uint32_t prim) {
   return ((static_cast<SurfaceId>(object) + 1) << 32) | prim;
 }
-
 
 struct TraceHit {
   float t;

@@ -31,15 +31,14 @@
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
 
+#include "frame/shading.h"
 #include "geometry/ray.h"
 #include "materials/colormap.h"
 #include "materials/textures.h"
-#include "frame/shading.h"
 #include "tracer/embree_scene.h"
 #include "tracer/sampler.h"
 
 namespace gt::tracer {
-
 
 struct ShadedSample {
   glm::vec4 rgba;      // linear, premultiplied by alpha
@@ -49,7 +48,8 @@ struct ShadedSample {
 
 class Integrator {
  public:
-  Integrator(const EmbreeScene& scene, const frame::ShadingSettings& settings, const Sampler& sampler);
+  Integrator(const EmbreeScene& scene, const frame::ShadingSettings& settings,
+             const Sampler& sampler);
 
   ShadedSample shade(const geometry::Ray& ray, std::uint64_t pixel,
                      std::uint32_t sampleIndex) const;

@@ -25,7 +25,6 @@
 
 namespace gt::tracer {
 
-
 struct RenderControl {
   int threads = 0;
   std::optional<int> tileSize;  // overrides output.tile_size (scheduling only)

@@ -41,8 +41,9 @@ const std::string& binaryIdentity() {
   return identity;
 }
 
-CheckpointIdentity checkpointIdentityFor(const frame::PreparedFrame& frame, const ImageMetadata& metadata,
-                                         int tileSize, const std::string& extra) {
+CheckpointIdentity checkpointIdentityFor(const frame::PreparedFrame& frame,
+                                         const ImageMetadata& metadata, int tileSize,
+                                         const std::string& extra) {
   CheckpointIdentity id;
   std::string what = metadata.version + "\n" + extra + "\n" + std::to_string(metadata.seed) + "\n";
   for (const auto& [k, v] : metadata.extra) what += k + " = " + v + "\n";

@@ -81,7 +81,8 @@ const std::string& binaryIdentity();
 
 // The checkpoint identity of this frame: its provenance (the resolved scene, seed and data
 // files' hashes, as written into the image), `extra` (the binary) and the image grid.
-CheckpointIdentity checkpointIdentityFor(const frame::PreparedFrame& frame, const ImageMetadata& metadata,
-                                         int tileSize, const std::string& extra);
+CheckpointIdentity checkpointIdentityFor(const frame::PreparedFrame& frame,
+                                         const ImageMetadata& metadata, int tileSize,
+                                         const std::string& extra);
 
 }  // namespace gt::tracer
