@@ -47,6 +47,13 @@ inline constexpr std::array kByteOrderNames{
     EnumName<ByteOrder>{"little", ByteOrder::Little},
     EnumName<ByteOrder>{"big", ByteOrder::Big},
 };
+inline constexpr std::array kDataSourceNames{
+    EnumName<DataSourceKind>{"quake", DataSourceKind::Quake},
+    EnumName<DataSourceKind>{"raw", DataSourceKind::Raw},
+    EnumName<DataSourceKind>{"npy", DataSourceKind::Npy},
+    EnumName<DataSourceKind>{"vtk", DataSourceKind::Vtk},
+    EnumName<DataSourceKind>{"table", DataSourceKind::Table},
+};
 inline constexpr std::array kShapeNames{
     EnumName<GlyphShape>{"sphere", GlyphShape::Sphere},
     EnumName<GlyphShape>{"ellipsoid", GlyphShape::Ellipsoid},
@@ -161,6 +168,7 @@ static_assert(inEnumOrder(kProjectionNames));
 static_assert(inEnumOrder(kStfNames));
 static_assert(inEnumOrder(kSampleTypeNames));
 static_assert(inEnumOrder(kByteOrderNames));
+static_assert(inEnumOrder(kDataSourceNames));
 static_assert(inEnumOrder(kShapeNames));
 static_assert(inEnumOrder(kVisibilityTargetNames));
 static_assert(inEnumOrder(kHaloStyleNames));
@@ -179,6 +187,83 @@ static_assert(inEnumOrder(kAoModeNames));
 static_assert(inEnumOrder(kSsaoMethodNames));
 static_assert(inEnumOrder(kOrientationMetricNames));
 static_assert(inEnumOrder(kZeroVectorNames));
+
+// The name list of each enum, found by the enum's type (the schema's generic enum rows).
+constexpr const auto& enumNames(PixelFilter) {
+  return kPixelFilterNames;
+}
+constexpr const auto& enumNames(PixelType) {
+  return kPixelTypeNames;
+}
+constexpr const auto& enumNames(Projection) {
+  return kProjectionNames;
+}
+constexpr const auto& enumNames(SourceTimeFunction) {
+  return kStfNames;
+}
+constexpr const auto& enumNames(SampleType) {
+  return kSampleTypeNames;
+}
+constexpr const auto& enumNames(ByteOrder) {
+  return kByteOrderNames;
+}
+constexpr const auto& enumNames(DataSourceKind) {
+  return kDataSourceNames;
+}
+constexpr const auto& enumNames(GlyphShape) {
+  return kShapeNames;
+}
+constexpr const auto& enumNames(VisibilityTarget) {
+  return kVisibilityTargetNames;
+}
+constexpr const auto& enumNames(HaloStyle) {
+  return kHaloStyleNames;
+}
+constexpr const auto& enumNames(HaloUnits) {
+  return kHaloUnitNames;
+}
+constexpr const auto& enumNames(ArrowBase) {
+  return kArrowBaseNames;
+}
+constexpr const auto& enumNames(Texture) {
+  return kTextureNames;
+}
+constexpr const auto& enumNames(ScaleMapping) {
+  return kScaleNames;
+}
+constexpr const auto& enumNames(OrientationSource) {
+  return kOrientationNames;
+}
+constexpr const auto& enumNames(AutoRange) {
+  return kAutoRangeNames;
+}
+constexpr const auto& enumNames(ContextTexture) {
+  return kContextTextureNames;
+}
+constexpr const auto& enumNames(LatticeKind) {
+  return kLatticeKindNames;
+}
+constexpr const auto& enumNames(PlaneKind) {
+  return kPlaneKindNames;
+}
+constexpr const auto& enumNames(Corner) {
+  return kCornerNames;
+}
+constexpr const auto& enumNames(BarOrientation) {
+  return kBarOrientationNames;
+}
+constexpr const auto& enumNames(AoMode) {
+  return kAoModeNames;
+}
+constexpr const auto& enumNames(SsaoMethod) {
+  return kSsaoMethodNames;
+}
+constexpr const auto& enumNames(OrientationMetric) {
+  return kOrientationMetricNames;
+}
+constexpr const auto& enumNames(ZeroVectorLook) {
+  return kZeroVectorNames;
+}
 
 // The names as C strings, in enum order (the names are string literals, so each is terminated).
 template <class E, std::size_t N>

@@ -1,10 +1,10 @@
 // Scene files: toml++ checks the syntax, TableReader checks every key against its range, and
 // the section readers below turn tables into a Scene.
 //
-// Adding a key means: one getter call in its section reader (the call both reads the key and
-// makes it known, so the unknown-key check and its list of allowed keys follow for free), one
-// line in the matching write*() for toToml(), a row in docs/scene-format.md, and a value in the
-// round-trip test's random scene.
+// The keys are the schema's rows (scene/scene_schema.h): readRows() reads a section's plain rows
+// generically and writeRows() writes them back for toToml(), so adding a key means adding its
+// row, and the docs, the preview's widgets and the schema test follow. What involves more than
+// one key (a print size, a file series, time against timestep) is read by hand beside the table.
 #include "scene/scene_parser.h"
 
 #include <algorithm>
@@ -31,6 +31,7 @@
 #include "materials/colormap.h"
 #include "scene/filter_chain.h"
 #include "scene/scene_enums.h"
+#include "scene/scene_schema.h"
 #include "scene/tick_format.h"
 #include "scene/toml_format.h"
 
@@ -39,8 +40,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr std::int64_t kInt64Max = std::numeric_limits<std::int64_t>::max();
 
 // Which pixel types each output container can hold; "auto" fits all of them.
 constexpr std::array kPngPixelTypes{PixelType::UInt8, PixelType::UInt16};
@@ -67,14 +66,6 @@ std::string_view nameOf(const Names& names, E value) {
 }
 
 // ------------------------------------------------------------------------------ text
-
-std::string formatNumber(double v) {
-  if (std::isnan(v)) return "nan";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  std::array<char, 32> buf{};
-  const auto result = std::to_chars(buf.data(), buf.data() + buf.size(), v);
-  return {buf.data(), result.ptr};
-}
 
 // Long strings are cut so one bad value cannot flood the terminal.
 constexpr std::size_t kMaxQuotedBytes = 60;
@@ -123,8 +114,13 @@ std::string quoteNames(const auto& names) {
   });
 }
 
+// The schema's texts are markdown (the docs show them); a message shows them without the code
+// spans' backticks.
 std::string allowed(std::string_view what) {
-  return "allowed: " + std::string(what);
+  std::string out = "allowed: ";
+  for (const char c : what)
+    if (c != '`') out += c;
+  return out;
 }
 
 std::string describeFound(const toml::node& node) {
@@ -193,63 +189,6 @@ std::string suggestion(std::string_view given, const Candidates& candidates) {
   }
   return best.empty() ? std::string() : " (did you mean '" + best + "'?)";
 }
-
-// ------------------------------------------------------------------------------ ranges
-
-struct Interval {
-  double lo = -kInf;
-  double hi = kInf;
-  bool loOpen = false;
-  bool hiOpen = false;
-
-  bool contains(double v) const {
-    return (loOpen ? v > lo : v >= lo) && (hiOpen ? v < hi : v <= hi);
-  }
-  bool bounded() const { return std::isfinite(lo) || std::isfinite(hi); }
-  std::string describe() const {
-    if (!bounded()) return "any finite number";
-    if (!std::isfinite(hi)) return (loOpen ? "> " : ">= ") + formatNumber(lo);
-    if (!std::isfinite(lo)) return (hiOpen ? "< " : "<= ") + formatNumber(hi);
-    return (loOpen ? "(" : "[") + formatNumber(lo) + ", " + formatNumber(hi) + (hiOpen ? ")" : "]");
-  }
-  // For arrays: "3 numbers, each in [0, 1]".
-  std::string describeEach(std::size_t count) const {
-    const std::string n = std::to_string(count);
-    if (!bounded()) return n + " finite numbers";
-    const bool twoSided = std::isfinite(lo) && std::isfinite(hi);
-    return n + " numbers, each " + (twoSided ? "in " : "") + describe();
-  }
-};
-
-constexpr Interval kAnyFinite{};
-constexpr Interval kPositive{.lo = 0.0, .loOpen = true};
-constexpr Interval closed(double lo, double hi) {
-  return {.lo = lo, .hi = hi};
-}
-constexpr Interval openClosed(double lo, double hi) {
-  return {.lo = lo, .hi = hi, .loOpen = true};
-}
-constexpr Interval closedOpen(double lo, double hi) {
-  return {.lo = lo, .hi = hi, .hiOpen = true};
-}
-constexpr Interval openOpen(double lo, double hi) {
-  return {.lo = lo, .hi = hi, .loOpen = true, .hiOpen = true};
-}
-constexpr Interval atLeast(double lo) {
-  return {.lo = lo};
-}
-
-struct IntRange {
-  std::int64_t lo;
-  std::int64_t hi;
-
-  bool contains(std::int64_t v) const { return v >= lo && v <= hi; }
-  std::string describe() const {
-    if (lo == hi) return std::to_string(lo);
-    if (hi == kInt64Max) return ">= " + std::to_string(lo);
-    return "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
-  }
-};
 
 // ------------------------------------------------------------------------------ locations
 
@@ -415,6 +354,15 @@ class TableReader {
     std::string given = chosenName(*n, key, names);
     for (const auto& entry : names)
       if (entry.name == given) return entry.value;
+    failChoice(*n, key, given, names);
+  }
+  // Same, as an index into a list of names (the schema's enum rows).
+  int choiceIndex(std::string_view key, const std::vector<std::string_view>& names, int fallback) {
+    const toml::node* n = take(key);
+    if (n == nullptr) return fallback;
+    const std::string given = chosenName(*n, key, names);
+    if (const auto it = std::ranges::find(names, given); it != names.end())
+      return static_cast<int>(it - names.begin());
     failChoice(*n, key, given, names);
   }
   // Same, for a set of plain strings.
@@ -667,28 +615,180 @@ class TableReader {
   std::vector<Known> known_;  // in the order the readers ask, which is the order of the docs
 };
 
-// ------------------------------------------------------------------------------ sections
+// ------------------------------------------------------------------------------ schema rows
 
-// Pixels per side, for output.width/height and what output.print resolves to. 65536 already
-// takes a 40,000 x 30,000 wall print; the product is not bounded here (the film indexes pixels
-// with 64 bits), so whether a size fits in memory is the renderer's question, not the file's.
-constexpr IntRange kImageSize{1, 65536};
-constexpr IntRange kCameraSamples{1, 65536};
-constexpr IntRange kTileSize{1, 4096};
-constexpr IntRange kAoSamples{0, 4096};
-constexpr IntRange kGridDim{1, 100000};
-constexpr std::int64_t kMaxGridPoints = std::int64_t{1} << 31;  // indices stay in int32
-constexpr double kMaxFilterRadius = 8.0;
-constexpr double kHalfTurn = 180.0;  // degrees
-constexpr double kFullTurn = 360.0;
-constexpr double kRightAngle = 90.0;
-constexpr double kMaxFov = kHalfTurn;
-constexpr Interval kUnitInterval = closed(0.0, 1.0);
-// Ambient, Ka, Kd, Ks: the thesis values are all below 1; 4 leaves room to experiment while
-// still catching a slipped digit.
-constexpr double kMaxCoefficient = 4.0;
-constexpr double kMaxLightIntensity = 16.0;
-constexpr double kMaxJitter = 0.5;  // of a cell: neighbouring glyphs can meet but never swap
+fs::path resolvedPath(const std::string& file, const fs::path& baseDir) {
+  fs::path path = file;
+  if (path.is_relative() && !baseDir.empty()) path = baseDir / path;
+  return path.lexically_normal();
+}
+
+void requireName(TableReader& r, const Key& k, const std::string& name) {
+  if (name.empty())
+    r.fail(r.node(k.name), r.fullKey(k.name), "the name is empty", allowed(k.allowed));
+}
+
+// Reads one plain row (scene_schema.h) into its member, with the row's range and rules.
+template <class S>
+void readRow(TableReader& r, const Field<S>& f, S& s, const fs::path& baseDir) {
+  const Key& k = f.key;
+  if (k.required && r.raw() != nullptr && r.node(k.name) == nullptr)
+    r.fail(r.raw(), r.fullKey(k.name), "missing: this key is required",
+           allowed(k.allowed.empty() ? k.range.describe() : std::string(k.allowed)));
+  std::visit(
+      [&](auto p) {
+        using P = std::remove_pointer_t<decltype(p)>;
+        if constexpr (std::is_same_v<decltype(p), EnumRef>) {
+          p.setIndex(r.choiceIndex(k.name, *p.names, p.index()));
+        } else if constexpr (std::is_same_v<P, bool>) {
+          *p = r.boolean(k.name, k.enabledWhenPresent ? r.raw() != nullptr : *p);
+        } else if constexpr (std::is_same_v<P, int> || std::is_same_v<P, std::int64_t>) {
+          *p = r.integer<P>(k.name, k.integers, *p);
+        } else if constexpr (std::is_same_v<P, std::uint64_t>) {
+          *p = static_cast<std::uint64_t>(r.integer<std::int64_t>(
+              k.name, k.integers, static_cast<std::int64_t>(*p)));
+        } else if constexpr (std::is_same_v<P, std::optional<std::int64_t>>) {
+          const bool present = r.node(k.name) != nullptr;
+          const std::int64_t v = r.integer<std::int64_t>(k.name, k.integers, k.integers.lo);
+          *p = present ? std::optional(v) : std::nullopt;
+        } else if constexpr (std::is_same_v<P, double>) {
+          *p = r.number(k.name, k.range, *p);
+        } else if constexpr (std::is_same_v<P, std::optional<double>>) {
+          *p = r.optionalNumber(k.name, k.range);
+        } else if constexpr (std::is_same_v<P, std::string>) {
+          if (k.stringChoices != nullptr) {
+            *p = r.choice(k.name, k.stringChoices(), *p);
+          } else {
+            *p = r.string(k.name, *p, k.allowed);
+            if (k.look == KeyLook::Quantity) requireName(r, k, *p);
+          }
+        } else if constexpr (std::is_same_v<P, std::optional<std::string>>) {
+          const bool present = r.node(k.name) != nullptr;
+          const std::string v = r.string(k.name, "", k.allowed);
+          if (present && k.look == KeyLook::Quantity) requireName(r, k, v);
+          *p = present ? std::optional(v) : std::nullopt;
+        } else if constexpr (std::is_same_v<P, fs::path>) {
+          const std::string v = r.string(k.name, p->string(), k.allowed);
+          *p = v.empty() ? fs::path() : resolvedPath(v, baseDir);
+        } else if constexpr (std::is_same_v<P, std::optional<fs::path>>) {
+          const std::string v = r.string(k.name, "", k.allowed);
+          *p = v.empty() ? std::nullopt : std::optional(resolvedPath(v, baseDir));
+        } else if constexpr (std::is_same_v<P, glm::dvec2>) {
+          *p = r.optionalVec2(k.name, k.range).value_or(*p);
+        } else if constexpr (std::is_same_v<P, std::optional<glm::dvec2>>) {
+          *p = r.optionalVec2(k.name, k.range);
+          if (*p && k.name == "color_range" && !((*p)->x < (*p)->y))
+            r.fail(r.node(k.name), r.fullKey(k.name),
+                   "the low end " + formatNumber((*p)->x) + " is not below the high end " +
+                       formatNumber((*p)->y),
+                   allowed("[lo, hi] with lo < hi"));
+        } else if constexpr (std::is_same_v<P, glm::dvec3>) {
+          *p = r.vec3(k.name, k.range, *p);
+        } else if constexpr (std::is_same_v<P, std::optional<glm::dvec3>>) {
+          *p = r.optionalVec3(k.name, k.range);
+        } else if constexpr (std::is_same_v<P, glm::ivec3>) {
+          *p = r.ivec3(k.name, k.integers, *p);
+        } else {
+          // Arrays of points and of names carry rules of their own: always read by hand.
+          assert(false && "an array row must be read by hand");
+        }
+      },
+      f.of(s));
+}
+
+// Reads a section's rows in table order; `byHand` reads each hand-read row at its place, so the
+// keys are known (and listed in messages) in the table's order.
+template <class S, class ByHand>
+void readRows(TableReader& r, const Section<S>& section, S& s, const fs::path& baseDir,
+              ByHand&& byHand) {
+  for (const Field<S>& f : section.fields) {
+    if (f.key.readByHand)
+      byHand(f.key);
+    else
+      readRow(r, f, s, baseDir);
+  }
+}
+template <class S>
+void readRows(TableReader& r, const Section<S>& section, S& s, const fs::path& baseDir = {}) {
+  readRows(r, section, s, baseDir, [](const Key& k) {
+    throw SceneError("scene schema: no reader for the hand-read key " + std::string(k.name));
+  });
+}
+
+toml::array toArray(std::span<const double> values) {
+  toml::array a;
+  for (const double v : values) a.push_back(v);
+  return a;
+}
+toml::array toArray(const glm::dvec3& v) {
+  return toArray(std::array{v.x, v.y, v.z});
+}
+toml::array toArray(const glm::dvec2& v) {
+  return toArray(std::array{v.x, v.y});
+}
+toml::array toStrings(const std::vector<std::string>& names) {
+  toml::array a;
+  for (const std::string& name : names) a.push_back(name);
+  return a;
+}
+
+// Writes one row's member as toToml spells it; unset optionals and empty paths are left out.
+template <class S>
+void writeRow(const Field<S>& f, const S& s, toml::table& t) {
+  const std::string_view name = f.key.name;
+  std::visit(
+      [&](auto p) {
+        using P = std::remove_pointer_t<decltype(p)>;
+        if constexpr (std::is_same_v<decltype(p), EnumRef>) {
+          t.insert_or_assign(name, std::string(p.name()));
+        } else if constexpr (std::is_same_v<P, bool> || std::is_same_v<P, int> ||
+                             std::is_same_v<P, std::int64_t> || std::is_same_v<P, double> ||
+                             std::is_same_v<P, std::string>) {
+          t.insert_or_assign(name, *p);
+        } else if constexpr (std::is_same_v<P, std::uint64_t>) {
+          t.insert_or_assign(name, static_cast<std::int64_t>(*p));
+        } else if constexpr (std::is_same_v<P, std::optional<std::int64_t>> ||
+                             std::is_same_v<P, std::optional<double>> ||
+                             std::is_same_v<P, std::optional<std::string>>) {
+          if (*p) t.insert_or_assign(name, **p);
+        } else if constexpr (std::is_same_v<P, fs::path>) {
+          if (!p->empty()) t.insert_or_assign(name, p->string());
+        } else if constexpr (std::is_same_v<P, std::optional<fs::path>>) {
+          if (*p) t.insert_or_assign(name, (*p)->string());
+        } else if constexpr (std::is_same_v<P, glm::dvec2> || std::is_same_v<P, glm::dvec3>) {
+          t.insert_or_assign(name, toArray(*p));
+        } else if constexpr (std::is_same_v<P, std::optional<glm::dvec2>> ||
+                             std::is_same_v<P, std::optional<glm::dvec3>>) {
+          if (*p) t.insert_or_assign(name, toArray(**p));
+        } else if constexpr (std::is_same_v<P, glm::ivec3>) {
+          t.insert_or_assign(name, toml::array{p->x, p->y, p->z});
+        } else if constexpr (std::is_same_v<P, std::vector<glm::dvec2>>) {
+          toml::array a;
+          for (const glm::dvec2& point : *p) a.push_back(toArray(point));
+          t.insert_or_assign(name, std::move(a));
+        } else if constexpr (std::is_same_v<P, std::vector<std::string>>) {
+          if (!p->empty()) t.insert_or_assign(name, toStrings(*p));
+        }
+      },
+      f.of(s));
+}
+
+template <class S>
+void writeRows(const Section<S>& section, const S& s, toml::table& t) {
+  for (const Field<S>& f : section.fields)
+    if (f.hasMember() && !f.key.writeByHand) writeRow(f, s, t);
+}
+template <class S>
+toml::table rowsOf(const Section<S>& section, const S& s) {
+  toml::table t;
+  writeRows(section, s, t);
+  return t;
+}
+
+// ------------------------------------------------------------------------------ sections
+// Each reader reads its section's rows through the schema (scene_schema.h) and then checks what
+// involves more than one key; hand-read rows are read at their place in the table.
+
 // Below this sine of the angle, up and the view direction give no usable camera frame.
 constexpr double kMinUpViewSine = 1e-9;
 
@@ -716,10 +816,6 @@ constexpr std::array kLengthUnits{
     LengthUnit{"mm", kMillimetresPerInch},
     LengthUnit{"in", 1.0},
 };
-// From a fax's 1 dpi up past any printer or scanner (2400-4800 dpi) with room to spare, while a
-// slipped digit (300000) is still caught.
-constexpr Interval kDpiRange = closed(1.0, 10000.0);
-
 const std::string& lengthAllowed() {
   static const std::string text =
       allowed("a positive number followed by a unit, " +
@@ -816,37 +912,26 @@ void readPrintSize(TableReader& r, OutputSettings& out) {
   out.height = printPixels(print, "height", height, heightInches, *out.dpi);
 }
 
+
 // libtiff's rule for tile edges (tracer::kTiffTileMultiple, checked here with the key's place).
 constexpr int kTiffTileMultiple = 16;
 
 void readOutput(TableReader r, OutputSettings& out, const fs::path& baseDir) {
   const std::string formats =
       join(kImageFormats, [](const ImageFormat& f) { return std::string(f.extension); });
-  const std::string file = r.string("file", out.file.string(), "a file name ending in " + formats);
+  readRows(r, outputSchema(), out, baseDir, [&](const Key& k) {
+    if (k.name == "print") readPrintSize(r, out);  // which reads dpi, the next row, too
+  });
   const toml::node* fileNode = r.node("file");
-  if (file.empty())
+  const std::string file = out.file.string();
+  if (out.file.empty())
     r.fail(fileNode, r.fullKey("file"), "the file name is empty",
            allowed("a file name ending in " + formats));
-  fs::path path = file;
-  if (path.is_relative() && !baseDir.empty()) path = baseDir / path;
-  out.file = path.lexically_normal();
-
-  out.width = r.integer("width", kImageSize, out.width);
-  out.height = r.integer("height", kImageSize, out.height);
-  readPrintSize(r, out);
-  out.samples = r.integer("samples", kCameraSamples, out.samples);
-  out.filter = r.choice("filter", kPixelFilterNames, out.filter);
-  out.filterRadius = r.number("filter_radius", openClosed(0.0, kMaxFilterRadius), out.filterRadius);
-  out.background = r.vec3("background", kUnitInterval, out.background);
-  out.transparent = r.boolean("transparent", out.transparent);
-  out.pixelType = r.choice("pixel_type", kPixelTypeNames, out.pixelType);
-  out.tileSize = r.integer("tile_size", kTileSize, out.tileSize);
-  out.tiled = r.boolean("tiled", out.tiled);
 
   const std::string extension = lowercase(out.file.extension().string());
   const auto format = std::ranges::find(kImageFormats, extension, &ImageFormat::extension);
   if (format == kImageFormats.end()) {
-    const std::string what = extension.empty() ? quote(file) + " has no extension"
+    const std::string what = extension.empty() ? quote(fileNode != nullptr ? fileNode->value_or(file) : file) + " has no extension"
                                                : "unsupported extension " + quote(extension);
     r.fail(fileNode, r.fullKey("file"), what, allowed(formats));
   }
@@ -878,13 +963,7 @@ std::string formatVec(const glm::dvec3& v) {
 }
 
 void readCamera(TableReader r, CameraSettings& cam) {
-  cam.projection = r.choice("projection", kProjectionNames, cam.projection);
-  cam.position = r.optionalVec3("position", kAnyFinite);
-  cam.lookAt = r.optionalVec3("look_at", kAnyFinite);
-  cam.up = r.vec3("up", kAnyFinite, cam.up);
-  cam.fov = r.number("fov", openOpen(0.0, kMaxFov), cam.fov);
-  cam.viewHeight = r.optionalNumber("view_height", kPositive);
-
+  readRows(r, cameraSchema(), cam);
   if (cam.up == glm::dvec3(0.0))
     r.fail(r.node("up"), r.fullKey("up"), "the up vector is zero", allowed("a nonzero vector"));
   if (cam.position && cam.lookAt) {
@@ -910,21 +989,21 @@ void readCamera(TableReader r, CameraSettings& cam) {
   r.finish();
 }
 
-void readQuake(TableReader& r, DataSettings& data, const fs::path& /*baseDir*/) {
-  QuakeSettings& q = data.quake;
-  q.dims = r.ivec3("dims", kGridDim, q.dims);
-  const std::int64_t points = std::int64_t{q.dims.x} * q.dims.y * q.dims.z;
+void checkGridSize(TableReader& r, const glm::ivec3& dims) {
+  const std::int64_t points = std::int64_t{dims.x} * dims.y * dims.z;
   if (points > kMaxGridPoints)
     r.fail(r.node("dims"), r.fullKey("dims"),
-           std::to_string(q.dims.x) + " x " + std::to_string(q.dims.y) + " x " +
-               std::to_string(q.dims.z) + " = " + std::to_string(points) +
+           std::to_string(dims.x) + " x " + std::to_string(dims.y) + " x " +
+               std::to_string(dims.z) + " = " + std::to_string(points) +
                " grid points is too many",
            allowed("each in " + kGridDim.describe() + " with a product of at most " +
                    std::to_string(kMaxGridPoints)));
-  q.spacing = r.vec3("spacing", kPositive, q.spacing);
-  q.origin = r.vec3("origin", kAnyFinite, q.origin);
-  q.vp = r.number("vp", kPositive, q.vp);
-  q.vs = r.number("vs", kPositive, q.vs);
+}
+
+void readQuake(TableReader& r, DataSettings& data, const fs::path& baseDir) {
+  QuakeSettings& q = data.quake;
+  readRows(r, quakeSchema(), q, baseDir);
+  checkGridSize(r, q.dims);
   if (q.vs >= q.vp) {
     const toml::node* at = r.node("vs") != nullptr ? r.node("vs") : r.node("vp");
     r.fail(at, r.fullKey("vs"),
@@ -932,23 +1011,9 @@ void readQuake(TableReader& r, DataSettings& data, const fs::path& /*baseDir*/) 
                " is not less than the P speed data.vp = " + formatNumber(q.vp),
            allowed("0 < vs < vp"));
   }
-  q.density = r.number("density", kPositive, q.density);
-  q.moment = r.number("moment", kPositive, q.moment);
-  q.stf = r.choice("stf", kStfNames, q.stf);
-  q.duration = r.number("duration", kPositive, q.duration);
-  q.strike = r.number("strike", closed(0.0, kFullTurn), q.strike);
-  q.dip = r.number("dip", closed(0.0, kRightAngle), q.dip);
-  q.rake = r.number("rake", closed(-kHalfTurn, kHalfTurn), q.rake);
-  q.sourcePosition = r.optionalVec3("source_position", kAnyFinite);
   TableReader b = r.table("basin");
   BasinSettings& basin = q.basin;
-  basin.enabled = b.boolean("enabled", b.raw() != nullptr);
-  basin.center = b.optionalVec2("center", kAnyFinite);
-  basin.radii = b.optionalVec2("radii", kPositive);
-  basin.depth = b.optionalNumber("depth", kPositive);
-  basin.vsSurface = b.number("vs_surface", kPositive, basin.vsSurface);
-  basin.vsFloor = b.number("vs_floor", kPositive, basin.vsFloor);
-  basin.vsRock = b.number("vs_rock", kPositive, basin.vsRock);
+  readRows(b, basinSchema(), basin, baseDir);
   if (!(basin.vsSurface < basin.vsFloor && basin.vsFloor < basin.vsRock))
     b.fail(b.raw(), b.fullKey("vs_floor"),
            "the speeds must rise from the sediment to the rock: vs_surface " +
@@ -958,121 +1023,93 @@ void readQuake(TableReader& r, DataSettings& data, const fs::path& /*baseDir*/) 
   b.finish();
 }
 
-constexpr IntRange kComponentCounts{1, 3};
-constexpr std::string_view kComponentsAllowed = "1 (a scalar volume) or 3 (vectors)";
 // One file per component at most, and a table's columns: generous, but a typo stays a typo.
 constexpr std::size_t kMaxTableColumns = 4096;
 
-int readComponents(TableReader& r, int fallback) {
-  const int c = r.integer("components", kComponentCounts, fallback);
-  if (c == 2)
+// `components` is read as a row; 2 is in its range but is no field.
+void checkComponents(TableReader& r, int components) {
+  if (components == 2)
     r.fail(r.node("components"), r.fullKey("components"), "2 components are not a field",
-           allowed(kComponentsAllowed));
-  return c;
+           allowed(rawSchema().find("components")->key.allowed));
 }
 
-fs::path resolvedPath(const std::string& file, const fs::path& baseDir) {
-  fs::path path = file;
-  if (path.is_relative() && !baseDir.empty()) path = baseDir / path;
-  return path.lexically_normal();
-}
-
-// `file` with the series keys first, stride and count. Required only when the table exists: the
-// other-source probe in readData runs every reader on no table at all.
+// `file` and the series keys (first, stride, count). The file is required only when the table
+// exists: the other-source probe in readData runs every reader on no table at all.
 FileSeriesSettings readSeries(TableReader& r, const std::string& file, const fs::path& baseDir) {
   FileSeriesSettings f;
   f.pattern = resolvedPath(file, baseDir);
-  f.first = r.integer("first", IntRange{0, kInt64Max}, f.first);
-  f.stride = r.integer("stride", IntRange{1, kInt64Max}, f.stride);
-  if (const toml::node* n = r.node("count"); n != nullptr)
-    f.count = r.integer("count", IntRange{1, kInt64Max}, std::int64_t{1});
-  else
-    r.integer("count", IntRange{1, kInt64Max}, std::int64_t{1});  // known, even when absent
+  readRows(r, fileSeriesSchema(), f, baseDir, [](const Key&) {});  // `file`: the caller's
   return f;
 }
 
-std::string requiredFile(TableReader& r, std::string_view what) {
-  const std::string file = r.string("file", "", what);
-  if (file.empty() && r.raw() != nullptr)
-    r.fail(
-        r.node("file") != nullptr ? r.node("file") : r.raw(), r.fullKey("file"),
-        r.node("file") == nullptr ? "missing: the data file is required" : "the file name is empty",
-        allowed(what));
-  return file;
+const Key& seriesFileKey() {
+  return fileSeriesSchema().find("file")->key;
 }
 
-constexpr std::string_view kPatternAllowed =
-    "a file name, or a printf pattern such as \"v_%04d.npy\" for one file per timestep";
-
-void readGridPlacement(TableReader& r, glm::dvec3& spacing, glm::dvec3& origin) {
-  spacing = r.vec3("spacing", kPositive, spacing);
-  origin = r.vec3("origin", kAnyFinite, origin);
+std::string requiredFile(TableReader& r) {
+  const Key& k = seriesFileKey();
+  const std::string file = r.string(k.name, "", k.allowed);
+  if (file.empty() && r.raw() != nullptr)
+    r.fail(r.node(k.name) != nullptr ? r.node(k.name) : r.raw(), r.fullKey(k.name),
+           r.node(k.name) == nullptr ? "missing: the data file is required"
+                                     : "the file name is empty",
+           allowed(k.allowed));
+  return file;
 }
 
 void readRaw(TableReader& r, DataSettings& data, const fs::path& baseDir) {
   RawSettings& raw = data.raw;
-  raw.components = readComponents(r, raw.components);
-  const std::string one = r.string("file", "", kPatternAllowed);
-  const auto many = r.strings("files", kComponentCounts.hi, "one file (or pattern) per component");
-  if (r.raw() != nullptr) {
-    if (!one.empty() && many)
-      r.fail(r.node("files"), r.fullKey("files"), "both file and files are given",
-             allowed("file (components interleaved) or files (one per component)"));
-    if (one.empty() && !many)
-      r.fail(r.raw(), r.fullKey("file"), "missing: the data file is required",
-             allowed("file (components interleaved) or files (one per component)"));
-    if (many && many->size() != static_cast<std::size_t>(raw.components))
-      r.fail(r.node("files"), r.fullKey("files"),
-             std::to_string(many->size()) + " files for " + std::to_string(raw.components) +
-                 " components",
-             allowed("one file per component, or file for interleaved components"));
-  }
-  const std::vector<std::string> names = many ? *many : std::vector<std::string>{one};
-  raw.files.clear();
-  for (const std::string& name : names) raw.files.push_back(readSeries(r, name, baseDir));
-  if (names.empty()) readSeries(r, "", baseDir);
-  raw.type = r.choice("type", kSampleTypeNames, raw.type);
-  raw.byteOrder = r.choice("byte_order", kByteOrderNames, raw.byteOrder);
-  raw.dims = r.ivec3("dims", kGridDim, raw.dims);
+  std::string one;
+  std::optional<std::vector<std::string>> many;
+  readRows(r, rawSchema(), raw, baseDir, [&](const Key& k) {
+    // `file` (interleaved components) or `files` (one per component), then the series keys.
+    one = r.string(seriesFileKey().name, "", seriesFileKey().allowed);
+    many = r.strings(k.name, kComponentCounts.hi, k.allowed);
+    if (r.raw() != nullptr) {
+      if (!one.empty() && many)
+        r.fail(r.node("files"), r.fullKey("files"), "both file and files are given",
+               allowed("file (components interleaved) or files (one per component)"));
+      if (one.empty() && !many)
+        r.fail(r.raw(), r.fullKey("file"), "missing: the data file is required",
+               allowed("file (components interleaved) or files (one per component)"));
+      if (many && many->size() != static_cast<std::size_t>(raw.components))
+        r.fail(r.node("files"), r.fullKey("files"),
+               std::to_string(many->size()) + " files for " + std::to_string(raw.components) +
+                   " components",
+               allowed("one file per component, or file for interleaved components"));
+    }
+    const std::vector<std::string> names = many ? *many : std::vector<std::string>{one};
+    raw.files.clear();
+    for (const std::string& name : names) raw.files.push_back(readSeries(r, name, baseDir));
+  });
+  checkComponents(r, raw.components);
   if (r.raw() != nullptr && r.node("dims") == nullptr)
     r.fail(r.raw(), r.fullKey("dims"), "missing: raw files carry no grid size",
            allowed("3 integers [nx, ny, nz], x fastest in the file"));
-  readGridPlacement(r, raw.spacing, raw.origin);
-  if (r.node("timesteps") != nullptr)
-    raw.timesteps = r.integer("timesteps", IntRange{1, kInt64Max}, std::int64_t{1});
-  else
-    r.integer("timesteps", IntRange{1, kInt64Max}, std::int64_t{1});
-  raw.headerBytes = static_cast<std::uint64_t>(r.integer(
-      "header_bytes", IntRange{0, kInt64Max}, static_cast<std::int64_t>(raw.headerBytes)));
+  checkGridSize(r, raw.dims);
 }
 
 void readNpy(TableReader& r, DataSettings& data, const fs::path& baseDir) {
   NpySettings& npy = data.npy;
-  npy.components = readComponents(r, npy.components);
-  npy.file = readSeries(r, requiredFile(r, kPatternAllowed), baseDir);
-  readGridPlacement(r, npy.spacing, npy.origin);
+  readRows(r, npySchema(), npy, baseDir);
+  checkComponents(r, npy.components);
+  npy.file = readSeries(r, requiredFile(r), baseDir);
 }
 
 void readVtk(TableReader& r, DataSettings& data, const fs::path& baseDir) {
   VtkSettings& vtk = data.vtk;
-  vtk.components = readComponents(r, vtk.components);
-  vtk.file = readSeries(r, requiredFile(r, kPatternAllowed), baseDir);
-  vtk.vectors = r.string("vectors", vtk.vectors, "the name of a VECTORS (or SCALARS) array");
+  readRows(r, vtkSchema(), vtk, baseDir);
+  checkComponents(r, vtk.components);
+  vtk.file = readSeries(r, requiredFile(r), baseDir);
 }
 
 void readTable(TableReader& r, DataSettings& data, const fs::path& baseDir) {
   TableSettings& t = data.table;
-  t.components = readComponents(r, t.components);
-  t.file = readSeries(r, requiredFile(r, kPatternAllowed), baseDir);
-  t.columns = r.strings("columns", kMaxTableColumns, "the column names in file order")
-                  .value_or(std::vector<std::string>{});
-  constexpr std::string_view kColumn = "a column name";
-  t.x = r.string("x", t.x, kColumn);
-  t.y = r.string("y", t.y, kColumn);
-  t.z = r.string("z", t.z, kColumn);
-  t.vx = r.string("vx", t.vx, kColumn);
-  t.vy = r.string("vy", t.vy, kColumn);
-  t.vz = r.string("vz", t.vz, kColumn);
+  readRows(r, tableSchema(), t, baseDir, [&](const Key& k) {
+    t.columns = r.strings(k.name, kMaxTableColumns, k.allowed).value_or(std::vector<std::string>{});
+  });
+  checkComponents(r, t.components);
+  t.file = readSeries(r, requiredFile(r), baseDir);
   if (!t.columns.empty()) {
     const std::vector<std::string> needed = t.components == 3
                                                 ? std::vector{t.x, t.y, t.z, t.vx, t.vy, t.vz}
@@ -1085,71 +1122,19 @@ void readTable(TableReader& r, DataSettings& data, const fs::path& baseDir) {
   }
 }
 
-// Writing helpers, up here because each data source's writer sits beside its reader.
-toml::array toArray(std::span<const double> values) {
-  toml::array a;
-  for (const double v : values) a.push_back(v);
-  return a;
-}
-toml::array toArray(const glm::dvec3& v) {
-  return toArray(std::array{v.x, v.y, v.z});
-}
-toml::array toArray(const glm::dvec2& v) {
-  return toArray(std::array{v.x, v.y});
-}
-
-template <class T>
-void setIf(toml::table& t, std::string_view key, const std::optional<T>& value) {
-  if (!value) return;
-  if constexpr (std::is_same_v<T, double>)
-    t.insert_or_assign(key, *value);
-  else
-    t.insert_or_assign(key, toArray(*value));
+void writeSeries(const FileSeriesSettings& f, toml::table& t) {
+  writeRows(fileSeriesSchema(), f, t);
 }
 
 void writeQuake(const DataSettings& data, toml::table& t) {
-  const QuakeSettings& q = data.quake;
-  t.insert_or_assign("dims", toml::array{q.dims.x, q.dims.y, q.dims.z});
-  t.insert_or_assign("spacing", toArray(q.spacing));
-  t.insert_or_assign("origin", toArray(q.origin));
-  t.insert_or_assign("vp", q.vp);
-  t.insert_or_assign("vs", q.vs);
-  t.insert_or_assign("density", q.density);
-  t.insert_or_assign("moment", q.moment);
-  t.insert_or_assign("stf", nameOf(kStfNames, q.stf));
-  t.insert_or_assign("duration", q.duration);
-  t.insert_or_assign("strike", q.strike);
-  t.insert_or_assign("dip", q.dip);
-  t.insert_or_assign("rake", q.rake);
-  setIf(t, "source_position", q.sourcePosition);
-  if (q.basin != BasinSettings{}) {
-    const BasinSettings& b = q.basin;
-    toml::table basin{{"enabled", b.enabled},
-                      {"vs_surface", b.vsSurface},
-                      {"vs_floor", b.vsFloor},
-                      {"vs_rock", b.vsRock}};
-    setIf(basin, "center", b.center);
-    setIf(basin, "radii", b.radii);
-    setIf(basin, "depth", b.depth);
-    t.insert_or_assign("basin", basin);
-  }
-}
-
-void writeSeries(const FileSeriesSettings& f, toml::table& t) {
-  t.insert_or_assign("first", f.first);
-  t.insert_or_assign("stride", f.stride);
-  if (f.count) t.insert_or_assign("count", *f.count);
-}
-
-toml::array toStrings(const std::vector<std::string>& names) {
-  toml::array a;
-  for (const std::string& name : names) a.push_back(name);
-  return a;
+  writeRows(quakeSchema(), data.quake, t);
+  if (data.quake.basin != BasinSettings{})
+    t.insert_or_assign("basin", rowsOf(basinSchema(), data.quake.basin));
 }
 
 void writeRaw(const DataSettings& data, toml::table& t) {
   const RawSettings& raw = data.raw;
-  t.insert_or_assign("components", raw.components);
+  writeRows(rawSchema(), raw, t);
   if (raw.files.size() == 1) {
     t.insert_or_assign("file", raw.files.front().pattern.string());
   } else {
@@ -1158,58 +1143,36 @@ void writeRaw(const DataSettings& data, toml::table& t) {
     t.insert_or_assign("files", files);
   }
   if (!raw.files.empty()) writeSeries(raw.files.front(), t);
-  t.insert_or_assign("type", nameOf(kSampleTypeNames, raw.type));
-  t.insert_or_assign("byte_order", nameOf(kByteOrderNames, raw.byteOrder));
-  t.insert_or_assign("dims", toml::array{raw.dims.x, raw.dims.y, raw.dims.z});
-  t.insert_or_assign("spacing", toArray(raw.spacing));
-  t.insert_or_assign("origin", toArray(raw.origin));
-  if (raw.timesteps) t.insert_or_assign("timesteps", *raw.timesteps);
-  t.insert_or_assign("header_bytes", static_cast<std::int64_t>(raw.headerBytes));
 }
 
+void writeFileSource(const auto& settings, const auto& schema, toml::table& t) {
+  writeRows(schema, settings, t);
+  t.insert_or_assign("file", settings.file.pattern.string());
+  writeSeries(settings.file, t);
+}
 void writeNpy(const DataSettings& data, toml::table& t) {
-  t.insert_or_assign("components", data.npy.components);
-  t.insert_or_assign("file", data.npy.file.pattern.string());
-  writeSeries(data.npy.file, t);
-  t.insert_or_assign("spacing", toArray(data.npy.spacing));
-  t.insert_or_assign("origin", toArray(data.npy.origin));
+  writeFileSource(data.npy, npySchema(), t);
 }
-
 void writeVtk(const DataSettings& data, toml::table& t) {
-  t.insert_or_assign("components", data.vtk.components);
-  t.insert_or_assign("file", data.vtk.file.pattern.string());
-  writeSeries(data.vtk.file, t);
-  t.insert_or_assign("vectors", data.vtk.vectors);
+  writeFileSource(data.vtk, vtkSchema(), t);
 }
-
 void writeTable(const DataSettings& data, toml::table& t) {
-  const TableSettings& table = data.table;
-  t.insert_or_assign("components", table.components);
-  t.insert_or_assign("file", table.file.pattern.string());
-  writeSeries(table.file, t);
-  if (!table.columns.empty()) t.insert_or_assign("columns", toStrings(table.columns));
-  t.insert_or_assign("x", table.x);
-  t.insert_or_assign("y", table.y);
-  t.insert_or_assign("z", table.z);
-  t.insert_or_assign("vx", table.vx);
-  t.insert_or_assign("vy", table.vy);
-  t.insert_or_assign("vz", table.vz);
+  writeFileSource(data.table, tableSchema(), t);
 }
 
 // Each data source reads and writes its own keys of [data]; a key is allowed only with its
 // source.
 struct DataSource {
-  std::string_view name;
   DataSourceKind value;
   void (*read)(TableReader&, DataSettings&, const fs::path&);
   void (*write)(const DataSettings&, toml::table&);
 };
 constexpr std::array kDataSources{
-    DataSource{"quake", DataSourceKind::Quake, &readQuake, &writeQuake},
-    DataSource{"raw", DataSourceKind::Raw, &readRaw, &writeRaw},
-    DataSource{"npy", DataSourceKind::Npy, &readNpy, &writeNpy},
-    DataSource{"vtk", DataSourceKind::Vtk, &readVtk, &writeVtk},
-    DataSource{"table", DataSourceKind::Table, &readTable, &writeTable},
+    DataSource{DataSourceKind::Quake, &readQuake, &writeQuake},
+    DataSource{DataSourceKind::Raw, &readRaw, &writeRaw},
+    DataSource{DataSourceKind::Npy, &readNpy, &writeNpy},
+    DataSource{DataSourceKind::Vtk, &readVtk, &writeVtk},
+    DataSource{DataSourceKind::Table, &readTable, &writeTable},
 };
 
 const DataSource& dataSource(DataSourceKind kind) {
@@ -1220,28 +1183,33 @@ const DataSource& dataSource(DataSourceKind kind) {
 }
 
 void readData(TableReader r, DataSettings& data, const fs::path& baseDir) {
-  data.source = r.choice("source", kDataSources, data.source);
-  const bool analytic = data.source == DataSourceKind::Quake;
-  data.time = r.number("time", kAnyFinite, data.time);
-  if (r.node("timestep") != nullptr) {
-    data.timestep = r.integer("timestep", IntRange{0, kInt64Max}, std::int64_t{0});
-    // Both in the file is a contradiction; a --set of one of them simply wins over the file.
-    const toml::node* time = r.node("time");
-    if (time != nullptr && !r.origins().fromOverride(*time) &&
-        !r.origins().fromOverride(*r.node("timestep")))
-      r.fail(r.node("timestep"), r.fullKey("timestep"), "both time and timestep are given",
-             allowed("one of them: time (seconds) or timestep (an index)"));
-    if (time != nullptr && r.origins().fromOverride(*time)) data.timestep.reset();
-  } else {
-    r.integer("timestep", IntRange{0, kInt64Max}, std::int64_t{0});
-    // A file's frame is a timestep; without time or timestep it is the first one.
-    if (!analytic && r.node("time") == nullptr) data.timestep = 0;
-  }
-  data.timeStart = r.number("time_start", kAnyFinite, data.timeStart);
-  data.timeStep = r.number("time_step", kPositive, analytic ? kQuakeTimeStep : kFileTimeStep);
+  const DataSourceKind before = data.source;
+  readRows(r, dataSchema(), data, baseDir, [&](const Key& k) {
+    const bool analytic = data.source == DataSourceKind::Quake;
+    if (k.name == "timestep") {
+      if (r.node("timestep") != nullptr) {
+        data.timestep = r.integer<std::int64_t>("timestep", k.integers, 0);
+        // Both in the file is a contradiction; a --set of one of them simply wins over the file.
+        const toml::node* time = r.node("time");
+        if (time != nullptr && !r.origins().fromOverride(*time) &&
+            !r.origins().fromOverride(*r.node("timestep")))
+          r.fail(r.node("timestep"), r.fullKey("timestep"), "both time and timestep are given",
+                 allowed("one of them: time (seconds) or timestep (an index)"));
+        if (time != nullptr && r.origins().fromOverride(*time)) data.timestep.reset();
+      } else {
+        r.integer<std::int64_t>("timestep", k.integers, 0);
+        // A file's frame is a timestep; without time or timestep it is the first one.
+        if (!analytic && r.node("time") == nullptr) data.timestep = 0;
+      }
+    } else if (k.name == "time_step") {
+      data.timeStep = r.number(k.name, k.range, analytic ? kQuakeTimeStep : kFileTimeStep);
+    }
+  });
+  (void)before;
+  const std::string sourceName(nameOf(kDataSourceNames, data.source));
   const DataSource& source = dataSource(data.source);
   source.read(r, data, baseDir);
-  r.setTitle("[data] with source = " + quote(source.name));
+  r.setTitle("[data] with source = " + quote(sourceName));
 
   if (r.raw() != nullptr) {
     for (const DataSource& other : kDataSources) {
@@ -1253,179 +1221,66 @@ void readData(TableReader r, DataSettings& data, const fs::path& baseDir) {
       for (auto&& [key, value] : *r.raw())
         if (!r.knows(key.str()) && probe.knows(key.str()))
           r.fail(&value, r.fullKey(key.str()),
-                 "only allowed with data.source = " + quote(other.name),
-                 "[data] with source = " + quote(source.name) + " takes: " + r.knownList());
+                 "only allowed with data.source = " + quote(nameOf(kDataSourceNames, other.value)),
+                 "[data] with source = " + quote(sourceName) + " takes: " + r.knownList());
     }
   }
-  r.finish();
-}
-
-void readDipole(TableReader r, DipoleSettings& d) {
-  d.exponent = r.number("exponent", atLeast(1.0), d.exponent);
-  d.ka = r.number("ka", closed(0.0, kMaxCoefficient), d.ka);
-  d.kd = r.number("kd", closed(0.0, kMaxCoefficient), d.kd);
-  d.ks = r.number("ks", closed(0.0, kMaxCoefficient), d.ks);
-  r.finish();
-}
-
-void readCross(TableReader r, CrossSettings& c) {
-  // Beyond 45° the four arms would merge into the whole head.
-  c.armAngle = r.number("arm_angle", openClosed(0.0, 45.0), c.armAngle);
-  c.spotAngle = r.number("spot_angle", closed(0.0, 90.0), c.spotAngle);
   r.finish();
 }
 
 // As many bands as the ring texture can hold (materials::kMaxRings).
 constexpr std::size_t kMaxRingIntervals = 8;
 
-void readRings(TableReader r, RingSettings& s) {
-  s.intervals = r.intervals("intervals", kMaxRingIntervals, s.intervals);
-  s.color = r.vec3("color", kUnitInterval, s.color);
-  r.finish();
-}
-
-void readTriglyph(TableReader r, TriglyphSettings& t) {
-  t.radiusRatio = r.number("radius_ratio", openClosed(0.0, 1.0), t.radiusRatio);
-  // Above 1 the head is wider than the tail: allowed, it is still a convex prism.
-  t.taper = r.number("taper", openClosed(0.0, 4.0), t.taper);
-  t.edgeWidth = r.number("edge_width", closed(0.0, 1.0), t.edgeWidth);
-  r.finish();
-}
-
-void readTwig(TableReader r, TwigSettings& t) {
-  t.lengthScale = r.optionalNumber("length_scale", kPositive);
-  t.radiusRatio = r.number("radius_ratio", openClosed(0.0, 1.0), t.radiusRatio);
-  r.finish();
-}
-
-// Widest halo: ten glyph sizes or a thousand pixels are already far past any useful outline.
-constexpr double kMaxHaloWidth = 1000.0;
-
-void readHalo(TableReader r, HaloSettings& h) {
-  h.style = r.choice("style", kHaloStyleNames, h.style);
-  h.width = r.number("width", openClosed(0.0, kMaxHaloWidth), h.width);
-  h.units = r.choice("units", kHaloUnitNames, h.units);
-  h.color = r.vec3("color", kUnitInterval, h.color);
-  h.castsAo = r.boolean("casts_ao", h.castsAo);
-  h.castsShadows = r.boolean("casts_shadows", h.castsShadows);
-  r.finish();
-}
-
-void readComet(TableReader r, CometSettings& c) {
-  // The head is at most the whole comet (2 · size long): beyond 1 the tail would vanish.
-  c.headRatio = r.number("head_ratio", openClosed(0.0, 1.0), c.headRatio);
-  r.finish();
-}
-
 void readArrow(TableReader r, ArrowSettings& a) {
-  a.shaftRatio = r.number("shaft_ratio", openClosed(0.0, 1.0), a.shaftRatio);
-  // The head fits in the arrow's length of 2 · size.
-  a.headLengthRatio = r.number("head_length_ratio", openClosed(0.0, 2.0), a.headLengthRatio);
-  a.headRadiusRatio = r.number("head_radius_ratio", openClosed(0.0, 1.0), a.headRadiusRatio);
+  readRows(r, arrowSchema(), a);
   if (a.headRadiusRatio < a.shaftRatio) {
     r.fail(r.node("head_radius_ratio"), r.fullKey("head_radius_ratio"),
            formatNumber(a.headRadiusRatio) +
                " is narrower than the shaft (shaft_ratio = " + formatNumber(a.shaftRatio) + ")",
            allowed("head_radius_ratio >= shaft_ratio"));
   }
-  a.base = r.choice("base", kArrowBaseNames, a.base);
+  r.finish();
+}
+
+template <class S>
+void readTable(TableReader r, const Section<S>& section, S& s) {
+  readRows(r, section, s);
   r.finish();
 }
 
 void readGlyphs(TableReader r, GlyphSettings& g) {
-  g.shape = r.choice("shape", kShapeNames, g.shape);
-  g.texture = r.choice("texture", kTextureNames, g.texture);
-  g.size = r.optionalNumber("size", kPositive);
-  g.ellipsoidRatio = r.number("ellipsoid_ratio", openClosed(0.0, 1.0), g.ellipsoidRatio);
-  g.scale = r.choice("scale", kScaleNames, g.scale);
-  g.scaleFactor = r.number("scale_factor", kPositive, g.scaleFactor);
-  g.magnitudeMax = r.optionalNumber("magnitude_max", kPositive);
-  g.minScale = r.number("min_scale", closedOpen(0.0, 1.0), g.minScale);
-  // materials owns the list, so a new colormap needs no change here.
-  static const std::vector<std::string> kColormapNames = materials::Colormap::names();
-  g.colormap = r.choice("colormap", kColormapNames, g.colormap);
-  g.colorRange = r.optionalVec2("color_range", kAnyFinite);
-  if (g.colorRange && !(g.colorRange->x < g.colorRange->y))
-    r.fail(r.node("color_range"), r.fullKey("color_range"),
-           "the low end " + formatNumber(g.colorRange->x) + " is not below the high end " +
-               formatNumber(g.colorRange->y),
-           allowed("[lo, hi] with lo < hi"));
-  g.color = r.optionalVec3("color", kUnitInterval);
-  g.jitter = r.number("jitter", closed(0.0, kMaxJitter), g.jitter);
-  g.zeroVectors = r.choice("zero_vectors", kZeroVectorNames, g.zeroVectors);
-  g.opacity = r.number("opacity", openClosed(0.0, 1.0), g.opacity);
-  g.visibilityTo = r.choice("visibility_to", kVisibilityTargetNames, g.visibilityTo);
-  g.scaleBy = r.string("scale_by", g.scaleBy, kQuantityNames);
-  if (g.scaleBy.empty())
-    r.fail(r.node("scale_by"), r.fullKey("scale_by"), "the name is empty", allowed(kQuantityNames));
-  if (const auto points = r.points("bezier", kBezierMinPoints, kBezierMaxPoints)) {
-    g.bezier.points = *points;
-    if (const std::string why = validateBezier(g.bezier); !why.empty())
-      r.fail(r.node("bezier"), r.fullKey("bezier"), why,
-             allowed(std::to_string(kBezierMinPoints) + " to " + std::to_string(kBezierMaxPoints) +
-                     " points in [0, 1]^2, the first at x = 0, the last at x = 1, x never "
-                     "decreasing"));
-  }
-  {
-    TableReader h = r.table("history");
-    g.history.p = h.number("p", kPositive, g.history.p);
-    g.history.s = h.number("s", atLeast(0.0), g.history.s);
-    g.history.c = h.number("c", kAnyFinite, g.history.c);
-    h.finish();
-    TableReader o = r.table("orientation_difference");
-    g.orientationDifference.metric =
-        o.choice("metric", kOrientationMetricNames, g.orientationDifference.metric);
-    o.finish();
-  }
-  g.colorBy = r.string("color_by", g.colorBy, kQuantityNames);
-  if (g.colorBy.empty())
-    r.fail(r.node("color_by"), r.fullKey("color_by"), "the name is empty", allowed(kQuantityNames));
-  g.autoRange = r.choice("auto_range", kAutoRangeNames, g.autoRange);
-  g.colorJitter.amount =
-      r.number("color_jitter", closed(0.0, kColorJitterMaxAmount), g.colorJitter.amount);
+  readRows(r, glyphSchema(), g, {}, [&](const Key& k) {
+    // bezier: the curve's rules span its points.
+    const auto points = r.points(k.name, kBezierMinPoints, kBezierMaxPoints);
+    if (points) {
+      g.bezier.points = *points;
+      if (const std::string why = validateBezier(g.bezier); !why.empty())
+        r.fail(r.node(k.name), r.fullKey(k.name), why,
+               allowed(std::to_string(kBezierMinPoints) + " to " +
+                       std::to_string(kBezierMaxPoints) + " points in [0, 1]^2, the first at x = "
+                       "0, the last at x = 1, x never decreasing"));
+    }
+    readTable(r.table("history"), historySchema(), g.history);
+    readTable(r.table("orientation_difference"), orientationDifferenceSchema(),
+              g.orientationDifference);
+  });
   // The defaults depend on the shape, which an override may have changed: resolve only now.
   g.dipole = defaultDipole(g.shape);
-  readDipole(r.table("dipole"), g.dipole);
-  readComet(r.table("comet"), g.comet);
-  readTriglyph(r.table("triglyph"), g.triglyph);
-  readTwig(r.table("twig"), g.twig);
-  readHalo(r.table("halo"), g.halo);
-  readCross(r.table("cross"), g.cross);
-  readRings(r.table("rings"), g.rings);
+  readTable(r.table("dipole"), dipoleSchema(), g.dipole);
+  readTable(r.table("comet"), cometSchema(), g.comet);
+  readTable(r.table("triglyph"), triglyphSchema(), g.triglyph);
+  readTable(r.table("twig"), twigSchema(), g.twig);
+  readTable(r.table("halo"), haloSchema(), g.halo);
+  readTable(r.table("cross"), crossSchema(), g.cross);
+  {
+    TableReader rings = r.table("rings");
+    readRows(rings, ringSchema(), g.rings, {}, [&](const Key& k) {
+      g.rings.intervals = rings.intervals(k.name, kMaxRingIntervals, g.rings.intervals);
+    });
+    rings.finish();
+  }
   readArrow(r.table("arrow"), g.arrow);
   r.finish();
-}
-
-void readFilters(TableReader r, FilterSettings& f) {
-  f.orientation = r.choice("orientation", kOrientationNames, f.orientation);
-  f.displace = r.number("displace", atLeast(0.0), f.displace);
-  r.finish();
-}
-
-// Context objects ([[context.*]], [context.box]) and the colour legend ([colorbar]).
-constexpr std::size_t kMaxContextObjects = 64;  // per kind: a figure, not a scene graph
-constexpr double kMaxLatticeDensity = 1e6;
-
-std::string readQuantity(TableReader& r, std::string_view key, std::string fallback) {
-  std::string name = r.string(key, std::move(fallback), kQuantityNames);
-  if (name.empty())
-    r.fail(r.node(key), r.fullKey(key), "the name is empty", allowed(kQuantityNames));
-  return name;
-}
-
-std::optional<glm::dvec2> readRange(TableReader& r, std::string_view key) {
-  auto range = r.optionalVec2(key, kAnyFinite);
-  if (range && !(range->x < range->y))
-    r.fail(r.node(key), r.fullKey(key),
-           "the low end " + formatNumber(range->x) + " is not below the high end " +
-               formatNumber(range->y),
-           allowed("[lo, hi] with lo < hi"));
-  return range;
-}
-
-std::string readColormap(TableReader& r, std::string fallback) {
-  static const std::vector<std::string> kNames = materials::Colormap::names();
-  return r.choice("colormap", kNames, std::move(fallback));
 }
 
 template <class T>
@@ -1437,74 +1292,34 @@ std::vector<TableReader> contextTables(TableReader& r, std::string_view key) {
   return tables;
 }
 
+// The last part of a context section's path: "context.isosurface" -> "isosurface".
+template <class S>
+std::string_view leafOf(const Section<S>& section) {
+  return section.path.substr(section.path.rfind('.') + 1);
+}
+
 void readContext(TableReader r, ContextSettings& c, const fs::path& baseDir) {
-  for (TableReader& t : contextTables<IsosurfaceSettings>(r, "isosurface")) {
-    IsosurfaceSettings iso;
-    iso.field = readQuantity(t, "field", iso.field);
-    if (t.node("value") == nullptr)
-      t.fail(t.raw(), t.fullKey("value"), "missing: the isovalue is required",
-             allowed("a finite number in the units of `field`"));
-    iso.value = t.number("value", kAnyFinite, iso.value);
-    iso.color = t.vec3("color", kUnitInterval, iso.color);
-    if (t.node("color_by") != nullptr)
-      iso.colorBy = readQuantity(t, "color_by", "");
-    else
-      t.string("color_by", "", kQuantityNames);
-    iso.colormap = readColormap(t, iso.colormap);
-    iso.colorRange = readRange(t, "color_range");
-    iso.opacity = t.number("opacity", openClosed(0.0, 1.0), iso.opacity);
-    iso.texture = t.choice("texture", kContextTextureNames, iso.texture);
-    iso.smoothing = t.integer("smoothing", IntRange{0, 1000}, iso.smoothing);
-    if (t.node("target_faces") != nullptr)
-      iso.targetFaces = t.integer("target_faces", IntRange{4, kInt64Max}, std::int64_t{4});
-    else
-      t.integer("target_faces", IntRange{4, kInt64Max}, std::int64_t{4});
+  for (TableReader& t : contextTables<IsosurfaceSettings>(r, leafOf(isosurfaceSchema()))) {
+    readRows(t, isosurfaceSchema(), c.isosurfaces.emplace_back(), baseDir);
     t.finish();
-    c.isosurfaces.push_back(iso);
   }
-  for (TableReader& t : contextTables<LatticeSettings>(r, "lattice")) {
-    LatticeSettings l;
-    l.kind = t.choice("kind", kLatticeKindNames, l.kind);
-    l.density = t.number("density", openClosed(0.0, kMaxLatticeDensity), l.density);
-    l.radius = t.number("radius", kPositive, l.radius);
-    l.color = t.vec3("color", kUnitInterval, l.color);
-    l.opacity = t.number("opacity", openClosed(0.0, 1.0), l.opacity);
-    l.texture = t.choice("texture", kContextTextureNames, l.texture);
+  for (TableReader& t : contextTables<LatticeSettings>(r, leafOf(latticeSchema()))) {
+    readRows(t, latticeSchema(), c.lattices.emplace_back(), baseDir);
     t.finish();
-    c.lattices.push_back(l);
   }
-  for (TableReader& t : contextTables<SliceSettings>(r, "slice")) {
-    SliceSettings sl;
-    sl.axis = t.choice("axis", kAxisNames, sl.axis);
-    sl.position = t.optionalNumber("position", kAnyFinite);
-    sl.field = readQuantity(t, "field", sl.field);
-    sl.colormap = readColormap(t, sl.colormap);
-    sl.colorRange = readRange(t, "color_range");
-    sl.opacity = t.number("opacity", openClosed(0.0, 1.0), sl.opacity);
-    sl.texture = t.choice("texture", kContextTextureNames, sl.texture);
+  for (TableReader& t : contextTables<SliceSettings>(r, leafOf(sliceSchema()))) {
+    readRows(t, sliceSchema(), c.slices.emplace_back(), baseDir);
     t.finish();
-    c.slices.push_back(sl);
   }
-  for (TableReader& t : contextTables<PlaneSettings>(r, "plane")) {
-    PlaneSettings pl;
-    pl.kind = t.choice("kind", kPlaneKindNames, pl.kind);
-    pl.origin = t.vec3("origin", kAnyFinite, pl.origin);
-    pl.edgeU = t.vec3("edge_u", kAnyFinite, pl.edgeU);
-    pl.edgeV = t.vec3("edge_v", kAnyFinite, pl.edgeV);
-    if (glm::length(glm::cross(pl.edgeU, pl.edgeV)) == 0.0)
-      t.fail(t.node("edge_v") != nullptr ? t.node("edge_v") : t.raw(), t.fullKey("edge_v"),
-             "edge_u and edge_v span no area", allowed("two non-parallel, non-zero edges"));
-    pl.color = t.vec3("color", kUnitInterval, pl.color);
-    const std::string image = t.string("image", "", "an image file OpenImageIO reads");
-    if (!image.empty()) pl.image = resolvedPath(image, baseDir);
-    if (pl.kind == PlaneKind::Map && image.empty())
-      t.fail(t.raw(), t.fullKey("image"), "missing: a map plane shows an image",
-             allowed("an image file OpenImageIO reads (PNG, TIFF, JPEG, EXR, ...)"));
-    TableReader data = t.table("data");
-    if (pl.kind == PlaneKind::Fault) {
+  for (TableReader& t : contextTables<PlaneSettings>(r, leafOf(planeSchema()))) {
+    PlaneSettings& pl = c.planes.emplace_back();
+    readRows(t, planeSchema(), pl, baseDir, [&](const Key& k) {
+      // data: a fault plane's own [data] table, a scalar file source.
+      TableReader data = t.table(k.name);
+      if (pl.kind != PlaneKind::Fault) return;
       if (data.raw() == nullptr)
-        t.fail(t.raw(), t.fullKey("data"), "missing: a fault plane shows a 2-D field",
-               allowed("a [" + t.fullKey("data") +
+        t.fail(t.raw(), t.fullKey(k.name), "missing: a fault plane shows a 2-D field",
+               allowed("a [" + t.fullKey(k.name) +
                        "] table with source = \"raw\", \"npy\" or \"vtk\" and components = 1"));
       pl.data.source = DataSourceKind::Raw;
       readData(data, pl.data, baseDir);
@@ -1516,97 +1331,56 @@ void readContext(TableReader r, ContextSettings& c, const fs::path& baseDir) {
         t.fail(data.raw(), data.fullKey("source"),
                "a fault plane needs a scalar file source (components = 1)",
                allowed("source = \"raw\", \"npy\" or \"vtk\" with components = 1"));
-    }
-    pl.colormap = readColormap(t, pl.colormap);
-    pl.colorRange = readRange(t, "color_range");
-    pl.opacity = t.number("opacity", openClosed(0.0, 1.0), pl.opacity);
-    pl.texture = t.choice("texture", kContextTextureNames, pl.texture);
+    });
+    if (glm::length(glm::cross(pl.edgeU, pl.edgeV)) == 0.0)
+      t.fail(t.node("edge_v") != nullptr ? t.node("edge_v") : t.raw(), t.fullKey("edge_v"),
+             "edge_u and edge_v span no area", allowed("two non-parallel, non-zero edges"));
+    if (pl.kind == PlaneKind::Map && pl.image.empty())
+      t.fail(t.raw(), t.fullKey("image"), "missing: a map plane shows an image",
+             allowed("an image file OpenImageIO reads (PNG, TIFF, JPEG, EXR, ...)"));
     t.finish();
-    c.planes.push_back(pl);
   }
-  TableReader box = r.table("box");
-  c.box.enabled = box.boolean("enabled", box.raw() != nullptr);
-  c.box.radius = box.number("radius", kPositive, c.box.radius);
-  c.box.color = box.vec3("color", kUnitInterval, c.box.color);
-  c.box.texture = box.choice("texture", kContextTextureNames, c.box.texture);
+  TableReader box = r.table(leafOf(boxSchema()));
+  readRows(box, boxSchema(), c.box, baseDir);
   box.finish();
   r.finish();
 }
 
 void readColorbar(TableReader r, ColorbarSettings& b, const fs::path& baseDir) {
-  b.enabled = r.boolean("enabled", r.raw() != nullptr);
-  if (r.node("title") != nullptr)
-    b.title = r.string("title", "", "any text");
-  else
-    r.string("title", "", "any text");
-  b.units = r.string("units", b.units, "any text, e.g. \"m/s\"");
-  b.corner = r.choice("corner", kCornerNames, b.corner);
-  b.orientation = r.choice("orientation", kBarOrientationNames, b.orientation);
-  b.length = r.number("length", openClosed(0.0, 1.0), b.length);
-  b.thickness = r.number("thickness", openClosed(0.0, 0.5), b.thickness);
-  constexpr const char* kFormats = "\"auto\" or a printf format for one double, e.g. \"%.2f\"";
-  b.format = r.string("format", b.format, kFormats);
+  readRows(r, colorbarSchema(), b, baseDir);
   if (const std::optional<std::string> problem = tickFormatProblem(b.format))
-    r.fail(r.node("format"), r.fullKey("format"), *problem, allowed(kFormats));
-  b.background = r.boolean("background", b.background);
-  const std::string svg = r.string("svg", "", "a file name ending in .svg");
-  if (!svg.empty()) b.svg = resolvedPath(svg, baseDir);
+    r.fail(r.node("format"), r.fullKey("format"), *problem,
+           allowed(colorbarSchema().find("format")->key.allowed));
   r.finish();
 }
 
-void readDepthCue(TableReader r, DepthCueSettings& d) {
-  d.enabled = r.boolean("enabled", r.raw() != nullptr);
-  d.start = r.optionalNumber("start", atLeast(0.0));
-  d.end = r.optionalNumber("end", kPositive);
+void readDepthCue(TableReader r, DepthCueSettings& d, std::string_view path) {
+  readRows(r, depthCueSchema(path), d);
   if (d.start && d.end && !(*d.start < *d.end))
     r.fail(r.node("end"), r.fullKey("end"),
            "end " + formatNumber(*d.end) + " is not beyond start " + formatNumber(*d.start),
            allowed("start < end"));
-  d.minimum = r.number("minimum", kUnitInterval, d.minimum);
   r.finish();
 }
 
 void readLighting(TableReader r, LightingSettings& l) {
-  l.ambient = r.number("ambient", closed(0.0, kMaxCoefficient), l.ambient);
-
-  TableReader ao = r.table("ao");
-  l.ao.samples = ao.integer("samples", kAoSamples, l.ao.samples);
-  l.ao.distance = ao.optionalNumber("distance", kPositive);
-  l.ao.strength = ao.number("strength", kUnitInterval, l.ao.strength);
-  l.ao.mode = ao.choice("mode", kAoModeNames, l.ao.mode);
-  ao.finish();
-
+  readRows(r, lightingSchema(), l);
+  readTable(r.table("ao"), aoSchema(), l.ao);
   TableReader light = r.table("light");
-  l.light.direction = light.vec3("direction", kAnyFinite, l.light.direction);
+  readRows(light, lightSchema(), l.light);
   if (l.light.direction == glm::dvec3(0.0))
     light.fail(light.node("direction"), light.fullKey("direction"), "the direction is zero",
                allowed("a nonzero vector"));
-  l.light.intensity = light.number("intensity", closed(0.0, kMaxLightIntensity), l.light.intensity);
-  l.light.shadows = light.boolean("shadows", l.light.shadows);
   light.finish();
-  readDepthCue(r.table("fog"), l.fog);
-  readDepthCue(r.table("attenuation"), l.attenuation);
+  readDepthCue(r.table("fog"), l.fog, "lighting.fog");
+  readDepthCue(r.table("attenuation"), l.attenuation, "lighting.attenuation");
   r.finish();
 }
-
-constexpr IntRange kSsaoSamples{1, 256};
-// Noise offsets of more than a few texels smear the occlusion instead of dithering it.
-constexpr double kMaxSsaoNoise = 4.0;
 
 void readPreview(TableReader r, PreviewSettings& p) {
   TableReader ssao = r.table("ssao");
   SsaoSettings& a = p.ssao;
-  a.enabled = ssao.boolean("enabled", a.enabled);
-  a.method = ssao.choice("method", kSsaoMethodNames, a.method);
-  a.samples = ssao.integer("samples", kSsaoSamples, a.samples);
-  a.radius = ssao.optionalNumber("radius", kPositive);
-  a.bias = ssao.optionalNumber("bias", atLeast(0.0));
-  a.thickness = ssao.optionalNumber("thickness", kPositive);
-  a.blurRadius = ssao.optionalNumber("blur_radius", kPositive);
-  a.exaggeration = ssao.number("exaggeration", kPositive, a.exaggeration);
-  a.noise = ssao.number("noise", closed(0.0, kMaxSsaoNoise), a.noise);
-  a.nearPlane = ssao.optionalNumber("near", atLeast(0.0));
-  a.farPlane = ssao.optionalNumber("far", kPositive);
+  readRows(ssao, ssaoSchema(), a);
   if (a.nearPlane && a.farPlane && !(*a.nearPlane < *a.farPlane))
     ssao.fail(
         ssao.node("far"), ssao.fullKey("far"),
@@ -1618,12 +1392,11 @@ void readPreview(TableReader r, PreviewSettings& p) {
 
 Scene readScene(TableReader r, const fs::path& baseDir) {
   Scene s;
-  s.format = r.integer("format", IntRange{kSceneFormatVersion, kSceneFormatVersion}, s.format);
-  s.seed = r.integer("seed", IntRange{0, kInt64Max}, s.seed);
+  readRows(r, topLevelSchema(), s, baseDir);
   readOutput(r.table("output"), s.output, baseDir);
   readCamera(r.table("camera"), s.camera);
   readData(r.table("data"), s.data, baseDir);
-  readFilters(r.table("filters"), s.filters);
+  readTable(r.table("filters"), filterSchema(), s.filters);
   readGlyphs(r.table("glyphs"), s.glyphs);
   if (unitsPerInch(s.glyphs.halo.units) && !s.output.dpi) {
     TableReader halo = r.table("glyphs").table("halo");
@@ -1724,237 +1497,64 @@ void applyOverride(toml::table& root, const Override& o, Origins& origins) {
 
 // ------------------------------------------------------------------------------ writing
 
-toml::table writeOutput(const OutputSettings& out) {
-  toml::table t;
-  t.insert_or_assign("file", out.file.string());
-  t.insert_or_assign("width", out.width);
-  t.insert_or_assign("height", out.height);
-  // A print is written as what it resolved to, pixels and dpi, which reads back the same.
-  setIf(t, "dpi", out.dpi);
-  t.insert_or_assign("samples", out.samples);
-  t.insert_or_assign("filter", nameOf(kPixelFilterNames, out.filter));
-  t.insert_or_assign("filter_radius", out.filterRadius);
-  t.insert_or_assign("background", toArray(out.background));
-  t.insert_or_assign("transparent", out.transparent);
-  t.insert_or_assign("pixel_type", nameOf(kPixelTypeNames, out.pixelType));
-  t.insert_or_assign("tile_size", out.tileSize);
-  t.insert_or_assign("tiled", out.tiled);
-  return t;
-}
-
-toml::table writeCamera(const CameraSettings& cam) {
-  toml::table t;
-  t.insert_or_assign("projection", nameOf(kProjectionNames, cam.projection));
-  setIf(t, "position", cam.position);
-  setIf(t, "look_at", cam.lookAt);
-  t.insert_or_assign("up", toArray(cam.up));
-  t.insert_or_assign("fov", cam.fov);
-  setIf(t, "view_height", cam.viewHeight);
-  return t;
-}
-
 toml::table writeData(const DataSettings& data) {
-  toml::table t;
-  t.insert_or_assign("source", nameOf(kDataSources, data.source));
+  toml::table t = rowsOf(dataSchema(), data);
   if (data.timestep)
     t.insert_or_assign("timestep", *data.timestep);
   else
     t.insert_or_assign("time", data.time);
-  t.insert_or_assign("time_start", data.timeStart);
-  t.insert_or_assign("time_step", data.timeStep);
   dataSource(data.source).write(data, t);
   return t;
 }
 
-toml::table writeFilters(const FilterSettings& f) {
-  return toml::table{{"orientation", nameOf(kOrientationNames, f.orientation)},
-                     {"displace", f.displace}};
-}
-
 toml::table writeGlyphs(const GlyphSettings& g) {
-  toml::table t;
-  t.insert_or_assign("shape", nameOf(kShapeNames, g.shape));
-  t.insert_or_assign("texture", nameOf(kTextureNames, g.texture));
-  setIf(t, "size", g.size);
-  t.insert_or_assign("ellipsoid_ratio", g.ellipsoidRatio);
-  t.insert_or_assign("scale", nameOf(kScaleNames, g.scale));
-  t.insert_or_assign("scale_factor", g.scaleFactor);
-  setIf(t, "magnitude_max", g.magnitudeMax);
-  t.insert_or_assign("min_scale", g.minScale);
-  t.insert_or_assign("colormap", g.colormap);
-  setIf(t, "color_range", g.colorRange);
-  setIf(t, "color", g.color);
-  t.insert_or_assign("jitter", g.jitter);
-  t.insert_or_assign("zero_vectors", nameOf(kZeroVectorNames, g.zeroVectors));
-  t.insert_or_assign("opacity", g.opacity);
-  t.insert_or_assign("visibility_to", nameOf(kVisibilityTargetNames, g.visibilityTo));
-  t.insert_or_assign("scale_by", g.scaleBy);
-  toml::array bezier;
-  for (const glm::dvec2& point : g.bezier.points) bezier.push_back(toArray(point));
-  t.insert_or_assign("bezier", bezier);
-  t.insert_or_assign("history",
-                     toml::table{{"p", g.history.p}, {"s", g.history.s}, {"c", g.history.c}});
-  t.insert_or_assign(
-      "orientation_difference",
-      toml::table{{"metric", nameOf(kOrientationMetricNames, g.orientationDifference.metric)}});
-  t.insert_or_assign("color_by", g.colorBy);
-  t.insert_or_assign("auto_range", nameOf(kAutoRangeNames, g.autoRange));
-  t.insert_or_assign("color_jitter", g.colorJitter.amount);
-  t.insert_or_assign("dipole", toml::table{{"exponent", g.dipole.exponent},
-                                           {"ka", g.dipole.ka},
-                                           {"kd", g.dipole.kd},
-                                           {"ks", g.dipole.ks}});
-  t.insert_or_assign("comet", toml::table{{"head_ratio", g.comet.headRatio}});
-  toml::table twig{{"radius_ratio", g.twig.radiusRatio}};
-  setIf(twig, "length_scale", g.twig.lengthScale);
-  t.insert_or_assign("twig", twig);
-  t.insert_or_assign(
-      "halo", toml::table{{"style", nameOf(kHaloStyleNames, g.halo.style)},
-                          {"width", g.halo.width},
-                          {"units", nameOf(kHaloUnitNames, g.halo.units)},
-                          {"color", toml::array{g.halo.color.x, g.halo.color.y, g.halo.color.z}},
-                          {"casts_ao", g.halo.castsAo},
-                          {"casts_shadows", g.halo.castsShadows}});
-  t.insert_or_assign("triglyph", toml::table{{"radius_ratio", g.triglyph.radiusRatio},
-                                             {"taper", g.triglyph.taper},
-                                             {"edge_width", g.triglyph.edgeWidth}});
-  t.insert_or_assign(
-      "cross", toml::table{{"arm_angle", g.cross.armAngle}, {"spot_angle", g.cross.spotAngle}});
-  toml::array intervals;
-  for (const glm::dvec2& i : g.rings.intervals) intervals.push_back(toml::array{i.x, i.y});
-  toml::array ringColor{g.rings.color.x, g.rings.color.y, g.rings.color.z};
-  t.insert_or_assign("rings", toml::table{{"intervals", intervals}, {"color", ringColor}});
-  t.insert_or_assign("arrow", toml::table{{"shaft_ratio", g.arrow.shaftRatio},
-                                          {"head_length_ratio", g.arrow.headLengthRatio},
-                                          {"head_radius_ratio", g.arrow.headRadiusRatio},
-                                          {"base", nameOf(kArrowBaseNames, g.arrow.base)}});
-  return t;
-}
-
-toml::table writeDepthCue(const DepthCueSettings& d) {
-  toml::table t{{"enabled", d.enabled}, {"minimum", d.minimum}};
-  setIf(t, "start", d.start);
-  setIf(t, "end", d.end);
+  toml::table t = rowsOf(glyphSchema(), g);
+  t.insert_or_assign("history", rowsOf(historySchema(), g.history));
+  t.insert_or_assign("orientation_difference",
+                     rowsOf(orientationDifferenceSchema(), g.orientationDifference));
+  t.insert_or_assign("dipole", rowsOf(dipoleSchema(), g.dipole));
+  t.insert_or_assign("comet", rowsOf(cometSchema(), g.comet));
+  t.insert_or_assign("twig", rowsOf(twigSchema(), g.twig));
+  t.insert_or_assign("halo", rowsOf(haloSchema(), g.halo));
+  t.insert_or_assign("triglyph", rowsOf(triglyphSchema(), g.triglyph));
+  t.insert_or_assign("cross", rowsOf(crossSchema(), g.cross));
+  t.insert_or_assign("rings", rowsOf(ringSchema(), g.rings));
+  t.insert_or_assign("arrow", rowsOf(arrowSchema(), g.arrow));
   return t;
 }
 
 toml::table writeLighting(const LightingSettings& l) {
-  toml::table ao{{"samples", l.ao.samples},
-                 {"strength", l.ao.strength},
-                 {"mode", nameOf(kAoModeNames, l.ao.mode)}};
-  setIf(ao, "distance", l.ao.distance);
-  toml::table light{{"direction", toArray(l.light.direction)},
-                    {"intensity", l.light.intensity},
-                    {"shadows", l.light.shadows}};
-  return toml::table{{"ambient", l.ambient},
-                     {"ao", std::move(ao)},
-                     {"light", std::move(light)},
-                     {"fog", writeDepthCue(l.fog)},
-                     {"attenuation", writeDepthCue(l.attenuation)}};
+  toml::table t = rowsOf(lightingSchema(), l);
+  t.insert_or_assign("ao", rowsOf(aoSchema(), l.ao));
+  t.insert_or_assign("light", rowsOf(lightSchema(), l.light));
+  t.insert_or_assign("fog", rowsOf(depthCueSchema("lighting.fog"), l.fog));
+  t.insert_or_assign("attenuation", rowsOf(depthCueSchema("lighting.attenuation"), l.attenuation));
+  return t;
 }
 
-toml::table writePreview(const PreviewSettings& p) {
-  const SsaoSettings& a = p.ssao;
-  toml::table ssao{{"enabled", a.enabled},
-                   {"method", nameOf(kSsaoMethodNames, a.method)},
-                   {"samples", a.samples},
-                   {"exaggeration", a.exaggeration},
-                   {"noise", a.noise}};
-  setIf(ssao, "radius", a.radius);
-  setIf(ssao, "bias", a.bias);
-  setIf(ssao, "thickness", a.thickness);
-  setIf(ssao, "blur_radius", a.blurRadius);
-  setIf(ssao, "near", a.nearPlane);
-  setIf(ssao, "far", a.farPlane);
-  return toml::table{{"ssao", std::move(ssao)}};
-}
-
-void setRange(toml::table& t, const std::optional<glm::dvec2>& range) {
-  if (range) t.insert_or_assign("color_range", toArray(*range));
+template <class S>
+void writeObjects(const Section<S>& section, const std::vector<S>& objects, toml::table& out,
+                  void (*extra)(const S&, toml::table&) = nullptr) {
+  if (objects.empty()) return;
+  toml::array a;
+  for (const S& object : objects) {
+    toml::table t = rowsOf(section, object);
+    if (extra != nullptr) extra(object, t);
+    a.push_back(std::move(t));
+  }
+  out.insert_or_assign(leafOf(section), std::move(a));
 }
 
 toml::table writeContext(const ContextSettings& c) {
   toml::table out;
-  if (!c.isosurfaces.empty()) {
-    toml::array a;
-    for (const IsosurfaceSettings& iso : c.isosurfaces) {
-      toml::table t{{"field", iso.field},
-                    {"value", iso.value},
-                    {"color", toArray(iso.color)},
-                    {"colormap", iso.colormap},
-                    {"opacity", iso.opacity},
-                    {"smoothing", iso.smoothing},
-                    {"texture", nameOf(kContextTextureNames, iso.texture)}};
-      if (iso.colorBy) t.insert_or_assign("color_by", *iso.colorBy);
-      setRange(t, iso.colorRange);
-      if (iso.targetFaces) t.insert_or_assign("target_faces", *iso.targetFaces);
-      a.push_back(std::move(t));
-    }
-    out.insert_or_assign("isosurface", std::move(a));
-  }
-  if (!c.lattices.empty()) {
-    toml::array a;
-    for (const LatticeSettings& l : c.lattices)
-      a.push_back(toml::table{{"kind", nameOf(kLatticeKindNames, l.kind)},
-                              {"density", l.density},
-                              {"radius", l.radius},
-                              {"color", toArray(l.color)},
-                              {"opacity", l.opacity},
-                              {"texture", nameOf(kContextTextureNames, l.texture)}});
-    out.insert_or_assign("lattice", std::move(a));
-  }
-  if (!c.slices.empty()) {
-    toml::array a;
-    for (const SliceSettings& sl : c.slices) {
-      toml::table t{{"axis", nameOf(kAxisNames, sl.axis)},
-                    {"field", sl.field},
-                    {"colormap", sl.colormap},
-                    {"opacity", sl.opacity},
-                    {"texture", nameOf(kContextTextureNames, sl.texture)}};
-      setIf(t, "position", sl.position);
-      setRange(t, sl.colorRange);
-      a.push_back(std::move(t));
-    }
-    out.insert_or_assign("slice", std::move(a));
-  }
-  if (!c.planes.empty()) {
-    toml::array a;
-    for (const PlaneSettings& pl : c.planes) {
-      toml::table t{{"kind", nameOf(kPlaneKindNames, pl.kind)},
-                    {"origin", toArray(pl.origin)},
-                    {"edge_u", toArray(pl.edgeU)},
-                    {"edge_v", toArray(pl.edgeV)},
-                    {"color", toArray(pl.color)},
-                    {"colormap", pl.colormap},
-                    {"opacity", pl.opacity},
-                    {"texture", nameOf(kContextTextureNames, pl.texture)}};
-      if (!pl.image.empty()) t.insert_or_assign("image", pl.image.string());
-      if (pl.kind == PlaneKind::Fault) t.insert_or_assign("data", writeData(pl.data));
-      setRange(t, pl.colorRange);
-      a.push_back(std::move(t));
-    }
-    out.insert_or_assign("plane", std::move(a));
-  }
-  out.insert_or_assign("box",
-                       toml::table{{"enabled", c.box.enabled},
-                                   {"radius", c.box.radius},
-                                   {"color", toArray(c.box.color)},
-                                   {"texture", nameOf(kContextTextureNames, c.box.texture)}});
+  writeObjects(isosurfaceSchema(), c.isosurfaces, out);
+  writeObjects(latticeSchema(), c.lattices, out);
+  writeObjects(sliceSchema(), c.slices, out);
+  writeObjects(planeSchema(), c.planes, out, +[](const PlaneSettings& pl, toml::table& t) {
+    if (pl.kind == PlaneKind::Fault) t.insert_or_assign("data", writeData(pl.data));
+  });
+  out.insert_or_assign(leafOf(boxSchema()), rowsOf(boxSchema(), c.box));
   return out;
-}
-
-toml::table writeColorbar(const ColorbarSettings& b) {
-  toml::table t{{"enabled", b.enabled},
-                {"units", b.units},
-                {"corner", nameOf(kCornerNames, b.corner)},
-                {"orientation", nameOf(kBarOrientationNames, b.orientation)},
-                {"length", b.length},
-                {"thickness", b.thickness},
-                {"format", b.format},
-                {"background", b.background}};
-  if (b.title) t.insert_or_assign("title", *b.title);
-  if (b.svg) t.insert_or_assign("svg", b.svg->string());
-  return t;
 }
 
 std::string readFile(const fs::path& file) {
@@ -2017,18 +1617,18 @@ Scene parseScene(const std::string& text, const std::string& name,
 std::string toToml(const Scene& scene) {
   if (scene.seed > static_cast<std::uint64_t>(kInt64Max))
     throw SceneError("toToml: seed " + std::to_string(scene.seed) +
-                     " does not fit a TOML integer; allowed: " + IntRange{0, kInt64Max}.describe());
-  toml::table root{{"format", scene.format},
-                   {"seed", static_cast<std::int64_t>(scene.seed)},
-                   {"output", writeOutput(scene.output)},
-                   {"camera", writeCamera(scene.camera)},
-                   {"data", writeData(scene.data)},
-                   {"filters", writeFilters(scene.filters)},
-                   {"glyphs", writeGlyphs(scene.glyphs)},
-                   {"context", writeContext(scene.context)},
-                   {"colorbar", writeColorbar(scene.colorbar)},
-                   {"lighting", writeLighting(scene.lighting)},
-                   {"preview", writePreview(scene.preview)}};
+                     " does not fit a TOML integer; allowed: " + IntRange{}.describe());
+  toml::table root = rowsOf(topLevelSchema(), scene);
+  root.insert_or_assign("output", rowsOf(outputSchema(), scene.output));
+  root.insert_or_assign("camera", rowsOf(cameraSchema(), scene.camera));
+  root.insert_or_assign("data", writeData(scene.data));
+  root.insert_or_assign("filters", rowsOf(filterSchema(), scene.filters));
+  root.insert_or_assign("glyphs", writeGlyphs(scene.glyphs));
+  root.insert_or_assign("context", writeContext(scene.context));
+  root.insert_or_assign("colorbar", rowsOf(colorbarSchema(), scene.colorbar));
+  root.insert_or_assign("lighting", writeLighting(scene.lighting));
+  root.insert_or_assign("preview",
+                        toml::table{{"ssao", rowsOf(ssaoSchema(), scene.preview.ssao)}});
   std::ostringstream out;
   out << toml::toml_formatter(root, kTomlWriteFlags) << '\n';
   return out.str();

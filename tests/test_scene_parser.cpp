@@ -347,8 +347,8 @@ INSTANTIATE_TEST_SUITE_P(
                     "t.toml:2:12: glyphs.colormap: expected a string, found integer 3; allowed: "
                     "\"viridis\", \"magma\", \"inferno\", \"plasma\", \"cividis\", \"coolwarm\""},
         MessageCase{"[output]\nfile = 3",
-                    "t.toml:2:8: output.file: expected a string, found integer 3; allowed: a file "
-                    "name ending in .png, .tif, .tiff, .exr"},
+                    "t.toml:2:8: output.file: expected a string, found integer 3; allowed: a name "
+                    "ending in .png, .tif, .tiff or .exr (any case)"},
         MessageCase{"output = 5",
                     "t.toml:1:10: output: expected a table, found integer 5; allowed: a table"},
         MessageCase{"[lighting]\nao = 2020-01-01",
@@ -1157,8 +1157,9 @@ TEST(DataFiles, FileSourcesDefaultToTheirFirstTimestepAndUnitSteps) {
 
 TEST(DataFiles, MistakesAreNamed) {
   EXPECT_EQ(errorOf("[data]\nsource = \"npy\"\n"),
-            "t.toml:1:1: data.file: missing: the data file is required; allowed: a file name, or "
-            "a printf pattern such as \"v_%04d.npy\" for one file per timestep");
+            "t.toml:1:1: data.file: missing: the data file is required; allowed: a path "
+            "(relative to the scene file) with at most one %d/%i/%u conversion (flags and width "
+            "allowed); %% is a percent sign");
   EXPECT_TRUE(contains(errorOf("[data]\nsource = \"raw\"\nfile = \"v.bin\"\n"),
                        "data.dims: missing: raw files carry no grid size"));
   EXPECT_TRUE(
@@ -1246,7 +1247,7 @@ TEST(Context, ObjectsColorbarAndDepthCuesParseAndRoundTrip) {
 
 TEST(Context, MistakesAreNamed) {
   EXPECT_TRUE(contains(errorOf("[[context.isosurface]]\nfield = \"vs\"\n"),
-                       "context.isosurface[0].value: missing: the isovalue is required"));
+                       "context.isosurface[0].value: missing: this key is required"));
   EXPECT_TRUE(contains(errorOf("[[context.plane]]\nkind = \"map\"\n"),
                        "context.plane[0].image: missing: a map plane shows an image"));
   EXPECT_TRUE(contains(errorOf("[[context.plane]]\nkind = \"fault\"\n"),
@@ -1270,8 +1271,9 @@ TEST(Context, ColorbarFormatErrorsCarryTheirPosition) {
   EXPECT_EQ(errorOf("[colorbar]\ntitle = \"T\"\nformat = \"%d\"\n"),
             "t.toml:3:10: colorbar.format: \"%d\" is not \"auto\" or a printf format with one "
             "conversion %[flags][width][.precision] of f, F, e, E, g, G, a or A (e.g. \"%.3g\"); "
-            "'*', length modifiers and other conversions are not allowed; allowed: \"auto\" or a "
-            "printf format for one double, e.g. \"%.2f\"");
+            "'*', length modifiers and other conversions are not allowed; allowed: \"auto\", or "
+            "text with exactly one conversion %[flags][width][.precision] of f, F, e, E, g, G, a "
+            "or A (width and precision at most 60; %% for a percent sign)");
   EXPECT_TRUE(contains(errorOf("[colorbar]\nformat = \"%.2f to %.2f\"\n"),
                        "t.toml:2:10: colorbar.format: \"%.2f to %.2f\" must hold exactly one "
                        "conversion such as %.3g (found 2)"));
