@@ -40,7 +40,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-
 // Which pixel types each output container can hold; "auto" fits all of them.
 constexpr std::array kPngPixelTypes{PixelType::UInt8, PixelType::UInt16};
 constexpr std::array kTiffPixelTypes{PixelType::UInt8, PixelType::UInt16, PixelType::Float};
@@ -645,8 +644,8 @@ void readRow(TableReader& r, const Field<S>& f, S& s, const fs::path& baseDir) {
         } else if constexpr (std::is_same_v<P, int> || std::is_same_v<P, std::int64_t>) {
           *p = r.integer<P>(k.name, k.integers, *p);
         } else if constexpr (std::is_same_v<P, std::uint64_t>) {
-          *p = static_cast<std::uint64_t>(r.integer<std::int64_t>(
-              k.name, k.integers, static_cast<std::int64_t>(*p)));
+          *p = static_cast<std::uint64_t>(
+              r.integer<std::int64_t>(k.name, k.integers, static_cast<std::int64_t>(*p)));
         } else if constexpr (std::is_same_v<P, std::optional<std::int64_t>>) {
           const bool present = r.node(k.name) != nullptr;
           const std::int64_t v = r.integer<std::int64_t>(k.name, k.integers, k.integers.lo);
@@ -912,7 +911,6 @@ void readPrintSize(TableReader& r, OutputSettings& out) {
   out.height = printPixels(print, "height", height, heightInches, *out.dpi);
 }
 
-
 // libtiff's rule for tile edges (tracer::kTiffTileMultiple, checked here with the key's place).
 constexpr int kTiffTileMultiple = 16;
 
@@ -931,8 +929,10 @@ void readOutput(TableReader r, OutputSettings& out, const fs::path& baseDir) {
   const std::string extension = lowercase(out.file.extension().string());
   const auto format = std::ranges::find(kImageFormats, extension, &ImageFormat::extension);
   if (format == kImageFormats.end()) {
-    const std::string what = extension.empty() ? quote(fileNode != nullptr ? fileNode->value_or(file) : file) + " has no extension"
-                                               : "unsupported extension " + quote(extension);
+    const std::string what =
+        extension.empty()
+            ? quote(fileNode != nullptr ? fileNode->value_or(file) : file) + " has no extension"
+            : "unsupported extension " + quote(extension);
     r.fail(fileNode, r.fullKey("file"), what, allowed(formats));
   }
   const std::span<const PixelType> types = format->pixelTypes;
@@ -994,8 +994,7 @@ void checkGridSize(TableReader& r, const glm::ivec3& dims) {
   if (points > kMaxGridPoints)
     r.fail(r.node("dims"), r.fullKey("dims"),
            std::to_string(dims.x) + " x " + std::to_string(dims.y) + " x " +
-               std::to_string(dims.z) + " = " + std::to_string(points) +
-               " grid points is too many",
+               std::to_string(dims.z) + " = " + std::to_string(points) + " grid points is too many",
            allowed("each in " + kGridDim.describe() + " with a product of at most " +
                    std::to_string(kMaxGridPoints)));
 }
@@ -1050,10 +1049,10 @@ std::string requiredFile(TableReader& r) {
   const Key& k = seriesFileKey();
   const std::string file = r.string(k.name, "", k.allowed);
   if (file.empty() && r.raw() != nullptr)
-    r.fail(r.node(k.name) != nullptr ? r.node(k.name) : r.raw(), r.fullKey(k.name),
-           r.node(k.name) == nullptr ? "missing: the data file is required"
-                                     : "the file name is empty",
-           allowed(k.allowed));
+    r.fail(
+        r.node(k.name) != nullptr ? r.node(k.name) : r.raw(), r.fullKey(k.name),
+        r.node(k.name) == nullptr ? "missing: the data file is required" : "the file name is empty",
+        allowed(k.allowed));
   return file;
 }
 
@@ -1255,10 +1254,11 @@ void readGlyphs(TableReader r, GlyphSettings& g) {
     if (points) {
       g.bezier.points = *points;
       if (const std::string why = validateBezier(g.bezier); !why.empty())
-        r.fail(r.node(k.name), r.fullKey(k.name), why,
-               allowed(std::to_string(kBezierMinPoints) + " to " +
-                       std::to_string(kBezierMaxPoints) + " points in [0, 1]^2, the first at x = "
-                       "0, the last at x = 1, x never decreasing"));
+        r.fail(
+            r.node(k.name), r.fullKey(k.name), why,
+            allowed(std::to_string(kBezierMinPoints) + " to " + std::to_string(kBezierMaxPoints) +
+                    " points in [0, 1]^2, the first at x = "
+                    "0, the last at x = 1, x never decreasing"));
     }
     readTable(r.table("history"), historySchema(), g.history);
     readTable(r.table("orientation_difference"), orientationDifferenceSchema(),
@@ -1550,9 +1550,10 @@ toml::table writeContext(const ContextSettings& c) {
   writeObjects(isosurfaceSchema(), c.isosurfaces, out);
   writeObjects(latticeSchema(), c.lattices, out);
   writeObjects(sliceSchema(), c.slices, out);
-  writeObjects(planeSchema(), c.planes, out, +[](const PlaneSettings& pl, toml::table& t) {
-    if (pl.kind == PlaneKind::Fault) t.insert_or_assign("data", writeData(pl.data));
-  });
+  writeObjects(
+      planeSchema(), c.planes, out, +[](const PlaneSettings& pl, toml::table& t) {
+        if (pl.kind == PlaneKind::Fault) t.insert_or_assign("data", writeData(pl.data));
+      });
   out.insert_or_assign(leafOf(boxSchema()), rowsOf(boxSchema(), c.box));
   return out;
 }
@@ -1627,8 +1628,7 @@ std::string toToml(const Scene& scene) {
   root.insert_or_assign("context", writeContext(scene.context));
   root.insert_or_assign("colorbar", rowsOf(colorbarSchema(), scene.colorbar));
   root.insert_or_assign("lighting", writeLighting(scene.lighting));
-  root.insert_or_assign("preview",
-                        toml::table{{"ssao", rowsOf(ssaoSchema(), scene.preview.ssao)}});
+  root.insert_or_assign("preview", toml::table{{"ssao", rowsOf(ssaoSchema(), scene.preview.ssao)}});
   std::ostringstream out;
   out << toml::toml_formatter(root, kTomlWriteFlags) << '\n';
   return out.str();

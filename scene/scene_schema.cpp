@@ -108,8 +108,9 @@ Key opacityKey(std::string_view doc) {
 }
 Key contextTextureKey() {
   return {.name = "texture",
-          .doc = "`diffuse`: lit like a diffuse glyph (ambient × AO + the light, with shadows); "
-                 "`flat`: its colour as it is, unlit and without AO."};
+          .doc =
+              "`diffuse`: lit like a diffuse glyph (ambient × AO + the light, with shadows); "
+              "`flat`: its colour as it is, unlit and without AO."};
 }
 Key colormapKey(std::string_view doc) {
   return {.name = "colormap", .stringChoices = &colormapNames, .doc = doc};
@@ -153,8 +154,9 @@ const Section<OutputSettings>& outputSchema() {
                .allowed = "a name ending in `.png`, `.tif`, `.tiff` or `.exr` (any case)",
                .doc = "Image to write. A relative path is relative to the scene file's folder, "
                       "not to the working directory."}),
-          field<&OutputSettings::width>(
-              {.name = "width", .integers = kImageSize, .doc = "Image width, pixels. Not with `print`."}),
+          field<&OutputSettings::width>({.name = "width",
+                                         .integers = kImageSize,
+                                         .doc = "Image width, pixels. Not with `print`."}),
           field<&OutputSettings::height>({.name = "height",
                                           .integers = kImageSize,
                                           .doc = "Image height, pixels. Not with `print`."}),
@@ -229,11 +231,12 @@ const Section<CameraSettings>& cameraSchema() {
                .range = openOpen(0.0, kHalfTurn),
                .doc = "Vertical field of view, degrees. Used by `\"perspective\"`; accepted and "
                       "ignored by `\"orthographic\"`."}),
-          field<&CameraSettings::viewHeight>({.name = "view_height",
-                                              .range = kPositive,
-                                              .allowed = "only with `projection = \"orthographic\"`",
-                                              .unsetMeans = "framed on the data",
-                                              .doc = "World units spanned vertically."}),
+          field<&CameraSettings::viewHeight>(
+              {.name = "view_height",
+               .range = kPositive,
+               .allowed = "only with `projection = \"orthographic\"`",
+               .unsetMeans = "framed on the data",
+               .doc = "World units spanned vertically."}),
       }};
   return s;
 }
@@ -289,10 +292,9 @@ const Section<FileSeriesSettings>& fileSeriesSchema() {
                .doc = "The data file, or the pattern of a numbered series. `raw` also takes "
                       "`files = [...]`, one per component."}),
           field<&FileSeriesSettings::first>({.name = "first", .doc = "File number of timestep 0."}),
-          field<&FileSeriesSettings::stride>(
-              {.name = "stride",
-               .integers = {1, kInt64Max},
-               .doc = "File numbers advance by this per timestep."}),
+          field<&FileSeriesSettings::stride>({.name = "stride",
+                                              .integers = {1, kInt64Max},
+                                              .doc = "File numbers advance by this per timestep."}),
           field<&FileSeriesSettings::count>(
               {.name = "count",
                .integers = {1, kInt64Max},
@@ -317,7 +319,8 @@ const Section<QuakeSettings>& quakeSchema() {
               {.name = "spacing", .range = kPositive, .doc = "Metres between grid points."}),
           field<&QuakeSettings::origin>(
               {.name = "origin", .doc = "Position of grid point (0, 0, 0), metres."}),
-          field<&QuakeSettings::vp>({.name = "vp", .range = kPositive, .doc = "P-wave speed, m/s."}),
+          field<&QuakeSettings::vp>(
+              {.name = "vp", .range = kPositive, .doc = "P-wave speed, m/s."}),
           field<&QuakeSettings::vs>({.name = "vs",
                                      .range = kPositive,
                                      .allowed = "less than `vp`",
@@ -337,8 +340,9 @@ const Section<QuakeSettings>& quakeSchema() {
               {.name = "dip", .range = closed(0.0, kRightAngle), .doc = "Degrees."}),
           field<&QuakeSettings::rake>(
               {.name = "rake", .range = closed(-kHalfTurn, kHalfTurn), .doc = "Degrees."}),
-          field<&QuakeSettings::sourcePosition>(
-              {.name = "source_position", .unsetMeans = "grid centre", .doc = "Hypocentre, metres."}),
+          field<&QuakeSettings::sourcePosition>({.name = "source_position",
+                                                 .unsetMeans = "grid centre",
+                                                 .doc = "Hypocentre, metres."}),
       }};
   return s;
 }
@@ -349,8 +353,9 @@ const Section<BasinSettings>& basinSchema() {
       .path = "data.basin",
       .when = "source = \"quake\"",
       .fields = {
-          field<&BasinSettings::enabled>(
-              {.name = "enabled", .enabledWhenPresent = true, .doc = "Whether the model is delivered."}),
+          field<&BasinSettings::enabled>({.name = "enabled",
+                                          .enabledWhenPresent = true,
+                                          .doc = "Whether the model is delivered."}),
           field<&BasinSettings::center>({.name = "center",
                                          .unsetMeans = "the grid's (x, y) centre",
                                          .doc = "Bowl centre at the surface."}),
@@ -457,9 +462,10 @@ const Section<TableSettings>& tableSchema() {
           field<&TableSettings::x>({.name = "x", .allowed = kColumn, .doc = "Position x column."}),
           field<&TableSettings::y>({.name = "y", .allowed = kColumn, .doc = "Position y column."}),
           field<&TableSettings::z>({.name = "z", .allowed = kColumn, .doc = "Position z column."}),
-          field<&TableSettings::vx>(
-              {.name = "vx", .allowed = kColumn, .doc = "Vector x column (the scalar, with "
-                                                        "`components = 1`)."}),
+          field<&TableSettings::vx>({.name = "vx",
+                                     .allowed = kColumn,
+                                     .doc = "Vector x column (the scalar, with "
+                                            "`components = 1`)."}),
           field<&TableSettings::vy>({.name = "vy", .allowed = kColumn, .doc = "Vector y column."}),
           field<&TableSettings::vz>({.name = "vz", .allowed = kColumn, .doc = "Vector z column."}),
       }};
@@ -493,7 +499,8 @@ const Section<GlyphSettings>& glyphSchema() {
       .fields = {
           field<&GlyphSettings::shape>(
               {.name = "shape", .doc = "Glyph shape (the headers in `geometry/` describe each)."}),
-          field<&GlyphSettings::texture>({.name = "texture", .doc = "Surface look (`docs/rendering.md`)."}),
+          field<&GlyphSettings::texture>(
+              {.name = "texture", .doc = "Surface look (`docs/rendering.md`)."}),
           field<&GlyphSettings::size>(
               {.name = "size",
                .range = kPositive,
@@ -509,9 +516,10 @@ const Section<GlyphSettings>& glyphSchema() {
                       "Bézier curve of §2.5.2 of x = `scale_by` / `magnitude_max`; linear history "
                       "(§2.5.3) and orientation difference (§2.5.4) of the earlier timesteps "
                       "(`scene/visibility_functions.h`)."}),
-          field<&GlyphSettings::scaleFactor>({.name = "scale_factor",
-                                              .range = kPositive,
-                                              .doc = "The exaggeration s of the §2.5.1 operators."}),
+          field<&GlyphSettings::scaleFactor>(
+              {.name = "scale_factor",
+               .range = kPositive,
+               .doc = "The exaggeration s of the §2.5.1 operators."}),
           field<&GlyphSettings::magnitudeMax>(
               {.name = "magnitude_max",
                .range = kPositive,
@@ -538,9 +546,9 @@ const Section<GlyphSettings>& glyphSchema() {
           field<&GlyphSettings::zeroVectors>(
               {.name = "zero_vectors",
                .doc = "Zero vectors are not drawn, or drawn as small plain spheres."}),
-          field<&GlyphSettings::opacity>(opacityKey(
-              "Opacity of every glyph (thesis §2.7); multiplied by the visibility when "
-              "`visibility_to` includes opacity.")),
+          field<&GlyphSettings::opacity>(
+              opacityKey("Opacity of every glyph (thesis §2.7); multiplied by the visibility when "
+                         "`visibility_to` includes opacity.")),
           field<&GlyphSettings::visibilityTo>(
               {.name = "visibility_to",
                .doc = "What the visibility function drives: glyph size (§2.6), opacity (§2.7), "
@@ -579,8 +587,11 @@ const Section<LinearHistoryParams>& historySchema() {
       .path = "glyphs.history",
       .when = "scale = \"linear_history\"",
       .fields = {
-          field<&LinearHistoryParams::p>({.name = "p", .range = kPositive, .doc = "§2.5.3's exponent: r = \\|d\\|^p · s + c."}),
-          field<&LinearHistoryParams::s>({.name = "s", .range = atLeast(0.0), .doc = "§2.5.3's gain."}),
+          field<&LinearHistoryParams::p>({.name = "p",
+                                          .range = kPositive,
+                                          .doc = "§2.5.3's exponent: r = \\|d\\|^p · s + c."}),
+          field<&LinearHistoryParams::s>(
+              {.name = "s", .range = atLeast(0.0), .doc = "§2.5.3's gain."}),
           field<&LinearHistoryParams::c>(
               {.name = "c",
                .doc = "§2.5.3's offset, with d = x_now − (2·x_one_back − x_two_back): a linear "
@@ -610,10 +621,12 @@ const Section<DipoleSettings>& dipoleSchema() {
       .fields = {
           field<&DipoleSettings::exponent>(
               {.name = "exponent", .range = atLeast(1.0), .doc = "Highlight exponent s."}),
-          field<&DipoleSettings::ka>(
-              {.name = "ka", .range = closed(0.0, kMaxCoefficient), .doc = "Ambient coefficient Kₐ."}),
-          field<&DipoleSettings::kd>(
-              {.name = "kd", .range = closed(0.0, kMaxCoefficient), .doc = "Diffuse coefficient K_d."}),
+          field<&DipoleSettings::ka>({.name = "ka",
+                                      .range = closed(0.0, kMaxCoefficient),
+                                      .doc = "Ambient coefficient Kₐ."}),
+          field<&DipoleSettings::kd>({.name = "kd",
+                                      .range = closed(0.0, kMaxCoefficient),
+                                      .doc = "Diffuse coefficient K_d."}),
           field<&DipoleSettings::ks>({.name = "ks",
                                       .range = closed(0.0, kMaxCoefficient),
                                       .doc = "Specular coefficient K_s."}),
@@ -680,8 +693,9 @@ const Section<HaloSettings>& haloSchema() {
               {.name = "style",
                .doc = "Hard: one flat colour. Soft: from the glyph's colour at the silhouette to "
                       "`color` at the outer edge."}),
-          field<&HaloSettings::width>(
-              {.name = "width", .range = openClosed(0.0, kMaxHaloWidth), .doc = "Width, in `units`."}),
+          field<&HaloSettings::width>({.name = "width",
+                                       .range = openClosed(0.0, kMaxHaloWidth),
+                                       .doc = "Width, in `units`."}),
           field<&HaloSettings::units>(
               {.name = "units",
                .allowed = "`mm`, `pt` and `in` need `output.dpi` or `output.print`",
@@ -771,9 +785,8 @@ const Section<IsosurfaceSettings>& isosurfaceSchema() {
                                              .allowed = "a quantity",
                                              .look = KeyLook::Quantity,
                                              .doc = "The scalar volume."}),
-          field<&IsosurfaceSettings::value>({.name = "value",
-                                             .required = true,
-                                             .doc = "The isovalue, in the field's units."}),
+          field<&IsosurfaceSettings::value>(
+              {.name = "value", .required = true, .doc = "The isovalue, in the field's units."}),
           field<&IsosurfaceSettings::color>({.name = "color",
                                              .range = kUnitInterval,
                                              .look = KeyLook::Color,
@@ -785,15 +798,17 @@ const Section<IsosurfaceSettings>& isosurfaceSchema() {
                .doc = "Colour by a second field instead (trilinear at each vertex), through "
                       "`colormap`."}),
           field<&IsosurfaceSettings::colormap>(colormapKey("The map for `color_by`.")),
-          field<&IsosurfaceSettings::colorRange>(colorRangeKey("that quantity's range on the surface")),
+          field<&IsosurfaceSettings::colorRange>(
+              colorRangeKey("that quantity's range on the surface")),
           field<&IsosurfaceSettings::opacity>(
               opacityKey("A semi-transparent surface composites correctly over glyphs.")),
           field<&IsosurfaceSettings::texture>(contextTextureKey()),
           field<&IsosurfaceSettings::smoothing>(
               {.name = "smoothing", .integers = {0, 1000}, .doc = "Smoothing iterations."}),
-          field<&IsosurfaceSettings::targetFaces>({.name = "target_faces",
-                                                   .integers = {4, kInt64Max},
-                                                   .doc = "Decimate to about this many triangles."}),
+          field<&IsosurfaceSettings::targetFaces>(
+              {.name = "target_faces",
+               .integers = {4, kInt64Max},
+               .doc = "Decimate to about this many triangles."}),
       }};
   return s;
 }
@@ -914,8 +929,9 @@ const Section<ColorbarSettings>& colorbarSchema() {
       .id = "colorbar",
       .path = "colorbar",
       .fields = {
-          field<&ColorbarSettings::enabled>(
-              {.name = "enabled", .enabledWhenPresent = true, .doc = "Whether the legend is drawn."}),
+          field<&ColorbarSettings::enabled>({.name = "enabled",
+                                             .enabledWhenPresent = true,
+                                             .doc = "Whether the legend is drawn."}),
           field<&ColorbarSettings::title>({.name = "title",
                                            .allowed = "any text",
                                            .unsetMeans = "the `color_by` quantity",
@@ -924,7 +940,8 @@ const Section<ColorbarSettings>& colorbarSchema() {
                                            .allowed = "any text, e.g. \"m/s\"",
                                            .doc = "Shown in parentheses after the title."}),
           field<&ColorbarSettings::corner>({.name = "corner", .doc = "Where the legend sits."}),
-          field<&ColorbarSettings::orientation>({.name = "orientation", .doc = "Which way the bar runs."}),
+          field<&ColorbarSettings::orientation>(
+              {.name = "orientation", .doc = "Which way the bar runs."}),
           field<&ColorbarSettings::length>(
               {.name = "length",
                .range = openClosed(0.0, 1.0),
@@ -974,8 +991,9 @@ const Section<AmbientOcclusionSettings>& aoSchema() {
                .range = kPositive,
                .unsetMeans = "4 × the glyph size",
                .doc = "Farthest occluder that counts, world units."}),
-          field<&AmbientOcclusionSettings::strength>(
-              {.name = "strength", .range = kUnitInterval, .doc = "`0`: no darkening; `1`: full AO."}),
+          field<&AmbientOcclusionSettings::strength>({.name = "strength",
+                                                      .range = kUnitInterval,
+                                                      .doc = "`0`: no darkening; `1`: full AO."}),
           field<&AmbientOcclusionSettings::mode>(
               {.name = "mode",
                .doc = "`darken`: colour × (ambient × (1 − o) + light), o = strength × (1 − "
@@ -1023,8 +1041,9 @@ const Section<DepthCueSettings>& depthCueSchema(std::string_view path) {
                                            .allowed = "beyond `start`",
                                            .unsetMeans = "the distance to its farthest corner",
                                            .doc = "Where it reaches `minimum`."}),
-            field<&DepthCueSettings::minimum>(
-                {.name = "minimum", .range = kUnitInterval, .doc = "The factor at `end` and beyond."}),
+            field<&DepthCueSettings::minimum>({.name = "minimum",
+                                               .range = kUnitInterval,
+                                               .doc = "The factor at `end` and beyond."}),
         }};
   };
   static const Section<DepthCueSettings> fog = make("lighting.fog");
@@ -1037,7 +1056,8 @@ const Section<SsaoSettings>& ssaoSchema() {
       .id = "preview.ssao",
       .path = "preview.ssao",
       .fields = {
-          field<&SsaoSettings::enabled>({.name = "enabled", .doc = "`false`: visibility 1 everywhere."}),
+          field<&SsaoSettings::enabled>(
+              {.name = "enabled", .doc = "`false`: visibility 1 everywhere."}),
           field<&SsaoSettings::method>(
               {.name = "method",
                .doc = "`thesis`: GlyphSea's unsharp-masked depth buffer (§3.7, §5.5.1, after Luft "
@@ -1105,6 +1125,16 @@ std::string code(std::string_view text) {
   return "`" + std::string(text) + "`";
 }
 
+// A TOML basic string.
+std::string tomlString(std::string_view text) {
+  std::string out = "\"";
+  for (const char c : text) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+
 std::string vecText(std::span<const double> v) {
   std::string out = "[";
   for (std::size_t i = 0; i < v.size(); ++i) out += (i ? ", " : "") + formatNumber(v[i]);
@@ -1135,7 +1165,7 @@ Described describe(const Key& key, const ValueRef& ref) {
         using P = std::remove_pointer_t<decltype(p)>;
         if constexpr (std::is_same_v<decltype(p), EnumRef>) {
           d.type = "enum";
-          d.value = "\"" + std::string(p.name()) + "\"";
+          d.value = tomlString(p.name());
           d.choices.assign(p.names->begin(), p.names->end());
         } else if constexpr (std::is_same_v<P, bool>) {
           d.type = "boolean";
@@ -1171,7 +1201,7 @@ Described describe(const Key& key, const ValueRef& ref) {
           } else {
             text = *p;
           }
-          if (set) d.value = "\"" + text + "\"";
+          if (set) d.value = tomlString(text);
           if (key.stringChoices != nullptr) {
             d.type = "enum";
             d.choices = key.stringChoices();
@@ -1180,7 +1210,7 @@ Described describe(const Key& key, const ValueRef& ref) {
           }
         } else if constexpr (std::is_same_v<P, std::optional<std::filesystem::path>>) {
           d.type = "string";
-          if (*p) d.value = "\"" + (*p)->string() + "\"";
+          if (*p) d.value = tomlString((*p)->string());
         } else if constexpr (std::is_same_v<P, glm::dvec2> ||
                              std::is_same_v<P, std::optional<glm::dvec2>>) {
           d.type = "vec2";
@@ -1213,7 +1243,8 @@ Described describe(const Key& key, const ValueRef& ref) {
           d.type = "array of strings";
           if (!p->empty()) {
             std::string text = "[";
-            for (std::size_t i = 0; i < p->size(); ++i) text += (i ? ", \"" : "\"") + (*p)[i] + "\"";
+            for (std::size_t i = 0; i < p->size(); ++i)
+              text += (i ? ", " : "") + tomlString((*p)[i]);
             d.value = text + "]";
           }
         }
@@ -1221,6 +1252,14 @@ Described describe(const Key& key, const ValueRef& ref) {
       ref);
   return d;
 }
+
+}  // namespace
+
+std::optional<std::string> valueText(const Key& key, const ValueRef& ref) {
+  return describe(key, ref).value;
+}
+
+namespace {
 
 template <class S>
 KeyDoc docOf(const Field<S>& f, const S& defaults) {
@@ -1257,7 +1296,8 @@ KeyDoc docOf(const Field<S>& f, const S& defaults) {
     allowed = std::string(f.key.allowed);
   } else {
     if (allowed.empty()) allowed = d.allowed;
-    if (!f.key.allowed.empty()) allowed += (allowed.empty() ? "" : "; ") + std::string(f.key.allowed);
+    if (!f.key.allowed.empty())
+      allowed += (allowed.empty() ? "" : "; ") + std::string(f.key.allowed);
   }
   k.allowedText = allowed;
   return k;

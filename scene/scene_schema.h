@@ -51,7 +51,7 @@ struct Interval {
   }
   bool bounded() const;
   bool twoSided() const;
-  std::string describe() const;                      // "(0, 1]", "> 0", "any finite number"
+  std::string describe() const;                       // "(0, 1]", "> 0", "any finite number"
   std::string describeEach(std::size_t count) const;  // "3 numbers, each in [0, 1]"
 };
 
@@ -92,7 +92,7 @@ inline constexpr IntRange kImageSize{1, 65536};
 inline constexpr Interval kDpiRange = closed(1.0, 10000.0);
 inline constexpr IntRange kGridDim{1, 100000};
 inline constexpr std::int64_t kMaxGridPoints = std::int64_t{1} << 31;  // indices stay in int32
-inline constexpr IntRange kComponentCounts{1, 3};  // 2 is refused by the parser: not a field
+inline constexpr IntRange kComponentCounts{1, 3};      // 2 is refused by the parser: not a field
 inline constexpr std::size_t kMaxContextObjects = 64;  // per kind: a figure, not a scene graph
 
 // ------------------------------------------------------------------------------ values
@@ -115,8 +115,8 @@ using ValueRef =
     std::variant<bool*, int*, std::int64_t*, std::uint64_t*, double*, std::optional<double>*,
                  std::optional<std::int64_t>*, std::string*, std::optional<std::string>*,
                  std::filesystem::path*, std::optional<std::filesystem::path>*, glm::dvec2*,
-                 std::optional<glm::dvec2>*, glm::dvec3*, std::optional<glm::dvec3>*,
-                 glm::ivec3*, std::vector<glm::dvec2>*, std::vector<std::string>*, EnumRef>;
+                 std::optional<glm::dvec2>*, glm::dvec3*, std::optional<glm::dvec3>*, glm::ivec3*,
+                 std::vector<glm::dvec2>*, std::vector<std::string>*, EnumRef>;
 
 // How a key is shown beyond its C++ type.
 enum class KeyLook {
@@ -128,8 +128,8 @@ enum class KeyLook {
 // One row: everything about a key except where it lives.
 struct Key {
   std::string_view name{};
-  Interval range{};             // numbers, and each number of a vector
-  IntRange integers{};          // integers, and each of an ivec3
+  Interval range{};               // numbers, and each number of a vector
+  IntRange integers{};            // integers, and each of an ivec3
   std::string_view allowed{};     // a string's allowed text, or a condition beyond the range
   std::string_view unsetMeans{};  // what an unset optional (or a hand-read key) defaults to
   KeyLook look = KeyLook::Plain;
@@ -137,9 +137,9 @@ struct Key {
   bool required = false;            // no default: the table must give it
   bool readByHand = false;          // more than one value's check: the section's code reads it
   bool writeByHand = false;         // ... and writes it
-  std::string_view typeName{};        // rows with no member (a table read by hand): "table"
+  std::string_view typeName{};      // rows with no member (a table read by hand): "table"
   std::vector<std::string> (*stringChoices)() = nullptr;  // a string from a fixed list
-  std::string_view doc{};             // one line of meaning; docs/scene-format.md shows it
+  std::string_view doc{};  // one line of meaning; docs/scene-format.md shows it
 };
 
 template <class S>
@@ -158,7 +158,7 @@ template <class S>
 struct Section {
   std::string_view id{};    // the docs' marker name: the path, or "data:npy" for a data source
   std::string_view path{};  // dotted: "glyphs.arrow"; "" for the top level
-  bool array = false;     // [[path]]: one table per object
+  bool array = false;       // [[path]]: one table per object
   std::string_view when{};  // a condition for data-source sections: "source = \"npy\""
   std::vector<Field<S>> fields;
 
@@ -276,10 +276,14 @@ const Section<SsaoSettings>& ssaoSchema();
 
 // ------------------------------------------------------------------------------ documentation
 
+// A member's value as the scene file spells it ("0.35", "\"sphere\"", "[1, 0, 0]"); nullopt for
+// an unset optional or an empty path.
+std::optional<std::string> valueText(const Key& key, const ValueRef& ref);
+
 // A row as the docs and tools see it, with the default and allowed values as text.
 struct KeyDoc {
   std::string name;
-  std::string type;        // "number", "integer", "boolean", "string", "enum", "vec3", ...
+  std::string type;         // "number", "integer", "boolean", "string", "enum", "vec3", ...
   std::string defaultText;  // "`0.12`", or what an unset key means
   std::string allowedText;  // "`(0, 1]`", "`\"box\"`, `\"tent\"`", ...
   std::string doc;

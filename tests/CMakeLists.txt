@@ -19,6 +19,7 @@ gt_add_test(test_geometry_shapes SOURCES test_geometry_shapes.cpp LIBS gt_geomet
 gt_add_test(test_geometry_prisms SOURCES test_geometry_prisms.cpp LIBS gt_geometry)
 gt_add_test(test_quake SOURCES test_quake.cpp LIBS gt_scene)
 gt_add_test(test_scene_parser SOURCES test_scene_parser.cpp LIBS gt_scene)
+gt_add_test(test_scene_schema SOURCES test_scene_schema.cpp LIBS gt_scene)
 gt_add_test(test_scene_file_edit SOURCES test_scene_file_edit.cpp LIBS gt_scene)
 gt_add_test(test_print_units SOURCES test_print_units.cpp LIBS gt_tracer)
 gt_add_test(test_filters SOURCES test_filters.cpp LIBS gt_scene)
@@ -56,6 +57,12 @@ add_test(NAME Install.RendersFromThePrefix
           -DSCENE=${PROJECT_SOURCE_DIR}/examples/quake.toml
           -P ${CMAKE_CURRENT_SOURCE_DIR}/install_check.cmake)
 set_tests_properties(Install.RendersFromThePrefix PROPERTIES TIMEOUT 300)
+
+# docs/scene-format.md's and docs/data-sources.md's key tables are generated from the scene
+# schema; this fails when either disagrees with it (tools/scene_docs.cpp says how to update).
+add_test(NAME Docs.KeyTablesMatchTheSchema
+  COMMAND scene_docs --check ${PROJECT_SOURCE_DIR}/docs/scene-format.md
+          ${PROJECT_SOURCE_DIR}/docs/data-sources.md)
 
 # The layers (docs/architecture.md), as CMake resolves every library's links: see
 # tests/layers_check.cmake for what may not link what.

@@ -37,3 +37,8 @@ add_dependencies(glyphtrace glyphtrace_commands)
 
 install(TARGETS glyphtrace RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS glyphtrace_commands LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/glyphtrace)
+
+# The docs' key tables, generated from the scene schema (not installed: a developer's tool).
+add_executable(scene_docs scene_docs.cpp)
+target_include_directories(scene_docs PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(scene_docs PRIVATE gt_scene)
