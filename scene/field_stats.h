@@ -6,6 +6,8 @@
 
 #include <cmath>
 #include <cstddef>
+#include <functional>
+#include <optional>
 
 #include <glm/geometric.hpp>
 #include <glm/vec2.hpp>
@@ -45,6 +47,21 @@ struct FieldStats {
 };
 
 FieldStats computeStats(const VectorField& field);
+
+// The frame-sized loops (computeStats, the quantiles, buildGlyphs) run on TBB's threads (the
+// calling arena's) over fixed chunks of kPointChunk points: chunk c is [c·kPointChunk,
+// (c+1)·kPointChunk) whatever the thread count, and per-chunk results are combined in chunk
+// order, so every result is the same for any thread count.
+inline constexpr std::size_t kPointChunk = std::size_t{1} << 16;
+// Calls body(chunk, begin, end) for every chunk of [0, n), in parallel, in no set order.
+void forEachPointChunk(std::size_t n,
+                       const std::function<void(std::size_t, std::size_t, std::size_t)>& body);
+
+// The q-quantile of the finite values (absolute: of |value|, zeros left out): the element of
+// rank ⌊q·(count − 1)⌋ in ascending order, −0 ranked before +0, as std::nth_element on a copy
+// would find it, but found by two parallel 16-bit radix histograms, without the copy. nullopt
+// when no value is kept.
+std::optional<float> quantileOf(const std::vector<float>& values, double q, bool absolute);
 
 // The data-dependent ranges of one frame (or, merged, of a series): the top of the visibility
 // function's input (scale_by) and the colour range of color_by.

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include <tbb/parallel_invoke.h>
 #include <glm/geometric.hpp>
 
 #include "materials/colormap.h"
@@ -130,51 +131,112 @@ GlyphSet buildGlyphs(const Scene& scene, const FilteredField& frame, GlyphBuildR
     }
   };
 
-  GlyphBuildReport local;
-  GlyphSet set;
-  if (sourceIndex) sourceIndex->clear();
-  set.reserve(field.vectors.size());
-  for (std::size_t i = 0; i < field.vectors.size(); ++i) {
+  // What becomes of point i: one decision, made alike in both passes below.
+  enum class Fate { NonFinite, NonFiniteQuantity, HiddenZero, Culled, Dot, Glyph };
+  const auto fateOf = [&](std::size_t i, double& norm, float& vis) {
     const glm::vec3& v = field.vectors[i];
-    glm::vec3 p = field.positions[i];
-    if (!finite3(v) || !finite3(p)) {
-      ++local.skippedNonFinite;
-      continue;
+    if (!finite3(v) || !finite3(field.positions[i])) return Fate::NonFinite;
+    if (!std::isfinite(frame.scaleInput[i]) || !std::isfinite(frame.colorValue[i]))
+      return Fate::NonFiniteQuantity;
+    norm = magnitudeOf(v);
+    if (norm == 0.0) return g.zeroVectors == ZeroVectorLook::Hide ? Fate::HiddenZero : Fate::Dot;
+    vis = visibilityAt(i);
+    if (!(vis > 0.0f) || vis < static_cast<float>(g.minScale)) return Fate::Culled;
+    return Fate::Glyph;
+  };
+
+  // Two passes over fixed chunks (scene/field_stats.h): the first counts each chunk's glyphs, so
+  // that each chunk's place in the set is known; the second writes them there, in point order.
+  // The set is the serial loop's whatever the thread count, and it is allocated once, at its
+  // final size, without a per-glyph copy.
+  const std::size_t n = field.vectors.size();
+  const std::size_t chunks = (n + kPointChunk - 1) / kPointChunk;
+  std::vector<GlyphBuildReport> reports(chunks);
+  std::vector<std::size_t> start(chunks + 1, 0);
+  forEachPointChunk(n, [&](std::size_t c, std::size_t begin, std::size_t end) {
+    GlyphBuildReport& r = reports[c];
+    std::size_t kept = 0;
+    for (std::size_t i = begin; i < end; ++i) {
+      double norm = 0.0;
+      float vis = 0.0f;
+      switch (fateOf(i, norm, vis)) {
+        case Fate::NonFinite:
+          ++r.skippedNonFinite;
+          break;
+        case Fate::NonFiniteQuantity:
+          ++r.skippedNonFiniteQuantity;
+          break;
+        case Fate::HiddenZero:
+          ++r.hiddenZero;
+          break;
+        case Fate::Culled:
+          ++r.culledSmall;
+          break;
+        case Fate::Dot:
+        case Fate::Glyph:
+          ++kept;
+          break;
+      }
     }
-    if (!std::isfinite(frame.scaleInput[i]) || !std::isfinite(frame.colorValue[i])) {
-      ++local.skippedNonFiniteQuantity;
-      continue;
-    }
-    if (jitter) p += jitterOffset(i, scene.seed, field.grid->spacing, g.jitter);
-    const float brightness =
-        colorJitter ? colorJitterFactor(i, scene.seed, g.colorJitter.amount) : 1.0f;
-    const glm::vec3 colour = coloring(frame.colorValue[i]) * brightness;
-    const double norm = magnitudeOf(v);
-    const float magnitude = static_cast<float>(norm);
-    if (norm == 0.0) {
-      if (g.zeroVectors == ZeroVectorLook::Hide) {
-        ++local.hiddenZero;
+    start[c + 1] = kept;
+  });
+  GlyphBuildReport local;
+  for (std::size_t c = 0; c < chunks; ++c) {
+    start[c + 1] += start[c];
+    local.skippedNonFinite += reports[c].skippedNonFinite;
+    local.skippedNonFiniteQuantity += reports[c].skippedNonFiniteQuantity;
+    local.hiddenZero += reports[c].hiddenZero;
+    local.culledSmall += reports[c].culledSmall;
+  }
+  const std::size_t total = start[chunks];
+
+  GlyphSet set;
+  // The arrays are zero-filled (and their pages faulted in) side by side.
+  tbb::parallel_invoke([&] { set.center.resize(total); }, [&] { set.direction.resize(total); },
+                       [&] { set.size.resize(total); }, [&] { set.magnitude.resize(total); },
+                       [&] { set.color.resize(total); },
+                       [&] {
+                         if (sourceIndex) {
+                           sourceIndex->clear();
+                           sourceIndex->resize(total);
+                         }
+                       });
+  forEachPointChunk(n, [&](std::size_t c, std::size_t begin, std::size_t end) {
+    std::size_t k = start[c];
+    const auto put = [&](std::size_t i, const glm::vec3& p, const glm::vec3& dir, float magnitude,
+                         float size, std::uint32_t rgba) {
+      set.center[k] = p;
+      set.direction[k] = encodeDirection(dir);
+      set.size[k] = size;
+      set.magnitude[k] = magnitude;
+      set.color[k] = rgba;
+      if (sourceIndex) (*sourceIndex)[k] = static_cast<std::uint32_t>(i);
+      ++k;
+    };
+    for (std::size_t i = begin; i < end; ++i) {
+      double norm = 0.0;
+      float vis = 0.0f;
+      const Fate fate = fateOf(i, norm, vis);
+      if (fate != Fate::Dot && fate != Fate::Glyph) continue;
+      glm::vec3 p = field.positions[i];
+      if (jitter) p += jitterOffset(i, scene.seed, field.grid->spacing, g.jitter);
+      const float brightness =
+          colorJitter ? colorJitterFactor(i, scene.seed, g.colorJitter.amount) : 1.0f;
+      if (fate == Fate::Dot) {
+        // No direction, so no visibility either: a dot at the constant opacity.
+        put(i, p, glm::vec3(0.0f), 0.0f, baseSize * kZeroDotScale,
+            packColor(coloring(0.0f) * brightness, constantOpacity * fogAt(p)));
         continue;
       }
-      // No direction, so no visibility either: a dot at the constant opacity.
-      set.push(p, glm::vec3(0.0f), 0.0f, baseSize * kZeroDotScale,
-               packColor(coloring(0.0f) * brightness, constantOpacity * fogAt(p)));
-      if (sourceIndex) sourceIndex->push_back(static_cast<std::uint32_t>(i));
-      continue;
+      const glm::vec3 colour = coloring(frame.colorValue[i]) * brightness;
+      // With visibility driving opacity only, every drawn glyph keeps the full size.
+      const float scale = g.visibilityTo == VisibilityTarget::Opacity ? 1.0f : vis;
+      const float opacity =
+          (opacityFromVisibility ? constantOpacity * vis : constantOpacity) * fogAt(p);
+      put(i, p, glm::vec3(glm::dvec3(field.vectors[i]) / norm), static_cast<float>(norm),
+          baseSize * scale, packColor(colour, opacity));
     }
-    const float vis = visibilityAt(i);
-    if (!(vis > 0.0f) || vis < static_cast<float>(g.minScale)) {
-      ++local.culledSmall;
-      continue;
-    }
-    // With visibility driving opacity only, every drawn glyph keeps the full size.
-    const float scale = g.visibilityTo == VisibilityTarget::Opacity ? 1.0f : vis;
-    const float opacity =
-        (opacityFromVisibility ? constantOpacity * vis : constantOpacity) * fogAt(p);
-    set.push(p, glm::vec3(glm::dvec3(v) / norm), magnitude, baseSize * scale,
-             packColor(colour, opacity));
-    if (sourceIndex) sourceIndex->push_back(static_cast<std::uint32_t>(i));
-  }
+  });
   if (report) *report = local;
   return set;
 }
