@@ -81,3 +81,16 @@ if(GLYPHTRACE_BUILD_TESTS)
   add_test(NAME bench_layers_quick COMMAND bench_layers --quick)
   set_tests_properties(bench_layers_quick PROPERTIES LABELS bench TIMEOUT 120)
 endif()
+
+add_executable(bench_fixed bench_fixed.cpp)
+target_link_libraries(bench_fixed PRIVATE gt_tracer TBB::tbb)
+add_dependencies(bench_fixed glyphtrace)
+target_compile_definitions(bench_fixed PRIVATE GT_GLYPHTRACE_BINARY="$<TARGET_FILE:glyphtrace>")
+
+# A CI-sized run (a second or two: 4096 points at 160x120): it fails when a child render fails,
+# when a point gives no glyph, or when the stages' image differs from renderFrame's.
+# docs/performance.md ("Fixed costs") has the full-size figures.
+if(GLYPHTRACE_BUILD_TESTS)
+  add_test(NAME bench_fixed_quick COMMAND bench_fixed --quick)
+  set_tests_properties(bench_fixed_quick PROPERTIES LABELS bench TIMEOUT 120)
+endif()
