@@ -25,6 +25,8 @@ packages=(
   imagemagick                                           # `identify` reads back the DPI in tests
   python3                                               # the SVG legend test parses with Python's XML parser
   bsdutils                                              # script(1): the progress-bar test's terminal
+  libpugixml-dev liblz4-dev liblzma-dev                 # XML VTK: its XML, LZ4 and LZMA data (scene/vtk_xml_reader.cpp)
+  python3-vtk9 python3-numpy                            # VTK's own writers make the XML VTK test files
 )
 
 missing=()
