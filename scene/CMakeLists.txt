@@ -12,6 +12,7 @@ add_library(gt_scene STATIC
   raw_reader.cpp
   npy_reader.cpp
   vtk_reader.cpp
+  vtk_xml_reader.cpp
   table_reader.cpp
   quake_source.cpp
   field_stats.cpp
@@ -23,6 +24,13 @@ add_library(gt_scene STATIC
   glyph_set.cpp)
 target_include_directories(gt_scene PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gt_scene PUBLIC gt_materials glm::glm TBB::tbb)
+
+# The XML VTK reader (vtk_xml_reader.cpp): pugixml parses the XML; zlib, LZ4 and LZMA are the
+# three compressors VTK's XML writers offer.
+find_package(pugixml REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(GT_XML_VTK REQUIRED IMPORTED_TARGET liblz4 liblzma)
+target_link_libraries(gt_scene PRIVATE pugixml::pugixml ZLIB::ZLIB PkgConfig::GT_XML_VTK)
 
 # toml++ is used header-only in the two files that include it (the parser and the in-place
 # editor of scene files), so that floats are written with std::to_chars (shortest round-trip

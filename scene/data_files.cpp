@@ -10,6 +10,7 @@
 #include "scene/data_source.h"
 #include "scene/field_reader.h"
 #include "scene/file_series.h"
+#include "scene/vtk_xml_reader.h"
 
 namespace gt::scene {
 namespace fs = std::filesystem;
@@ -65,6 +66,13 @@ std::set<std::int64_t> timestepsRead(const Scene& s, std::int64_t k, std::int64_
 // file t / (count / files).
 void addFilesOf(const DataSettings& d, std::size_t count, const std::set<std::int64_t>& steps,
                 std::vector<fs::path>& out) {
+  if (d.source == DataSourceKind::Vtk && isPvdFile(d.vtk.file.pattern)) {
+    // A .pvd names one file per timestep; the collection itself decides their order.
+    const std::vector<PvdEntry> entries = readPvd(d.vtk.file.pattern);
+    out.push_back(d.vtk.file.pattern);
+    for (const std::int64_t t : steps) out.push_back(entries.at(static_cast<std::size_t>(t)).file);
+    return;
+  }
   for (const FileSeriesSettings& settings : seriesOf(d)) {
     const FileSeries series(settings);
     const std::size_t perFile = std::max<std::size_t>(count / series.count(), 1);

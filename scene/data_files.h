@@ -12,6 +12,7 @@
 // |                 | (clamped to the series, as scene/time_series.h clamps them). A file   |
 // |                 | holding several timesteps (raw `timesteps`, npy (nt, ...)) is listed  |
 // |                 | once; a raw source with one file per component lists each of them.   |
+// |                 | A .pvd lists itself and the DataSet file of each timestep read.      |
 // | quake           | none (analytic)                                                       |
 // | [context.plane] | a map plane's image; a fault plane's file of the timestep it shows    |
 //

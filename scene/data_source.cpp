@@ -10,6 +10,7 @@
 #include "scene/raw_reader.h"
 #include "scene/table_reader.h"
 #include "scene/vtk_reader.h"
+#include "scene/vtk_xml_reader.h"
 
 namespace gt::scene {
 namespace {
@@ -80,7 +81,9 @@ std::unique_ptr<FieldReader> makeFieldReader(const DataSettings& settings) {
     case DataSourceKind::Npy:
       return openNpyReader(settings.npy);
     case DataSourceKind::Vtk:
-      return openVtkReader(settings.vtk);
+      // The extension tells the XML formats from the legacy one.
+      return isXmlVtkFile(settings.vtk.file.pattern) ? openVtkXmlReader(settings.vtk)
+                                                     : openVtkReader(settings.vtk);
     case DataSourceKind::Table:
       return openTableReader(settings.table);
     case DataSourceKind::Quake:

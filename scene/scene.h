@@ -158,7 +158,8 @@ struct NpySettings {
   bool operator==(const NpySettings&) const = default;
 };
 
-// VTK legacy files (scene/vtk_reader.h): STRUCTURED_POINTS, POLYDATA or UNSTRUCTURED_GRID.
+// VTK files: legacy .vtk (scene/vtk_reader.h) or XML .vti/.vtr/.vts/.vtu/.vtp/.pvd
+// (scene/vtk_xml_reader.h), told apart by the extension.
 struct VtkSettings {
   FileSeriesSettings file;
   std::string vectors;  // name of the VECTORS array (or SCALARS with components = 1); "" = first

@@ -33,6 +33,7 @@
 #include "scene/scene_enums.h"
 #include "scene/tick_format.h"
 #include "scene/toml_format.h"
+#include "scene/vtk_xml_reader.h"
 
 namespace gt::scene {
 namespace {
@@ -1058,6 +1059,26 @@ void readVtk(TableReader& r, DataSettings& data, const fs::path& baseDir) {
   vtk.components = readComponents(r, vtk.components);
   vtk.file = readSeries(r, requiredFile(r, kPatternAllowed), baseDir);
   vtk.vectors = r.string("vectors", vtk.vectors, "the name of a VECTORS (or SCALARS) array");
+  // A .pvd's timestep values are the clock unless the scene sets one (scene/vtk_xml_reader.h).
+  // A .pvd that cannot be read is left to the reader, which reports it when the data is opened.
+  if (r.raw() != nullptr && isPvdFile(vtk.file.pattern) && r.node("time_start") == nullptr &&
+      r.node("time_step") == nullptr) {
+    std::vector<PvdEntry> entries;
+    try {
+      entries = readPvd(vtk.file.pattern);
+    } catch (const DataError&) {
+    }
+    if (!entries.empty()) {
+      const std::optional<PvdClock> clock = pvdClock(entries);
+      if (!clock)
+        r.fail(r.node("file"), r.fullKey("file"),
+               "the .pvd's timesteps are not evenly spaced, so they make no clock",
+               allowed("a .pvd with evenly spaced timestep values, or time_start and time_step "
+                       "set in [data] (timestep k is then at time_start + k * time_step)"));
+      data.timeStart = clock->start;
+      data.timeStep = clock->step;
+    }
+  }
 }
 
 void readTable(TableReader& r, DataSettings& data, const fs::path& baseDir) {
