@@ -437,10 +437,12 @@ const Section<VtkSettings>& vtkSchema() {
           field<&VtkSettings::components>(componentsKey()),
           field<&VtkSettings::vectors>(
               {.name = "vectors",
-               .allowed = "the name of a VECTORS (or SCALARS) array",
-               .unsetMeans = "the first",
-               .doc = "The point array that holds the vectors (with `components = 1`, the "
-                      "scalar)."}),
+               .allowed = "the name of a VECTORS (or SCALARS) array; in XML files, of a point "
+                          "(or cell) array",
+               .unsetMeans = "the first (XML: the active vectors)",
+               .doc = "The array that holds the vectors (with `components = 1`, the scalar). "
+                      "`file` may be legacy `.vtk`, XML `.vti`/`.vtr`/`.vts`/`.vtu`/`.vtp`, "
+                      "or a `.pvd` series."}),
       }};
   return s;
 }
