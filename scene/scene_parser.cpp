@@ -253,9 +253,18 @@ struct IntRange {
 
 // ------------------------------------------------------------------------------ locations
 
-[[noreturn]] void fail(std::string_view where, std::string_view key, std::string_view what,
+// A place in the scene as messages print it ("quake.toml:12:1", or "--set KEY=VALUE"), and as
+// SceneError carries it for callers that present it themselves.
+struct Where {
+  std::string text{};
+  std::string file{};  // empty for a --set
+  int line = 0;
+  int column = 0;
+};
+
+[[noreturn]] void fail(const Where& where, std::string_view key, std::string_view what,
                        std::string_view allowedClause) {
-  std::string message{where};
+  std::string message = where.text;
   message += ": ";
   if (!key.empty()) {
     message += key;
@@ -266,7 +275,12 @@ struct IntRange {
     message += "; ";
     message += allowedClause;
   }
-  throw SceneError(message);
+  throw SceneError(message, {where.file, where.line, where.column, std::string(key)});
+}
+// A place outside any file: a --set override.
+[[noreturn]] void fail(std::string_view label, std::string_view key, std::string_view what,
+                       std::string_view allowedClause) {
+  fail(Where{.text = std::string(label)}, key, what, allowedClause);
 }
 
 // Where each node came from: a file position, or the --set that put it there. Override nodes
@@ -275,12 +289,12 @@ class Origins {
  public:
   explicit Origins(std::string file) : file_(std::move(file)) {}
 
-  std::string of(const toml::node* node) const {
-    if (node == nullptr) return file_;
-    if (const auto it = overrides_.find(node); it != overrides_.end()) return it->second;
+  Where of(const toml::node* node) const {
+    if (node == nullptr) return {.text = file_, .file = file_};
+    if (const auto it = overrides_.find(node); it != overrides_.end()) return {.text = it->second};
     return position(node->source());
   }
-  std::string ofKey(const toml::key& key, const toml::node& node) const {
+  Where ofKey(const toml::key& key, const toml::node& node) const {
     if (overrides_.contains(&node) || !key.source().begin) return of(&node);
     return position(key.source());
   }
@@ -305,10 +319,11 @@ class Origins {
       for (const toml::node& child : *a) f(child);
   }
 
-  std::string position(const toml::source_region& source) const {
-    if (!source.begin) return file_;
-    return file_ + ":" + std::to_string(source.begin.line) + ":" +
-           std::to_string(source.begin.column);
+  Where position(const toml::source_region& source) const {
+    if (!source.begin) return {.text = file_, .file = file_};
+    const auto line = static_cast<int>(source.begin.line);
+    const auto column = static_cast<int>(source.begin.column);
+    return {file_ + ":" + std::to_string(line) + ":" + std::to_string(column), file_, line, column};
   }
 
   std::string file_;
@@ -1960,11 +1975,13 @@ toml::table writeColorbar(const ColorbarSettings& b) {
 std::string readFile(const fs::path& file) {
   std::error_code ec;
   if (fs::is_directory(file, ec))
-    throw SceneError(file.string() + ": cannot read scene file: " + std::strerror(EISDIR));
+    throw SceneError(file.string() + ": cannot read scene file: " + std::strerror(EISDIR),
+                     {.file = file.string()});
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(file.c_str(), "rb"), &std::fclose);
   if (!f) {
     const int err = errno;
-    throw SceneError(file.string() + ": cannot open scene file: " + std::strerror(err));
+    throw SceneError(file.string() + ": cannot open scene file: " + std::strerror(err),
+                     {.file = file.string()});
   }
   std::string text;
   constexpr std::size_t kReadChunkBytes = 1 << 16;
@@ -1973,7 +1990,8 @@ std::string readFile(const fs::path& file) {
   while ((n = std::fread(buf.data(), 1, buf.size(), f.get())) > 0) text.append(buf.data(), n);
   if (std::ferror(f.get())) {
     const int err = errno;
-    throw SceneError(file.string() + ": cannot read scene file: " + std::strerror(err));
+    throw SceneError(file.string() + ": cannot read scene file: " + std::strerror(err),
+                     {.file = file.string()});
   }
   return text;
 }
@@ -2004,8 +2022,11 @@ Scene parseScene(const std::string& text, const std::string& name,
     root = toml::parse(std::string_view(text), std::string_view(name));
   } catch (const toml::parse_error& e) {
     const toml::source_position p = e.source().begin;
-    fail(name + ":" + std::to_string(p.line) + ":" + std::to_string(p.column), "",
-         "TOML syntax error: " + std::string(e.description()), "");
+    const auto line = static_cast<int>(p.line);
+    const auto column = static_cast<int>(p.column);
+    fail(
+        Where{name + ":" + std::to_string(line) + ":" + std::to_string(column), name, line, column},
+        "", "TOML syntax error: " + std::string(e.description()), "");
   }
   Origins origins(name);
   for (const Override& o : overrides) applyOverride(root, o, origins);

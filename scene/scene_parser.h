@@ -8,15 +8,31 @@
 #include <filesystem>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "scene/scene.h"
 
 namespace gt::scene {
 
+// Where a SceneError points, for callers that present it themselves (the Python module's
+// glyphtrace.SceneError): the message already says all of it. `file` is empty for a problem
+// outside any file (a --set override); line and column are 0 where there is no position.
+struct SceneErrorLocation {
+  std::string file{};
+  int line = 0;
+  int column = 0;
+  std::string key{};  // the dotted key, or empty
+};
+
 class SceneError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit SceneError(const std::string& message, SceneErrorLocation where = {})
+      : std::runtime_error(message), where_(std::move(where)) {}
+  const SceneErrorLocation& where() const { return where_; }
+
+ private:
+  SceneErrorLocation where_;
 };
 
 // One --set KEY=VALUE override; VALUE is a TOML value ("30", "[1, 2, 3]", "\"sphere\"").
