@@ -20,7 +20,8 @@ add_library(gt_scene STATIC
   glyph_builder.cpp
   visibility_functions.cpp
   derived_fields.cpp
-  glyph_set.cpp)
+  glyph_set.cpp
+  memory_source.cpp)
 target_include_directories(gt_scene PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gt_scene PUBLIC gt_materials glm::glm TBB::tbb)
 

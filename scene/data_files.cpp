@@ -27,6 +27,7 @@ std::vector<FileSeriesSettings> seriesOf(const DataSettings& d) {
     case DataSourceKind::Table:
       return {d.table.file};
     case DataSourceKind::Quake:
+    case DataSourceKind::Memory:
       break;
   }
   return {};
@@ -79,12 +80,21 @@ std::vector<fs::path> dataFilesOf(const Scene& resolved) {
   std::vector<fs::path> files;
   const DataSettings& data = resolved.data;
   // The frame's instant as the render picks it (the resolved scene names its timestep; a scene
-  // not yet resolved has it picked from data.time here the same way).
-  const std::unique_ptr<DataSource> source = makeDataSource(data);
-  const FrameTime frame = resolveFrameTime(data, *source);
-  if (const std::optional<std::size_t> count = source->timestepCount(); count && frame.timestep) {
-    addFilesOf(data, *count,
-               timestepsRead(resolved, *frame.timestep, static_cast<std::int64_t>(*count)), files);
+  // not yet resolved has it picked from data.time here the same way). Arrays in memory are no
+  // file; an image of them may outlive them (the Python module's Image drops them), and then
+  // its resolved scene's timestep gives the instant.
+  FrameTime frame;
+  if (data.source == DataSourceKind::Memory && !data.memory.field) {
+    frame.timestep = data.timestep.value_or(0);
+    frame.time = data.timeStart + static_cast<double>(*frame.timestep) * data.timeStep;
+  } else {
+    const std::unique_ptr<DataSource> source = makeDataSource(data);
+    frame = resolveFrameTime(data, *source);
+    if (const std::optional<std::size_t> count = source->timestepCount(); count && frame.timestep) {
+      addFilesOf(data, *count,
+                 timestepsRead(resolved, *frame.timestep, static_cast<std::int64_t>(*count)),
+                 files);
+    }
   }
 
   for (const PlaneSettings& plane : resolved.context.planes) {

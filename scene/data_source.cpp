@@ -5,6 +5,7 @@
 #include <string>
 
 #include "scene/field_reader.h"
+#include "scene/memory_source.h"
 #include "scene/npy_reader.h"
 #include "scene/quake_source.h"
 #include "scene/raw_reader.h"
@@ -83,6 +84,8 @@ std::unique_ptr<FieldReader> makeFieldReader(const DataSettings& settings) {
       return openVtkReader(settings.vtk);
     case DataSourceKind::Table:
       return openTableReader(settings.table);
+    case DataSourceKind::Memory:
+      return openMemoryReader(settings.memory);
     case DataSourceKind::Quake:
       break;
   }

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -109,7 +110,7 @@ struct QuakeSettings {
   bool operator==(const QuakeSettings&) const = default;
 };
 
-enum class DataSourceKind { Quake, Raw, Npy, Vtk, Table };
+enum class DataSourceKind { Quake, Raw, Npy, Vtk, Table, Memory };
 // The analytic quake's default time between timesteps (animation frames and the temporal
 // filters' differences): a fifth of the default Gaussian half-width, so a pulse spans ~10 steps.
 inline constexpr double kQuakeTimeStep = 0.01;
@@ -179,6 +180,19 @@ struct TableSettings {
   bool operator==(const TableSettings&) const = default;
 };
 
+// Arrays handed over in memory (scene/memory_source.h: the Python module's Scene.set_grid and
+// set_points). The parser reads spacing and origin ([data] source = "memory"); the arrays are no
+// scene key: the caller attaches them after parsing, and a scene file cannot hold them.
+class MemoryField;
+struct MemorySettings {
+  glm::dvec3 spacing{1.0};  // grids only, as for npy
+  glm::dvec3 origin{0.0};
+  std::shared_ptr<const MemoryField> field;  // null: no arrays attached (an error to render)
+  std::string given;  // what was attached, in words (MemoryField::description), for toToml
+
+  bool operator==(const MemorySettings&) const = default;
+};
+
 struct DataSettings {
   DataSourceKind source = DataSourceKind::Quake;
   double time = 0.35;                    // seconds; file sources: the nearest timestep's time
@@ -192,6 +206,7 @@ struct DataSettings {
   NpySettings npy;
   VtkSettings vtk;
   TableSettings table;
+  MemorySettings memory;
 
   bool operator==(const DataSettings&) const = default;
 };

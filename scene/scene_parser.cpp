@@ -1211,6 +1211,26 @@ void writeTable(const DataSettings& data, toml::table& t) {
   t.insert_or_assign("vz", table.vz);
 }
 
+// source = "memory" (scene/memory_source.h): arrays that the Python module attaches after
+// parsing. The file holds only their placement; toToml says in a comment that the data is not
+// in the file (a file that names this source cannot be rendered without the arrays).
+void readMemory(TableReader& r, DataSettings& data, const fs::path& /*baseDir*/) {
+  readGridPlacement(r, data.memory.spacing, data.memory.origin);
+}
+
+void writeMemory(const DataSettings& data, toml::table& t) {
+  t.insert_or_assign("spacing", toArray(data.memory.spacing));
+  t.insert_or_assign("origin", toArray(data.memory.origin));
+}
+
+std::string memoryComment(const DataSettings& data) {
+  if (data.source != DataSourceKind::Memory) return {};
+  return "# [data] source = \"memory\": the data was given in memory (" +
+         (data.memory.given.empty() ? std::string("no arrays attached") : data.memory.given) +
+         ", glyphtrace.Scene.set_grid / set_points in Python); it is not in this file, so\n"
+         "# `glyphtrace render` cannot render this file as it stands.\n";
+}
+
 // Each data source reads and writes its own keys of [data]; a key is allowed only with its
 // source.
 struct DataSource {
@@ -1225,6 +1245,7 @@ constexpr std::array kDataSources{
     DataSource{"npy", DataSourceKind::Npy, &readNpy, &writeNpy},
     DataSource{"vtk", DataSourceKind::Vtk, &readVtk, &writeVtk},
     DataSource{"table", DataSourceKind::Table, &readTable, &writeTable},
+    DataSource{"memory", DataSourceKind::Memory, &readMemory, &writeMemory},
 };
 
 const DataSource& dataSource(DataSourceKind kind) {
@@ -2051,7 +2072,7 @@ std::string toToml(const Scene& scene) {
                    {"lighting", writeLighting(scene.lighting)},
                    {"preview", writePreview(scene.preview)}};
   std::ostringstream out;
-  out << toml::toml_formatter(root, kTomlWriteFlags) << '\n';
+  out << memoryComment(scene.data) << toml::toml_formatter(root, kTomlWriteFlags) << '\n';
   return out.str();
 }
 
