@@ -78,6 +78,7 @@ add_subdirectory(annotate)
 add_subdirectory(tracer)
 add_subdirectory(preview)
 add_subdirectory(tools)
+add_subdirectory(python)  # `import glyphtrace`; off when Python, NumPy or pybind11 is missing
 
 include(cmake/layers.cmake)
 gt_write_layers(${CMAKE_BINARY_DIR}/layers.txt gt_materials gt_geometry gt_scene gt_frame gt_annotate

@@ -25,6 +25,8 @@ packages=(
   imagemagick                                           # `identify` reads back the DPI in tests
   python3                                               # the SVG legend test parses with Python's XML parser
   bsdutils                                              # script(1): the progress-bar test's terminal
+  pybind11-dev python3-dev python3-numpy                # `import glyphtrace` (python/), NumPy arrays in and out
+  python3-pytest                                        # its tests (tests/python), run by ctest
 )
 
 missing=()

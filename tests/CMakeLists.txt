@@ -51,9 +51,13 @@ add_dependencies(test_preview_window glyphtrace)
 
 # The installed layout works on its own (tools/command_line.h: the module is found relative to
 # the executable).
+# With the Python module, the installed package must import and render from the prefix too.
+if(GLYPHTRACE_PYTHON)
+  set(gt_install_python -DPYTHON=${GT_PYTHON_EXECUTABLE} -DPYTHON_DIR=${GLYPHTRACE_PYTHON_INSTALL_DIR})
+endif()
 add_test(NAME Install.RendersFromThePrefix
   COMMAND ${CMAKE_COMMAND} -DBUILD=${CMAKE_BINARY_DIR} -DPREFIX=${CMAKE_CURRENT_BINARY_DIR}/install-check
-          -DSCENE=${PROJECT_SOURCE_DIR}/examples/quake.toml
+          -DSCENE=${PROJECT_SOURCE_DIR}/examples/quake.toml ${gt_install_python}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/install_check.cmake)
 set_tests_properties(Install.RendersFromThePrefix PROPERTIES TIMEOUT 300)
 
@@ -62,3 +66,15 @@ set_tests_properties(Install.RendersFromThePrefix PROPERTIES TIMEOUT 300)
 add_test(NAME Layers.DependenciesRunDownward
   COMMAND ${CMAKE_COMMAND} -DLAYERS=${CMAKE_BINARY_DIR}/layers.txt
           -P ${CMAKE_CURRENT_SOURCE_DIR}/layers_check.cmake)
+
+# `import glyphtrace` (python/): the pytest suites, one ctest test per file, against the package in
+# build/python. pytest and NumPy are requirements, not options: without them these fail.
+if(GLYPHTRACE_PYTHON)
+  foreach(suite scene arrays render interrupt)
+    add_test(NAME Python.${suite}
+      COMMAND ${GT_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider
+              ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${suite}.py)
+    set_tests_properties(Python.${suite} PROPERTIES TIMEOUT 600
+      ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;GT_BINARY=$<TARGET_FILE:glyphtrace>;GT_EXAMPLES_DIR=${PROJECT_SOURCE_DIR}/examples")
+  endforeach()
+endif()
