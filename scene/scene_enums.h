@@ -53,6 +53,7 @@ inline constexpr std::array kDataSourceNames{
     EnumName<DataSourceKind>{"npy", DataSourceKind::Npy},
     EnumName<DataSourceKind>{"vtk", DataSourceKind::Vtk},
     EnumName<DataSourceKind>{"table", DataSourceKind::Table},
+    EnumName<DataSourceKind>{"memory", DataSourceKind::Memory},
 };
 inline constexpr std::array kShapeNames{
     EnumName<GlyphShape>{"sphere", GlyphShape::Sphere},

@@ -249,7 +249,8 @@ const Section<DataSettings>& dataSchema() {
           field<&DataSettings::source>(
               {.name = "source",
                .doc = "Which data source makes the vector field (`docs/data-sources.md`); the "
-                      "remaining keys of `[data]` belong to it."}),
+                      "remaining keys of `[data]` belong to it. `\"memory\"`: arrays given from "
+                      "Python (`docs/python.md`); a file cannot hold them."}),
           field<&DataSettings::time>(
               {.name = "time",
                .writeByHand = true,
@@ -470,6 +471,18 @@ const Section<TableSettings>& tableSchema() {
                                             "`components = 1`)."}),
           field<&TableSettings::vy>({.name = "vy", .allowed = kColumn, .doc = "Vector y column."}),
           field<&TableSettings::vz>({.name = "vz", .allowed = kColumn, .doc = "Vector z column."}),
+      }};
+  return s;
+}
+
+const Section<MemorySettings>& memorySchema() {
+  static const Section<MemorySettings> s{
+      .id = "data:memory",
+      .path = "data",
+      .when = "source = \"memory\"",
+      .fields = {
+          field<&MemorySettings::spacing>(spacingKey()),
+          field<&MemorySettings::origin>(originKey()),
       }};
   return s;
 }
@@ -1343,6 +1356,7 @@ const std::vector<SectionDoc>& schemaDocs() {
     v.push_back(docOf(npySchema()));
     v.push_back(docOf(vtkSchema()));
     v.push_back(docOf(tableSchema()));
+    v.push_back(docOf(memorySchema()));
     v.push_back(docOf(filterSchema()));
     v.push_back(docOf(glyphSchema()));
     v.push_back(docOf(historySchema()));

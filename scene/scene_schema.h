@@ -250,6 +250,7 @@ const Section<RawSettings>& rawSchema();
 const Section<NpySettings>& npySchema();
 const Section<VtkSettings>& vtkSchema();
 const Section<TableSettings>& tableSchema();
+const Section<MemorySettings>& memorySchema();
 const Section<FilterSettings>& filterSchema();
 const Section<GlyphSettings>& glyphSchema();
 const Section<LinearHistoryParams>& historySchema();

@@ -26,7 +26,9 @@ packages=(
   python3                                               # the SVG legend test parses with Python's XML parser
   bsdutils                                              # script(1): the progress-bar test's terminal
   libpugixml-dev liblz4-dev liblzma-dev                 # XML VTK: its XML, LZ4 and LZMA data (scene/vtk_xml_reader.cpp)
-  python3-vtk9 python3-numpy                            # VTK's own writers make the XML VTK test files
+  python3-vtk9                                          # VTK's own writers make the XML VTK test files
+  pybind11-dev python3-dev python3-numpy                # `import glyphtrace` (python/), NumPy arrays in and out
+  python3-pytest                                        # its tests (tests/python), run by ctest
 )
 
 missing=()
