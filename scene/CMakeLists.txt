@@ -13,6 +13,9 @@ add_library(gt_scene STATIC
   npy_reader.cpp
   vtk_reader.cpp
   table_reader.cpp
+  hdf5_file.cpp
+  hdf5_reader.cpp
+  xdmf_reader.cpp
   quake_source.cpp
   field_stats.cpp
   scene_defaults.cpp
@@ -23,6 +26,15 @@ add_library(gt_scene STATIC
   glyph_set.cpp)
 target_include_directories(gt_scene PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gt_scene PUBLIC gt_materials glm::glm TBB::tbb)
+
+# The hdf5 and xdmf readers: HDF5's serial C library and pugixml, both private (nothing outside
+# scene/ includes their headers). HDF5 comes by pkg-config: CMake's FindHDF5 needs the C language
+# enabled, and hdf5-serial.pc names the serial build even where libhdf5-openmpi-dev's is the
+# `hdf5` alternative (MPI is installed here for distributed rendering).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(GT_HDF5 REQUIRED IMPORTED_TARGET hdf5-serial)
+find_package(pugixml REQUIRED)
+target_link_libraries(gt_scene PRIVATE PkgConfig::GT_HDF5 pugixml::pugixml)
 
 # toml++ is used header-only in the two files that include it (the parser and the in-place
 # editor of scene files), so that floats are written with std::to_chars (shortest round-trip

@@ -26,6 +26,10 @@ std::vector<FileSeriesSettings> seriesOf(const DataSettings& d) {
       return {d.vtk.file};
     case DataSourceKind::Table:
       return {d.table.file};
+    case DataSourceKind::Hdf5:
+      return {d.hdf5.file};
+    case DataSourceKind::Xdmf:
+      return {d.xdmf.file};  // the .xmf files; not the .h5 files they name
     case DataSourceKind::Quake:
       break;
   }

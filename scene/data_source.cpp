@@ -5,11 +5,13 @@
 #include <string>
 
 #include "scene/field_reader.h"
+#include "scene/hdf5_reader.h"
 #include "scene/npy_reader.h"
 #include "scene/quake_source.h"
 #include "scene/raw_reader.h"
 #include "scene/table_reader.h"
 #include "scene/vtk_reader.h"
+#include "scene/xdmf_reader.h"
 
 namespace gt::scene {
 namespace {
@@ -25,9 +27,13 @@ std::string formatTime(double t) {
 class FileSource final : public DataSource {
  public:
   FileSource(std::unique_ptr<FieldReader> reader, const DataSettings& settings)
-      : reader_(std::move(reader)), timeStart_(settings.timeStart), timeStep_(settings.timeStep) {}
+      : reader_(std::move(reader)),
+        times_(reader_->recordedTimes()),
+        timeStart_(settings.timeStart),
+        timeStep_(settings.timeStep) {}
 
   std::optional<std::size_t> timestepCount() const override { return reader_->timestepCount(); }
+  std::vector<double> recordedTimes() const override { return times_; }
 
   VectorField timestep(std::int64_t k) const override {
     if (k < 0 || static_cast<std::size_t>(k) >= reader_->timestepCount())
@@ -57,7 +63,8 @@ class FileSource final : public DataSource {
     }
     out.grid = frame.grid;
     out.scalars = std::move(frame.scalars);
-    out.time = timeStart_ + static_cast<double>(k) * timeStep_;
+    out.time = times_.empty() ? timeStart_ + static_cast<double>(k) * timeStep_
+                              : times_[static_cast<std::size_t>(k)];
     return out;
   }
 
@@ -67,9 +74,42 @@ class FileSource final : public DataSource {
 
  private:
   std::unique_ptr<FieldReader> reader_;
+  std::vector<double> times_;
   double timeStart_;
   double timeStep_;
 };
+
+// The frame of a source whose files record their times: `time` picks the timestep with the
+// nearest recorded time (ties to the earlier), within half the neighbouring gap of either end.
+FrameTime recordedFrameTime(const DataSettings& settings, const std::vector<double>& times) {
+  const auto last = static_cast<std::int64_t>(times.size()) - 1;
+  FrameTime frame;
+  std::int64_t k = 0;
+  if (settings.timestep) {
+    k = *settings.timestep;
+    if (k > last)
+      throw DataError("data.timestep: " + std::to_string(k) +
+                      " is past the last timestep; allowed: 0 to " + std::to_string(last));
+  } else {
+    const double t = settings.time;
+    const double lo = times.size() > 1 ? times[0] - 0.5 * std::abs(times[1] - times[0]) : times[0];
+    const double hi = times.size() > 1
+                          ? times.back() + 0.5 * std::abs(times.back() - times[times.size() - 2])
+                          : times.back();
+    if (!(t >= std::min(lo, hi) && t <= std::max(lo, hi)) && times.size() > 1)
+      throw DataError("data.time: " + formatTime(t) +
+                      " is outside the series; the files record times " + formatTime(times[0]) +
+                      " to " + formatTime(times.back()) + " (timesteps 0 to " +
+                      std::to_string(last) + ")");
+    for (std::int64_t i = 1; i <= last; ++i)
+      if (std::abs(times[static_cast<std::size_t>(i)] - t) <
+          std::abs(times[static_cast<std::size_t>(k)] - t))
+        k = i;
+  }
+  frame.timestep = k;
+  frame.time = times[static_cast<std::size_t>(k)];
+  return frame;
+}
 
 }  // namespace
 
@@ -83,6 +123,10 @@ std::unique_ptr<FieldReader> makeFieldReader(const DataSettings& settings) {
       return openVtkReader(settings.vtk);
     case DataSourceKind::Table:
       return openTableReader(settings.table);
+    case DataSourceKind::Hdf5:
+      return openHdf5Reader(settings.hdf5);
+    case DataSourceKind::Xdmf:
+      return openXdmfReader(settings.xdmf);
     case DataSourceKind::Quake:
       break;
   }
@@ -110,6 +154,8 @@ FrameTime resolveFrameTime(const DataSettings& settings, const DataSource& sourc
     return frame;
   }
   const auto last = static_cast<std::int64_t>(*count) - 1;
+  if (const std::vector<double> times = source.recordedTimes(); !times.empty())
+    return recordedFrameTime(settings, times);
   const double lastTime = settings.timeStart + static_cast<double>(last) * settings.timeStep;
   std::int64_t k = 0;
   if (settings.timestep) {

@@ -14,8 +14,9 @@ namespace gt::scene {
 std::unique_ptr<DataSource> makeDataSource(const DataSettings& settings);
 
 // Which instant a frame shows. File sources always land on a timestep: `time` picks the
-// nearest one (ties to the earlier). The analytic quake takes `time` as it stands, or
-// time_start + timestep * time_step when a timestep is given.
+// nearest one (ties to the earlier), on the times the files record where they record them
+// (DataSource::recordedTimes), else on the clock time_start + k * time_step. The analytic quake
+// takes `time` as it stands, or time_start + timestep * time_step when a timestep is given.
 struct FrameTime {
   std::optional<std::int64_t> timestep;  // set for file sources and whenever one was asked for
   double time = 0.0;

@@ -1,5 +1,5 @@
-// The one interface behind every data-file reader (raw, npy, vtk, table), and the data source
-// that turns a reader's timesteps into the vector field the filters take.
+// The one interface behind every data-file reader (raw, npy, vtk, table, hdf5, xdmf), and the data
+// source that turns a reader's timesteps into the vector field the filters take.
 //
 // A reader opens and checks its files when it is constructed (headers, sizes, the series'
 // numbering), so a bad file fails before any rendering starts; read(k) then loads one timestep
@@ -48,9 +48,12 @@ class FieldReader {
   virtual std::size_t timestepCount() const = 0;
   // Loads timestep k < timestepCount(); throws DataError for a bad or truncated file.
   virtual FieldFrame read(std::size_t timestep) const = 0;
+  // The time of each timestep as the files record it (Gadget's Header/Time, an XDMF Temporal
+  // collection's <Time>), or empty: the scene's clock, time_start + k * time_step.
+  virtual std::vector<double> recordedTimes() const { return {}; }
 };
 
-// The reader that DataSettings names (source raw, npy, vtk or table).
+// The reader that DataSettings names (source raw, npy, vtk, table, hdf5 or xdmf).
 std::unique_ptr<FieldReader> makeFieldReader(const DataSettings& settings);
 
 }  // namespace gt::scene

@@ -109,7 +109,7 @@ struct QuakeSettings {
   bool operator==(const QuakeSettings&) const = default;
 };
 
-enum class DataSourceKind { Quake, Raw, Npy, Vtk, Table };
+enum class DataSourceKind { Quake, Raw, Npy, Vtk, Table, Hdf5, Xdmf };
 // The analytic quake's default time between timesteps (animation frames and the temporal
 // filters' differences): a fifth of the default Gaussian half-width, so a pulse spans ~10 steps.
 inline constexpr double kQuakeTimeStep = 0.01;
@@ -179,6 +179,45 @@ struct TableSettings {
   bool operator==(const TableSettings&) const = default;
 };
 
+// A named per-point scalar and where a file keeps it (an HDF5 dataset path or an XDMF
+// attribute name): [data] scalars = { mass = "/PartType1/Masses" }.
+struct ScalarSource {
+  std::string name;
+  std::string path;
+
+  bool operator==(const ScalarSource&) const = default;
+};
+
+enum class Hdf5Preset { None, Gadget };
+
+// HDF5 datasets (scene/hdf5_reader.h): vectors (N, 3) at `positions`, or (nz, ny, nx, 3) on a
+// grid; or three scalar datasets; a leading axis of either is the time series.
+struct Hdf5Settings {
+  FileSeriesSettings file;
+  Hdf5Preset preset = Hdf5Preset::None;
+  int particles = 1;                    // gadget: the PartTypeN group
+  std::string vectors;                  // dataset path; "" with components, or the preset's
+  std::vector<std::string> components;  // three scalar dataset paths instead of `vectors`
+  std::string positions;                // (N, 3) points; "": a grid (gadget: Coordinates)
+  std::vector<ScalarSource> scalars;
+  glm::dvec3 spacing{1.0};  // grids, unless the attributes below name them
+  glm::dvec3 origin{0.0};
+  std::string spacingAttribute;  // "name" (of the vectors dataset) or "/object@name"
+  std::string originAttribute;
+
+  bool operator==(const Hdf5Settings&) const = default;
+};
+
+// XDMF 2 or 3 (scene/xdmf_reader.h): an .xmf file and its HDF5 or inline heavy data.
+struct XdmfSettings {
+  FileSeriesSettings file;
+  std::string vectors;                  // attribute name; "": the first Vector attribute
+  std::vector<std::string> components;  // three scalar attributes instead
+  std::vector<ScalarSource> scalars;
+
+  bool operator==(const XdmfSettings&) const = default;
+};
+
 struct DataSettings {
   DataSourceKind source = DataSourceKind::Quake;
   double time = 0.35;                    // seconds; file sources: the nearest timestep's time
@@ -192,6 +231,8 @@ struct DataSettings {
   NpySettings npy;
   VtkSettings vtk;
   TableSettings table;
+  Hdf5Settings hdf5;
+  XdmfSettings xdmf;
 
   bool operator==(const DataSettings&) const = default;
 };

@@ -47,6 +47,10 @@ inline constexpr std::array kByteOrderNames{
     EnumName<ByteOrder>{"little", ByteOrder::Little},
     EnumName<ByteOrder>{"big", ByteOrder::Big},
 };
+inline constexpr std::array kHdf5PresetNames{
+    EnumName<Hdf5Preset>{"none", Hdf5Preset::None},
+    EnumName<Hdf5Preset>{"gadget", Hdf5Preset::Gadget},
+};
 inline constexpr std::array kShapeNames{
     EnumName<GlyphShape>{"sphere", GlyphShape::Sphere},
     EnumName<GlyphShape>{"ellipsoid", GlyphShape::Ellipsoid},
@@ -160,6 +164,7 @@ static_assert(inEnumOrder(kPixelTypeNames));
 static_assert(inEnumOrder(kProjectionNames));
 static_assert(inEnumOrder(kStfNames));
 static_assert(inEnumOrder(kSampleTypeNames));
+static_assert(inEnumOrder(kHdf5PresetNames));
 static_assert(inEnumOrder(kByteOrderNames));
 static_assert(inEnumOrder(kShapeNames));
 static_assert(inEnumOrder(kVisibilityTargetNames));

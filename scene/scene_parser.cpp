@@ -1196,6 +1196,111 @@ void writeTable(const DataSettings& data, toml::table& t) {
   t.insert_or_assign("vz", table.vz);
 }
 
+// [data] source = "hdf5" and source = "xdmf" (scene/hdf5_reader.h, scene/xdmf_reader.h): their
+// keys, read and written here in one block.
+constexpr std::size_t kMaxScalarSources = 64;
+
+// scalars = { name = "where", ... }: a named per-point scalar and the dataset or attribute that
+// holds it.
+std::vector<ScalarSource> readScalarSources(TableReader& r, std::string_view what) {
+  TableReader t = r.table("scalars");
+  std::vector<ScalarSource> out;
+  if (t.raw() == nullptr) return out;
+  if (t.raw()->size() > kMaxScalarSources)
+    r.fail(r.node("scalars"), r.fullKey("scalars"),
+           std::to_string(t.raw()->size()) + " scalars are too many",
+           allowed("up to " + std::to_string(kMaxScalarSources)));
+  for (auto&& [key, value] : *t.raw()) {
+    const std::string where = t.string(key.str(), "", what);
+    if (where.empty()) t.fail(&value, t.fullKey(key.str()), "the name is empty", allowed(what));
+    out.push_back({std::string(key.str()), where});
+  }
+  t.finish();
+  return out;
+}
+
+toml::table writeScalarSources(const std::vector<ScalarSource>& scalars) {
+  toml::table t;
+  for (const ScalarSource& s : scalars) t.insert_or_assign(s.name, s.path);
+  return t;
+}
+
+// components = ["x", "y", "z"]: three names, or none.
+std::vector<std::string> readComponentNames(TableReader& r, std::string_view what) {
+  constexpr std::size_t kVectorComponents = 3;
+  const auto names = r.strings("components", kVectorComponents, what);
+  if (names && names->size() != kVectorComponents)
+    r.fail(r.node("components"), r.fullKey("components"),
+           std::to_string(names->size()) + " names for a vector's 3 components", allowed(what));
+  return names.value_or(std::vector<std::string>{});
+}
+
+constexpr std::string_view kDatasetAllowed =
+    "an HDF5 dataset path such as \"/PartType1/Velocities\"";
+// Gadget writes PartType0 to PartType5, SWIFT up to PartType7; more is a typo.
+constexpr IntRange kParticleTypes{0, 99};
+
+void readHdf5(TableReader& r, DataSettings& data, const fs::path& baseDir) {
+  Hdf5Settings& h = data.hdf5;
+  h.file = readSeries(r, requiredFile(r, kPatternAllowed), baseDir);
+  h.preset = r.choice("preset", kHdf5PresetNames, h.preset);
+  h.particles = r.integer("particles", kParticleTypes, h.particles);
+  h.vectors = r.string("vectors", h.vectors, kDatasetAllowed);
+  h.components = readComponentNames(r, "three dataset paths [x, y, z]");
+  h.positions = r.string("positions", h.positions, kDatasetAllowed);
+  h.scalars = readScalarSources(r, kDatasetAllowed);
+  readGridPlacement(r, h.spacing, h.origin);
+  constexpr std::string_view kAttribute =
+      "an attribute of 3 numbers: \"name\" (of the vectors' dataset) or \"/object@name\"";
+  h.spacingAttribute = r.string("spacing_attribute", h.spacingAttribute, kAttribute);
+  h.originAttribute = r.string("origin_attribute", h.originAttribute, kAttribute);
+  if (r.raw() == nullptr) return;
+  if (!h.vectors.empty() && !h.components.empty())
+    r.fail(r.node("components"), r.fullKey("components"), "both vectors and components are given",
+           allowed("vectors (one (…, 3) dataset) or components (three scalar datasets)"));
+  if (h.vectors.empty() && h.components.empty() && h.preset != Hdf5Preset::Gadget)
+    r.fail(r.raw(), r.fullKey("vectors"), "missing: no dataset holds the vectors",
+           allowed("vectors = \"/dataset\", components = [\"/x\", \"/y\", \"/z\"], or preset = "
+                   "\"gadget\""));
+}
+
+void writeHdf5(const DataSettings& data, toml::table& t) {
+  const Hdf5Settings& h = data.hdf5;
+  t.insert_or_assign("file", h.file.pattern.string());
+  writeSeries(h.file, t);
+  t.insert_or_assign("preset", nameOf(kHdf5PresetNames, h.preset));
+  t.insert_or_assign("particles", h.particles);
+  if (!h.vectors.empty()) t.insert_or_assign("vectors", h.vectors);
+  if (!h.components.empty()) t.insert_or_assign("components", toStrings(h.components));
+  if (!h.positions.empty()) t.insert_or_assign("positions", h.positions);
+  if (!h.scalars.empty()) t.insert_or_assign("scalars", writeScalarSources(h.scalars));
+  t.insert_or_assign("spacing", toArray(h.spacing));
+  t.insert_or_assign("origin", toArray(h.origin));
+  if (!h.spacingAttribute.empty()) t.insert_or_assign("spacing_attribute", h.spacingAttribute);
+  if (!h.originAttribute.empty()) t.insert_or_assign("origin_attribute", h.originAttribute);
+}
+
+void readXdmf(TableReader& r, DataSettings& data, const fs::path& baseDir) {
+  XdmfSettings& x = data.xdmf;
+  x.file = readSeries(r, requiredFile(r, kPatternAllowed), baseDir);
+  constexpr std::string_view kAttributeName = "the Name of an XDMF <Attribute>";
+  x.vectors = r.string("vectors", x.vectors, kAttributeName);
+  x.components = readComponentNames(r, "three scalar attribute names [x, y, z]");
+  x.scalars = readScalarSources(r, kAttributeName);
+  if (r.raw() != nullptr && !x.vectors.empty() && !x.components.empty())
+    r.fail(r.node("components"), r.fullKey("components"), "both vectors and components are given",
+           allowed("vectors (a Vector attribute) or components (three scalar attributes)"));
+}
+
+void writeXdmf(const DataSettings& data, toml::table& t) {
+  const XdmfSettings& x = data.xdmf;
+  t.insert_or_assign("file", x.file.pattern.string());
+  writeSeries(x.file, t);
+  t.insert_or_assign("vectors", x.vectors);
+  if (!x.components.empty()) t.insert_or_assign("components", toStrings(x.components));
+  if (!x.scalars.empty()) t.insert_or_assign("scalars", writeScalarSources(x.scalars));
+}
+
 // Each data source reads and writes its own keys of [data]; a key is allowed only with its
 // source.
 struct DataSource {
@@ -1210,6 +1315,8 @@ constexpr std::array kDataSources{
     DataSource{"npy", DataSourceKind::Npy, &readNpy, &writeNpy},
     DataSource{"vtk", DataSourceKind::Vtk, &readVtk, &writeVtk},
     DataSource{"table", DataSourceKind::Table, &readTable, &writeTable},
+    DataSource{"hdf5", DataSourceKind::Hdf5, &readHdf5, &writeHdf5},
+    DataSource{"xdmf", DataSourceKind::Xdmf, &readXdmf, &writeXdmf},
 };
 
 const DataSource& dataSource(DataSourceKind kind) {

@@ -58,6 +58,8 @@ class DataSource {
   virtual VectorField timestep(std::int64_t k) const = 0;
   // The field at any time: analytic sources only (file sources throw std::logic_error).
   virtual VectorField sample(double time) const = 0;
+  // File sources whose files record each timestep's time: those times (FieldReader).
+  virtual std::vector<double> recordedTimes() const { return {}; }
 };
 
 }  // namespace gt::scene

@@ -25,6 +25,8 @@ packages=(
   imagemagick                                           # `identify` reads back the DPI in tests
   python3                                               # the SVG legend test parses with Python's XML parser
   bsdutils                                              # script(1): the progress-bar test's terminal
+  libhdf5-dev libpugixml-dev                            # the hdf5 and xdmf data sources (scene/hdf5_file.h, scene/xdmf_reader.h)
+  python3-h5py python3-numpy                            # their test fixtures, written at test time by h5py
 )
 
 missing=()
