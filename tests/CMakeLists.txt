@@ -34,6 +34,7 @@ gt_add_test(test_verify SOURCES test_verify.cpp LIBS gt_tracer OpenImageIO::Open
 add_dependencies(test_verify glyphtrace)
 gt_add_test(test_readers_binary SOURCES test_readers_binary.cpp LIBS gt_scene)
 gt_add_test(test_readers_text SOURCES test_readers_text.cpp LIBS gt_scene)
+gt_add_test(test_readers_hdf5 SOURCES test_readers_hdf5.cpp LIBS gt_scene OpenImageIO::OpenImageIO)
 gt_add_test(test_visibility_functions SOURCES test_visibility_functions.cpp LIBS gt_scene)
 gt_add_test(test_time_series SOURCES test_time_series.cpp LIBS gt_scene)
 gt_add_test(test_isosurface SOURCES test_isosurface.cpp LIBS gt_geometry)
