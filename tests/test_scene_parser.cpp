@@ -525,7 +525,8 @@ INSTANTIATE_TEST_SUITE_P(
                  "\"box\", \"tent\", \"gaussian\", \"mitchell\", \"blackman-harris\""},
         EnumCase{"output", "pixel_type", "\"auto\", \"uint8\", \"uint16\", \"half\", \"float\""},
         EnumCase{"camera", "projection", "\"perspective\", \"orthographic\""},
-        EnumCase{"data", "source", "\"quake\", \"raw\", \"npy\", \"vtk\", \"table\""},
+        EnumCase{"data", "source",
+                 "\"quake\", \"raw\", \"npy\", \"vtk\", \"table\", \"hdf5\", \"xdmf\""},
         EnumCase{"data", "stf", "\"gaussian\", \"brune\""},
         EnumCase{"glyphs", "shape",
                  "\"sphere\", \"ellipsoid\", \"comet\", \"arrow\", \"triglyph\", \"square\", "
