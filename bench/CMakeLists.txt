@@ -20,6 +20,16 @@ if(GLYPHTRACE_BUILD_TESTS)
   set_tests_properties(bench_load_quick PROPERTIES LABELS bench TIMEOUT 120)
 endif()
 
+# The hdf5 reader against the npy one; it writes its HDF5 files with the library itself.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(GT_BENCH_HDF5 REQUIRED IMPORTED_TARGET hdf5-serial)
+add_executable(bench_hdf5 bench_hdf5.cpp)
+target_link_libraries(bench_hdf5 PRIVATE gt_scene PkgConfig::GT_BENCH_HDF5)
+if(GLYPHTRACE_BUILD_TESTS)
+  add_test(NAME bench_hdf5_quick COMMAND bench_hdf5 --quick)
+  set_tests_properties(bench_hdf5_quick PROPERTIES LABELS bench TIMEOUT 120)
+endif()
+
 add_executable(bench_isosurface bench_isosurface.cpp)
 target_link_libraries(bench_isosurface PRIVATE gt_geometry TBB::tbb)
 
