@@ -15,6 +15,9 @@ add_library(gt_scene STATIC
   vtk_reader.cpp
   vtk_xml_reader.cpp
   table_reader.cpp
+  hdf5_file.cpp
+  hdf5_reader.cpp
+  xdmf_reader.cpp
   quake_source.cpp
   field_stats.cpp
   scene_defaults.cpp
@@ -33,6 +36,12 @@ find_package(pugixml REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(GT_XML_VTK REQUIRED IMPORTED_TARGET liblz4 liblzma)
 target_link_libraries(gt_scene PRIVATE pugixml::pugixml ZLIB::ZLIB PkgConfig::GT_XML_VTK)
+# The hdf5 and xdmf readers: HDF5's serial C library and pugixml, both private (nothing outside
+# scene/ includes their headers). HDF5 comes by pkg-config: CMake's FindHDF5 needs the C language
+# enabled, and hdf5-serial.pc names the serial build even where libhdf5-openmpi-dev's is the
+# `hdf5` alternative (MPI is installed here for distributed rendering).
+pkg_check_modules(GT_HDF5 REQUIRED IMPORTED_TARGET hdf5-serial)
+target_link_libraries(gt_scene PRIVATE PkgConfig::GT_HDF5)
 
 # toml++ is used header-only in the two files that include it (the parser and the in-place
 # editor of scene files), so that floats are written with std::to_chars (shortest round-trip

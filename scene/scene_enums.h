@@ -53,7 +53,13 @@ inline constexpr std::array kDataSourceNames{
     EnumName<DataSourceKind>{"npy", DataSourceKind::Npy},
     EnumName<DataSourceKind>{"vtk", DataSourceKind::Vtk},
     EnumName<DataSourceKind>{"table", DataSourceKind::Table},
+    EnumName<DataSourceKind>{"hdf5", DataSourceKind::Hdf5},
+    EnumName<DataSourceKind>{"xdmf", DataSourceKind::Xdmf},
     EnumName<DataSourceKind>{"memory", DataSourceKind::Memory},
+};
+inline constexpr std::array kHdf5PresetNames{
+    EnumName<Hdf5Preset>{"none", Hdf5Preset::None},
+    EnumName<Hdf5Preset>{"gadget", Hdf5Preset::Gadget},
 };
 inline constexpr std::array kShapeNames{
     EnumName<GlyphShape>{"sphere", GlyphShape::Sphere},
@@ -168,6 +174,7 @@ static_assert(inEnumOrder(kPixelTypeNames));
 static_assert(inEnumOrder(kProjectionNames));
 static_assert(inEnumOrder(kStfNames));
 static_assert(inEnumOrder(kSampleTypeNames));
+static_assert(inEnumOrder(kHdf5PresetNames));
 static_assert(inEnumOrder(kByteOrderNames));
 static_assert(inEnumOrder(kDataSourceNames));
 static_assert(inEnumOrder(kShapeNames));
@@ -207,6 +214,9 @@ constexpr const auto& enumNames(SampleType) {
 }
 constexpr const auto& enumNames(ByteOrder) {
   return kByteOrderNames;
+}
+constexpr const auto& enumNames(Hdf5Preset) {
+  return kHdf5PresetNames;
 }
 constexpr const auto& enumNames(DataSourceKind) {
   return kDataSourceNames;

@@ -1214,6 +1214,95 @@ std::string memoryComment(const DataSettings& data) {
          "# `glyphtrace render` cannot render this file as it stands.\n";
 }
 
+// [data] source = "hdf5" and source = "xdmf" (scene/hdf5_reader.h, scene/xdmf_reader.h): their
+// rows, and the two keys they read by hand: the scalars table and the component names.
+constexpr std::size_t kMaxScalarSources = 64;
+
+// scalars = { name = "where", ... }: a named per-point scalar and the dataset or attribute that
+// holds it.
+std::vector<ScalarSource> readScalarSources(TableReader& r, const Key& k) {
+  TableReader t = r.table(k.name);
+  std::vector<ScalarSource> out;
+  if (t.raw() == nullptr) return out;
+  if (t.raw()->size() > kMaxScalarSources)
+    r.fail(r.node(k.name), r.fullKey(k.name),
+           std::to_string(t.raw()->size()) + " scalars are too many",
+           allowed("up to " + std::to_string(kMaxScalarSources)));
+  for (auto&& [key, value] : *t.raw()) {
+    const std::string where = t.string(key.str(), "", k.allowed);
+    if (where.empty()) t.fail(&value, t.fullKey(key.str()), "the name is empty", allowed(k.allowed));
+    out.push_back({std::string(key.str()), where});
+  }
+  t.finish();
+  return out;
+}
+
+toml::table writeScalarSources(const std::vector<ScalarSource>& scalars) {
+  toml::table t;
+  for (const ScalarSource& s : scalars) t.insert_or_assign(s.name, s.path);
+  return t;
+}
+
+// components = ["x", "y", "z"]: three names, or none.
+std::vector<std::string> readComponentNames(TableReader& r, const Key& k) {
+  constexpr std::size_t kVectorComponents = 3;
+  const auto names = r.strings(k.name, kVectorComponents, k.allowed);
+  if (names && names->size() != kVectorComponents)
+    r.fail(r.node(k.name), r.fullKey(k.name),
+           std::to_string(names->size()) + " names for a vector's 3 components",
+           allowed(k.allowed));
+  return names.value_or(std::vector<std::string>{});
+}
+
+void readHdf5(TableReader& r, DataSettings& data, const fs::path& baseDir) {
+  Hdf5Settings& h = data.hdf5;
+  h.file = readSeries(r, requiredFile(r), baseDir);
+  readRows(r, hdf5Schema(), h, baseDir, [&](const Key& k) {
+    if (k.name == "components")
+      h.components = readComponentNames(r, k);
+    else
+      h.scalars = readScalarSources(r, k);
+  });
+  if (r.raw() == nullptr) return;
+  if (!h.vectors.empty() && !h.components.empty())
+    r.fail(r.node("components"), r.fullKey("components"), "both vectors and components are given",
+           allowed("vectors (one (…, 3) dataset) or components (three scalar datasets)"));
+  if (h.vectors.empty() && h.components.empty() && h.preset != Hdf5Preset::Gadget)
+    r.fail(r.raw(), r.fullKey("vectors"), "missing: no dataset holds the vectors",
+           allowed("vectors = \"/dataset\", components = [\"/x\", \"/y\", \"/z\"], or preset = "
+                   "\"gadget\""));
+}
+
+void writeHdf5(const DataSettings& data, toml::table& t) {
+  const Hdf5Settings& h = data.hdf5;
+  t.insert_or_assign("file", h.file.pattern.string());
+  writeSeries(h.file, t);
+  writeRows(hdf5Schema(), h, t);
+  if (!h.scalars.empty()) t.insert_or_assign("scalars", writeScalarSources(h.scalars));
+}
+
+void readXdmf(TableReader& r, DataSettings& data, const fs::path& baseDir) {
+  XdmfSettings& x = data.xdmf;
+  x.file = readSeries(r, requiredFile(r), baseDir);
+  readRows(r, xdmfSchema(), x, baseDir, [&](const Key& k) {
+    if (k.name == "components")
+      x.components = readComponentNames(r, k);
+    else
+      x.scalars = readScalarSources(r, k);
+  });
+  if (r.raw() != nullptr && !x.vectors.empty() && !x.components.empty())
+    r.fail(r.node("components"), r.fullKey("components"), "both vectors and components are given",
+           allowed("vectors (a Vector attribute) or components (three scalar attributes)"));
+}
+
+void writeXdmf(const DataSettings& data, toml::table& t) {
+  const XdmfSettings& x = data.xdmf;
+  t.insert_or_assign("file", x.file.pattern.string());
+  writeSeries(x.file, t);
+  writeRows(xdmfSchema(), x, t);
+  if (!x.scalars.empty()) t.insert_or_assign("scalars", writeScalarSources(x.scalars));
+}
+
 // Each data source reads and writes its own keys of [data]; a key is allowed only with its
 // source.
 struct DataSource {
@@ -1227,6 +1316,8 @@ constexpr std::array kDataSources{
     DataSource{DataSourceKind::Npy, &readNpy, &writeNpy},
     DataSource{DataSourceKind::Vtk, &readVtk, &writeVtk},
     DataSource{DataSourceKind::Table, &readTable, &writeTable},
+    DataSource{DataSourceKind::Hdf5, &readHdf5, &writeHdf5},
+    DataSource{DataSourceKind::Xdmf, &readXdmf, &writeXdmf},
     DataSource{DataSourceKind::Memory, &readMemory, &writeMemory},
 };
 

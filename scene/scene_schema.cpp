@@ -282,7 +282,7 @@ const Section<FileSeriesSettings>& fileSeriesSchema() {
   static const Section<FileSeriesSettings> s{
       .id = "data:series",
       .path = "data",
-      .when = "source = \"raw\", \"npy\", \"vtk\" or \"table\"",
+      .when = "source = \"raw\", \"npy\", \"vtk\", \"table\", \"hdf5\" or \"xdmf\"",
       .fields = {
           field<&seriesPattern>(
               {.name = "file",
@@ -471,6 +471,90 @@ const Section<TableSettings>& tableSchema() {
                                             "`components = 1`)."}),
           field<&TableSettings::vy>({.name = "vy", .allowed = kColumn, .doc = "Vector y column."}),
           field<&TableSettings::vz>({.name = "vz", .allowed = kColumn, .doc = "Vector z column."}),
+      }};
+  return s;
+}
+
+constexpr std::string_view kDatasetAllowed =
+    "an HDF5 dataset path such as \"/PartType1/Velocities\"";
+constexpr std::string_view kAttributeAllowed =
+    "an attribute of 3 numbers: \"name\" (of the vectors' dataset) or \"/object@name\"";
+constexpr std::string_view kScalarsAllowed = "up to 64 entries `name = \"where\"`";
+// Gadget writes PartType0 to PartType5, SWIFT up to PartType7; more is a typo.
+constexpr IntRange kParticleTypes{0, 99};
+
+// Three names instead of one vectors dataset or attribute: read by hand (exactly three).
+Key componentNamesKey(std::string_view allowed) {
+  return {.name = "components",
+          .allowed = allowed,
+          .unsetMeans = "unset",
+          .readByHand = true,
+          .doc = "Three scalar datasets (or attributes) x, y, z instead of `vectors`."};
+}
+
+const Section<Hdf5Settings>& hdf5Schema() {
+  static const Section<Hdf5Settings> s{
+      .id = "data:hdf5",
+      .path = "data",
+      .when = "source = \"hdf5\"",
+      .fields = {
+          field<&Hdf5Settings::preset>(
+              {.name = "preset",
+               .doc = "`gadget`: Gadget/AREPO/SWIFT snapshots; `Coordinates` and `Velocities` of "
+                      "`/PartTypeN` by default, and `Header/Time` is each snapshot's time."}),
+          field<&Hdf5Settings::particles>({.name = "particles",
+                                           .integers = kParticleTypes,
+                                           .doc = "gadget: N of the `/PartTypeN` group."}),
+          field<&Hdf5Settings::vectors>(
+              {.name = "vectors",
+               .allowed = kDatasetAllowed,
+               .unsetMeans = "the preset's, or `components`",
+               .doc = "The dataset of vectors: (N, 3) at `positions`, or (nz, ny, nx, 3) on a "
+                      "grid; a leading axis more is the time series."}),
+          field<&Hdf5Settings::components>(
+              componentNamesKey("three dataset paths [x, y, z]")),
+          field<&Hdf5Settings::positions>({.name = "positions",
+                                           .allowed = kDatasetAllowed,
+                                           .unsetMeans = "a grid (gadget: `Coordinates`)",
+                                           .doc = "The (N, 3) dataset of point positions."}),
+          handReadTable<Hdf5Settings>(
+              {.name = "scalars",
+               .allowed = kScalarsAllowed,
+               .unsetMeans = "none",
+               .doc = "Named per-point scalars and their datasets, for `color_by` and "
+                      "`scale_by`: `{ mass = \"/PartType1/Masses\" }`."}),
+          field<&Hdf5Settings::spacing>(spacingKey()),
+          field<&Hdf5Settings::origin>(originKey()),
+          field<&Hdf5Settings::spacingAttribute>(
+              {.name = "spacing_attribute",
+               .allowed = kAttributeAllowed,
+               .unsetMeans = "`spacing`",
+               .doc = "Take the grid spacing from this attribute instead."}),
+          field<&Hdf5Settings::originAttribute>({.name = "origin_attribute",
+                                                 .allowed = kAttributeAllowed,
+                                                 .unsetMeans = "`origin`",
+                                                 .doc = "Take the grid origin from this attribute."}),
+      }};
+  return s;
+}
+
+const Section<XdmfSettings>& xdmfSchema() {
+  static const Section<XdmfSettings> s{
+      .id = "data:xdmf",
+      .path = "data",
+      .when = "source = \"xdmf\"",
+      .fields = {
+          field<&XdmfSettings::vectors>({.name = "vectors",
+                                         .allowed = "the Name of an XDMF <Attribute>",
+                                         .unsetMeans = "the first Vector attribute",
+                                         .doc = "The attribute of vectors."}),
+          field<&XdmfSettings::components>(
+              componentNamesKey("three scalar attribute names [x, y, z]")),
+          handReadTable<XdmfSettings>(
+              {.name = "scalars",
+               .allowed = kScalarsAllowed,
+               .unsetMeans = "none",
+               .doc = "Named per-point scalars and their attributes: `{ vs = \"shear_speed\" }`."}),
       }};
   return s;
 }
@@ -1356,6 +1440,8 @@ const std::vector<SectionDoc>& schemaDocs() {
     v.push_back(docOf(npySchema()));
     v.push_back(docOf(vtkSchema()));
     v.push_back(docOf(tableSchema()));
+    v.push_back(docOf(hdf5Schema()));
+    v.push_back(docOf(xdmfSchema()));
     v.push_back(docOf(memorySchema()));
     v.push_back(docOf(filterSchema()));
     v.push_back(docOf(glyphSchema()));

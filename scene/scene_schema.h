@@ -250,6 +250,8 @@ const Section<RawSettings>& rawSchema();
 const Section<NpySettings>& npySchema();
 const Section<VtkSettings>& vtkSchema();
 const Section<TableSettings>& tableSchema();
+const Section<Hdf5Settings>& hdf5Schema();
+const Section<XdmfSettings>& xdmfSchema();
 const Section<MemorySettings>& memorySchema();
 const Section<FilterSettings>& filterSchema();
 const Section<GlyphSettings>& glyphSchema();

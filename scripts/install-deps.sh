@@ -29,6 +29,8 @@ packages=(
   python3-vtk9                                          # VTK's own writers make the XML VTK test files
   pybind11-dev python3-dev python3-numpy                # `import glyphtrace` (python/), NumPy arrays in and out
   python3-pytest                                        # its tests (tests/python), run by ctest
+  libhdf5-dev                                           # the hdf5 and xdmf data sources (scene/hdf5_file.h, scene/xdmf_reader.h)
+  python3-h5py                                          # their test fixtures, written at test time by h5py
 )
 
 missing=()

@@ -111,6 +111,8 @@ std::vector<std::string> samplesFor(const std::string& fullKey, const Key& k, co
           out.push_back(vector(k.range, 3));
         } else if constexpr (std::is_same_v<P, glm::ivec3>) {
           out = {"[2, 3, 4]", "[" + std::to_string(k.integers.lo) + ", 1, 1]"};
+        } else if constexpr (std::is_same_v<P, std::vector<std::string>>) {
+          out.push_back("[\"/x\", \"/y\", \"/z\"]");
         } else if (k.stringChoices != nullptr) {
           for (const std::string& name : k.stringChoices()) out.push_back("\"" + name + "\"");
         } else {
@@ -141,6 +143,7 @@ std::vector<std::pair<std::string, std::string>> needs(const std::string& fullKe
       {"glyphs.arrow.head_radius_ratio", {{"glyphs.arrow", "shaft_ratio = 0.001"}}},
       {"glyphs.halo.units", {{"output", "dpi = 300"}}},
       {"glyphs.auto_range", {{"data", "source = \"npy\""}, {"data", "file = \"v.npy\""}}},
+      {"data.preset=\"none\"", {{"data", "vectors = \"/v\""}}},
       {"data.first", {{"data", "file = \"v.npy\""}}},
       {"data.stride", {{"data", "file = \"v.npy\""}}},
       {"data.count", {{"data", "file = \"v.npy\""}}},
@@ -248,6 +251,11 @@ const Place kRaw{
 const Place kNpy{"data", false, {{"data", "source = \"npy\""}, {"data", "file = \"v.npy\""}}};
 const Place kVtk{"data", false, {{"data", "source = \"vtk\""}, {"data", "file = \"v.vtk\""}}};
 const Place kTable{"data", false, {{"data", "source = \"table\""}, {"data", "file = \"t.csv\""}}};
+const Place kHdf5{"data",
+                  false,
+                  {{"data", "source = \"hdf5\""}, {"data", "file = \"v.h5\""}, {"data", "preset = \"gadget\""}}};
+const Place kXdmf{"data", false, {{"data", "source = \"xdmf\""}, {"data", "file = \"v.xmf\""}}};
+const Place kMemory{"data", false, {{"data", "source = \"memory\""}}};
 const Place kIsosurface{"context.isosurface", true, {{"context.isosurface", "value = 1"}}};
 
 TEST(SceneSchema, EveryRowAndEnumValueRoundTrips) {
@@ -269,6 +277,10 @@ TEST(SceneSchema, EveryRowAndEnumValueRoundTrips) {
   walk(vtkSchema(), kVtk, std::function([](Scene& s) -> VtkSettings& { return s.data.vtk; }));
   walk(tableSchema(), kTable,
        std::function([](Scene& s) -> TableSettings& { return s.data.table; }));
+  walk(hdf5Schema(), kHdf5, std::function([](Scene& s) -> Hdf5Settings& { return s.data.hdf5; }));
+  walk(xdmfSchema(), kXdmf, std::function([](Scene& s) -> XdmfSettings& { return s.data.xdmf; }));
+  walk(memorySchema(), kMemory,
+       std::function([](Scene& s) -> MemorySettings& { return s.data.memory; }));
   walk(filterSchema(), Place{"filters"},
        std::function([](Scene& s) -> FilterSettings& { return s.filters; }));
   walk(glyphSchema(), Place{"glyphs"},
@@ -332,6 +344,9 @@ TEST(SceneSchema, EachSectionTakesExactlyItsRows) {
   EXPECT_EQ(listedKeys(kNpy), rowNames(dataSchema(), npySchema(), fileSeriesSchema()));
   EXPECT_EQ(listedKeys(kVtk), rowNames(dataSchema(), vtkSchema(), fileSeriesSchema()));
   EXPECT_EQ(listedKeys(kTable), rowNames(dataSchema(), tableSchema(), fileSeriesSchema()));
+  EXPECT_EQ(listedKeys(kHdf5), rowNames(dataSchema(), hdf5Schema(), fileSeriesSchema()));
+  EXPECT_EQ(listedKeys(kXdmf), rowNames(dataSchema(), xdmfSchema(), fileSeriesSchema()));
+  EXPECT_EQ(listedKeys(kMemory), rowNames(dataSchema(), memorySchema()));
   EXPECT_EQ(listedKeys(Place{"filters"}), rowNames(filterSchema()));
   EXPECT_EQ(listedKeys(Place{"glyphs"}), rowNames(glyphSchema()));
   EXPECT_EQ(listedKeys(Place{"glyphs.history"}), rowNames(historySchema()));
