@@ -9,18 +9,21 @@
 
 namespace gt::frame {
 
+// The defaults are the scene's (scene/scene.h), narrowed: a default-constructed set of params is
+// what geometryParamsFor() gives a default scene's glyphs (the twig's length scale aside, which
+// the scene resolves from the data).
 struct GlyphGeometryParams {
-  scene::GlyphShape shape = scene::GlyphShape::Ellipsoid;
-  float ellipsoidRatio = 0.35f;
-  float cometHeadRatio = 0.35f;
-  float arrowShaftRatio = 0.12f;
-  float arrowHeadLengthRatio = 0.6f;
-  float arrowHeadRadiusRatio = 0.3f;
-  bool arrowBaseAtCentre = false;
-  float triglyphRadiusRatio = 0.3f;
+  scene::GlyphShape shape = scene::GlyphSettings{}.shape;
+  float ellipsoidRatio = static_cast<float>(scene::GlyphSettings{}.ellipsoidRatio);
+  float cometHeadRatio = static_cast<float>(scene::CometSettings{}.headRatio);
+  float arrowShaftRatio = static_cast<float>(scene::ArrowSettings{}.shaftRatio);
+  float arrowHeadLengthRatio = static_cast<float>(scene::ArrowSettings{}.headLengthRatio);
+  float arrowHeadRadiusRatio = static_cast<float>(scene::ArrowSettings{}.headRadiusRatio);
+  bool arrowBaseAtCentre = scene::ArrowSettings{}.base == scene::ArrowBase::AtCentre;
+  float triglyphRadiusRatio = static_cast<float>(scene::TriglyphSettings{}.radiusRatio);
   float twigLengthScale = 1.0f;
-  float twigRadiusRatio = 0.05f;
-  float triglyphTaper = 0.5f;
+  float twigRadiusRatio = static_cast<float>(scene::TwigSettings{}.radiusRatio);
+  float triglyphTaper = static_cast<float>(scene::TriglyphSettings{}.taper);
   // Squares face the camera: towards `eye` (perspective), or along `towardsViewer`
   // (orthographic), with edges along the camera's up.
   bool squaresFaceDirection = false;
@@ -31,7 +34,7 @@ struct GlyphGeometryParams {
   // (world units, or pixels at the glyph's distance when haloInPixels), hit only by rays that
   // miss the glyph itself: a band around the silhouette, exact at any resolution.
   bool halo = false;
-  float haloWidth = 0.1f;
+  float haloWidth = static_cast<float>(scene::HaloSettings{}.width);
   bool haloInPixels = false;
   float pixelFootprint = 0.0f;  // world units per pixel: per unit distance (perspective) or flat
   bool orthographic = false;

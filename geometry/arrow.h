@@ -39,17 +39,13 @@ struct ArrowCrossings {
 
 class Arrow {
  public:
-  static constexpr float kDefaultShaftRatio = 0.12f;
-  static constexpr float kDefaultHeadLengthRatio = 0.6f;
-  static constexpr float kDefaultHeadRadiusRatio = 0.3f;
-
   // The surface patches, for shading and for tests that count which part was hit.
   enum class Part { BaseDisc, Shaft, Annulus, Cone };
 
-  // `axis` unit length or exactly zero.
-  Arrow(const glm::vec3& center, const glm::vec3& axis, float size,
-        float shaftRatio = kDefaultShaftRatio, float headLengthRatio = kDefaultHeadLengthRatio,
-        float headRadiusRatio = kDefaultHeadRadiusRatio, ArrowBase base = ArrowBase::Centred)
+  // `axis` unit length or exactly zero. The proportions have no defaults here: the scene's
+  // (scene::ArrowSettings, docs/scene-format.md [glyphs.arrow]) are the only ones.
+  Arrow(const glm::vec3& center, const glm::vec3& axis, float size, float shaftRatio,
+        float headLengthRatio, float headRadiusRatio, ArrowBase base = ArrowBase::Centred)
       : center_(center), axis_(axis) {
     const bool valid = size > 0.0f && shaftRatio > 0.0f && glm::dot(axis, axis) > 0.0f;
     length_ = valid ? 2.0f * size : 0.0f;

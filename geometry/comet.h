@@ -26,11 +26,9 @@ namespace gt::geometry {
 
 class Comet {
  public:
-  static constexpr float kDefaultHeadRatio = 0.35f;
-
-  // `axis` unit length or exactly zero; `size` is half the tip-to-tail length.
-  Comet(const glm::vec3& center, const glm::vec3& axis, float size,
-        float headRatio = kDefaultHeadRatio)
+  // `axis` unit length or exactly zero; `size` is half the tip-to-tail length. The head ratio's
+  // default is the scene's (scene::CometSettings).
+  Comet(const glm::vec3& center, const glm::vec3& axis, float size, float headRatio)
       : center_(center), axis_(axis) {
     const float ratio = std::min(headRatio, 1.0f);
     radius_ = (size > 0.0f && ratio > 0.0f) ? size * ratio : 0.0f;

@@ -43,17 +43,15 @@ namespace gt::geometry {
 
 class Triglyph {
  public:
-  static constexpr float kDefaultRadiusRatio = 0.3f;
-  static constexpr float kDefaultTaper = 0.5f;
-
   // Face indices: the planes Normal() and FaceAt() choose between.
   enum class Face { TailCap = 0, HeadCap = 1, Side0 = 2, Side1 = 3, Side2 = 4 };
   static constexpr int kFaceCount = 5;
   static constexpr int kVertexCount = 6;
 
-  // `axis` unit length or exactly zero; `size` is half the cap-to-cap length.
-  Triglyph(const glm::vec3& center, const glm::vec3& axis, float size,
-           float radiusRatio = kDefaultRadiusRatio, float taper = kDefaultTaper)
+  // `axis` unit length or exactly zero; `size` is half the cap-to-cap length. The proportions'
+  // defaults are the scene's (scene::TriglyphSettings).
+  Triglyph(const glm::vec3& center, const glm::vec3& axis, float size, float radiusRatio,
+           float taper)
       : center_(center), axis_(axis), size_(size) {
     valid_ = size > 0.0f && radiusRatio > 0.0f && taper > 0.0f && glm::dot(axis, axis) > 0.0f &&
              std::isfinite(size * radiusRatio * taper);

@@ -45,6 +45,7 @@ target_sources(gt_preview PRIVATE ssao_pass.cpp)
 find_package(glfw3 REQUIRED)
 pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
 add_library(gt_preview_window STATIC
-  window.cpp window_edits.cpp window_panels.cpp window_background.cpp window_model.cpp)
+  window.cpp window_edits.cpp window_panels.cpp window_background.cpp window_model.cpp
+  key_widgets.cpp)
 # The window's tracer render is a callback from tools/ (WindowOptions::trace): no gt_tracer here.
 target_link_libraries(gt_preview_window PUBLIC gt_preview PRIVATE glfw PkgConfig::IMGUI PkgConfig::EPOXY)

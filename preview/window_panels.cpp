@@ -16,8 +16,8 @@
 #include <glm/geometric.hpp>
 
 #include "materials/colormap.h"
+#include "preview/key_widgets.h"
 #include "preview/window_internal.h"
-#include "scene/scene_enums.h"
 
 namespace gt::preview::ui {
 namespace {
@@ -30,11 +30,6 @@ bool dragDouble(const char* label, double& value, double speed = 0.0, double lo 
                            bounded ? &lo : nullptr, bounded ? &hi : nullptr, format);
 }
 
-bool sliderDouble(const char* label, double& value, double lo, double hi,
-                  const char* format = "%.3f") {
-  return ImGui::SliderScalar(label, ImGuiDataType_Double, &value, &lo, &hi, format);
-}
-
 bool dragVec3(const char* label, glm::dvec3& v, double speed = 0.0) {
   if (speed <= 0.0) speed = std::max(glm::length(v) * 0.002, 1e-4);
   return ImGui::DragScalarN(label, ImGuiDataType_Double, &v.x, 3, static_cast<float>(speed),
@@ -45,79 +40,6 @@ bool dragVec2(const char* label, glm::dvec2& v, double speed = 0.0) {
   if (speed <= 0.0) speed = std::max(std::max(std::abs(v.x), std::abs(v.y)) * 0.005, 1e-4);
   return ImGui::DragScalarN(label, ImGuiDataType_Double, &v.x, 2, static_cast<float>(speed),
                             nullptr, nullptr, "%.5g");
-}
-
-bool dragInt(const char* label, int& value, int lo, int hi, float speed = 0.2f) {
-  return ImGui::DragInt(label, &value, speed, lo, hi);
-}
-
-// An sRGB colour in [0, 1]³.
-bool colorEdit(const char* label, glm::dvec3& c) {
-  float f[3] = {static_cast<float>(c.x), static_cast<float>(c.y), static_cast<float>(c.z)};
-  if (!ImGui::ColorEdit3(label, f, ImGuiColorEditFlags_Float)) return false;
-  c = glm::dvec3(f[0], f[1], f[2]);
-  return true;
-}
-
-// A combo box over every value of an enum, named as the scene file spells them (one list:
-// scene/scene_enums.h), so the window offers exactly what the parser accepts.
-template <class E, std::size_t N>
-bool enumCombo(const char* label, E& value, const std::array<scene::EnumName<E>, N>& names) {
-  const std::array<const char*, N> items = scene::namesAsCStrings(names);
-  int index = static_cast<int>(value);
-  if (!ImGui::Combo(label, &index, items.data(), static_cast<int>(N))) return false;
-  value = static_cast<E>(index);
-  return true;
-}
-
-// An optional number: "auto" (unset: the resolved default, shown greyed) or a value.
-bool optionalDouble(const char* label, std::optional<double>& value, double resolved,
-                    double speed = 0.0) {
-  ImGui::PushID(label);
-  bool automatic = !value.has_value();
-  bool changed = false;
-  if (ImGui::Checkbox("auto", &automatic)) {
-    value = automatic ? std::nullopt : std::optional<double>(resolved);
-    changed = true;
-  }
-  ImGui::SameLine();
-  double shown = value.value_or(resolved);
-  ImGui::BeginDisabled(automatic);
-  if (dragDouble(label, shown, speed) && !automatic) {
-    value = shown;
-    changed = true;
-  }
-  ImGui::EndDisabled();
-  ImGui::PopID();
-  return changed;
-}
-
-bool optionalVec2(const char* label, std::optional<glm::dvec2>& value, glm::dvec2 resolved) {
-  ImGui::PushID(label);
-  bool automatic = !value.has_value();
-  bool changed = false;
-  if (ImGui::Checkbox("auto", &automatic)) {
-    value = automatic ? std::nullopt : std::optional<glm::dvec2>(resolved);
-    changed = true;
-  }
-  ImGui::SameLine();
-  glm::dvec2 shown = value.value_or(resolved);
-  ImGui::BeginDisabled(automatic);
-  if (dragVec2(label, shown) && !automatic) {
-    value = shown;
-    changed = true;
-  }
-  ImGui::EndDisabled();
-  ImGui::PopID();
-  return changed;
-}
-
-// A text field committed with Enter (so a half-typed name is not validated on every key).
-bool textField(const char* label, std::string& value) {
-  std::string buffer = value;
-  if (!ImGui::InputText(label, &buffer, ImGuiInputTextFlags_EnterReturnsTrue)) return false;
-  value = buffer;
-  return true;
 }
 
 // A labelled rule between groups of widgets.
@@ -318,7 +240,7 @@ void Window::cameraPanel(scene::Scene& s) {
     changed = true;
   }
   if (c.projection == scene::Projection::Perspective) {
-    changed |= sliderDouble("fov (deg)", c.fov, 1.0, 170.0, "%.1f");
+    changed |= rowWidget(scene::cameraSchema(), "fov", c, displayed_.camera);
   } else if (c.viewHeight) {
     changed |= dragDouble("view height", *c.viewHeight);
   }
@@ -337,46 +259,35 @@ void Window::glyphPanel(scene::Scene& s) {
   scene::GlyphSettings& g = s.glyphs;
   const scene::GlyphSettings& r = displayed_.glyphs;
   const scene::GlyphShape before = g.shape;
-  if (enumCombo("shape", g.shape, scene::kShapeNames) && g.dipole == scene::defaultDipole(before))
+  if (rowWidget(scene::glyphSchema(), "shape", g, r) && g.dipole == scene::defaultDipole(before))
     g.dipole = scene::defaultDipole(g.shape);  // the shape's own constants, unless set
-  enumCombo("texture", g.texture, scene::kTextureNames);
-  optionalDouble("base size", g.size, r.size.value_or(1.0));
+  rowWidget(scene::glyphSchema(), "texture", g, r);
+  rowWidget(scene::glyphSchema(), "size", g, r);
+  // The shape's own table: [glyphs.comet], [glyphs.arrow], ...
   switch (g.shape) {
     case scene::GlyphShape::Ellipsoid:
-      sliderDouble("ellipsoid ratio", g.ellipsoidRatio, 0.01, 1.0);
+      rowWidget(scene::glyphSchema(), "ellipsoid_ratio", g, r);
       break;
     case scene::GlyphShape::Comet:
-      sliderDouble("head ratio", g.comet.headRatio, 0.01, 1.0);
+      sectionWidgets(scene::cometSchema(), g.comet, r.comet);
       break;
     case scene::GlyphShape::Arrow:
-      sliderDouble("shaft ratio", g.arrow.shaftRatio, 0.01, 1.0);
-      sliderDouble("head length ratio", g.arrow.headLengthRatio, 0.01, 2.0);
-      sliderDouble("head radius ratio", g.arrow.headRadiusRatio, 0.01, 1.0);
-      enumCombo("arrow base", g.arrow.base, scene::kArrowBaseNames);
+      sectionWidgets(scene::arrowSchema(), g.arrow, r.arrow);
       break;
     case scene::GlyphShape::Triglyph:
-      sliderDouble("radius ratio", g.triglyph.radiusRatio, 0.01, 1.0);
-      sliderDouble("taper", g.triglyph.taper, 0.0, 1.0);
-      sliderDouble("edge width", g.triglyph.edgeWidth, 0.0, 0.5);
+      sectionWidgets(scene::triglyphSchema(), g.triglyph, r.triglyph);
       break;
     case scene::GlyphShape::Twig:
-      optionalDouble("length scale", g.twig.lengthScale, r.twig.lengthScale.value_or(1.0));
-      sliderDouble("twig radius ratio", g.twig.radiusRatio, 0.001, 0.5);
+      sectionWidgets(scene::twigSchema(), g.twig, r.twig);
       break;
     case scene::GlyphShape::Sphere:
     case scene::GlyphShape::Square:
       break;
   }
   section("visibility");
-  enumCombo("scale mapping", g.scale, scene::kScaleNames);
-  dragDouble("scale factor", g.scaleFactor);
-  textField("scale by", g.scaleBy);
-  helpMarker("magnitude, a component (vx, vy, vz), a derived field or a scalar of the data; Enter");
-  optionalDouble("magnitude max", g.magnitudeMax, r.magnitudeMax.value_or(1.0));
-  sliderDouble("min scale", g.minScale, 0.0, 1.0);
-  enumCombo("visibility to", g.visibilityTo, scene::kVisibilityTargetNames);
-  sliderDouble("opacity", g.opacity, 0.0, 1.0);
-  enumCombo("zero vectors", g.zeroVectors, scene::kZeroVectorNames);
+  for (const std::string_view key : {"scale", "scale_factor", "scale_by", "magnitude_max",
+                                     "min_scale", "visibility_to", "opacity", "zero_vectors"})
+    rowWidget(scene::glyphSchema(), key, g, r);
   if (g.scale == scene::ScaleMapping::Bezier) {
     std::vector<glm::dvec2>& points = g.bezier.points;
     for (std::size_t i = 0; i < points.size(); ++i) {
@@ -389,31 +300,25 @@ void Window::glyphPanel(scene::Scene& s) {
     ImGui::SameLine();
     if (ImGui::SmallButton("remove point") && points.size() > 2) points.erase(points.end() - 2);
   } else if (g.scale == scene::ScaleMapping::LinearHistory) {
-    dragDouble("history p", g.history.p, 0.01);
-    dragDouble("history s", g.history.s, 0.01);
-    dragDouble("history c", g.history.c, 0.01);
+    sectionWidgets(scene::historySchema(), g.history, r.history);
   } else if (g.scale == scene::ScaleMapping::OrientationDifference) {
-    enumCombo("metric", g.orientationDifference.metric, scene::kOrientationMetricNames);
+    sectionWidgets(scene::orientationDifferenceSchema(), g.orientationDifference,
+                   r.orientationDifference);
   }
   section("placement");
-  sliderDouble("jitter", g.jitter, 0.0, 0.5);
-  helpMarker("Maximum offset as a fraction of the cell (thesis 2.3).");
+  rowWidget(scene::glyphSchema(), "jitter", g, r);
   section("texture");
   if (g.texture == scene::Texture::Dipole) {
-    dragDouble("dipole exponent", g.dipole.exponent, 0.5, 0.0, 1e6);
-    sliderDouble("dipole ka", g.dipole.ka, 0.0, 1.0);
-    sliderDouble("dipole kd", g.dipole.kd, 0.0, 1.0);
-    sliderDouble("dipole ks", g.dipole.ks, 0.0, 1.0);
+    sectionWidgets(scene::dipoleSchema(), g.dipole, r.dipole);
   } else if (g.texture == scene::Texture::Cross) {
-    sliderDouble("arm angle (deg)", g.cross.armAngle, 0.0, 90.0, "%.2f");
-    sliderDouble("spot angle (deg)", g.cross.spotAngle, 0.0, 90.0, "%.2f");
+    sectionWidgets(scene::crossSchema(), g.cross, r.cross);
   } else if (g.texture == scene::Texture::Rings) {
     for (std::size_t i = 0; i < g.rings.intervals.size(); ++i) {
       ImGui::PushID(static_cast<int>(i));
       dragVec2("band", g.rings.intervals[i], 0.005);
       ImGui::PopID();
     }
-    colorEdit("ring colour", g.rings.color);
+    sectionWidgets(scene::ringSchema(), g.rings, r.rings);
   }
 }
 
@@ -421,61 +326,33 @@ void Window::colourPanel(scene::Scene& s) {
   if (!ImGui::CollapsingHeader("Colour", ImGuiTreeNodeFlags_DefaultOpen)) return;
   scene::GlyphSettings& g = s.glyphs;
   const scene::GlyphSettings& r = displayed_.glyphs;
-  bool constant = g.color.has_value();
-  if (ImGui::Checkbox("one colour", &constant))
-    g.color = constant ? std::optional<glm::dvec3>(glm::dvec3(0.5)) : std::nullopt;
-  if (g.color) {
-    colorEdit("colour", *g.color);
-    return;
-  }
-  static const std::vector<std::string> names = materials::Colormap::names();
-  if (ImGui::BeginCombo("colormap", g.colormap.c_str())) {
-    for (const std::string& name : names)
-      if (ImGui::Selectable(name.c_str(), name == g.colormap)) g.colormap = name;
-    ImGui::EndCombo();
-  }
-  textField("colour by", g.colorBy);
-  helpMarker("magnitude, a component, a derived field or a scalar of the data; Enter");
-  optionalVec2("range", g.colorRange, r.colorRange.value_or(glm::dvec2(0.0, 1.0)));
-  enumCombo("auto range", g.autoRange, scene::kAutoRangeNames);
-  sliderDouble("colour jitter", g.colorJitter.amount, 0.0, 1.0);
+  rowWidget(scene::glyphSchema(), "color", g, r);
+  if (g.color) return;
+  for (const std::string_view key : {"colormap", "color_by", "color_range", "auto_range",
+                                     "color_jitter"})
+    rowWidget(scene::glyphSchema(), key, g, r);
 }
 
 void Window::haloPanel(scene::Scene& s) {
   if (!ImGui::CollapsingHeader("Halos")) return;
-  scene::HaloSettings& h = s.glyphs.halo;
-  enumCombo("halo", h.style, scene::kHaloStyleNames);
-  dragDouble("halo width", h.width, 0.005, 0.0, 100.0);
-  enumCombo("width units", h.units, scene::kHaloUnitNames);
-  colorEdit("halo colour", h.color);
-  ImGui::Checkbox("casts AO (tracer)", &h.castsAo);
-  ImGui::Checkbox("casts shadows (tracer)", &h.castsShadows);
+  sectionWidgets(scene::haloSchema(), s.glyphs.halo, displayed_.glyphs.halo);
 }
 
 void Window::lightingPanel(scene::Scene& s) {
   if (!ImGui::CollapsingHeader("Lighting", ImGuiTreeNodeFlags_DefaultOpen)) return;
   scene::LightingSettings& l = s.lighting;
   const scene::LightingSettings& r = displayed_.lighting;
-  sliderDouble("ambient", l.ambient, 0.0, 2.0);
-  dragVec3("light direction", l.light.direction, 0.01);
-  helpMarker("Towards the light; need not be unit.");
-  sliderDouble("light intensity", l.light.intensity, 0.0, 2.0);
-  ImGui::Checkbox("shadows (tracer)", &l.light.shadows);
+  sectionWidgets(scene::lightingSchema(), l, r);
+  sectionWidgets(scene::lightSchema(), l.light, r.light);
   section("ambient occlusion");
-  dragInt("AO samples", l.ao.samples, 0, 1024);
-  helpMarker("The tracer's AO rays per camera sample; 0 turns AO off (SSAO too).");
-  optionalDouble("AO distance", l.ao.distance, r.ao.distance.value_or(1.0));
-  sliderDouble("AO strength", l.ao.strength, 0.0, 1.0);
-  enumCombo("AO mode", l.ao.mode, scene::kAoModeNames);
+  sectionWidgets(scene::aoSchema(), l.ao, r.ao);
   const auto cue = [](const char* name, scene::DepthCueSettings& c,
                       const scene::DepthCueSettings& resolved) {
     ImGui::PushID(name);
-    ImGui::Checkbox(name, &c.enabled);
-    if (c.enabled) {
-      optionalDouble("start", c.start, resolved.start.value_or(0.0));
-      optionalDouble("end", c.end, resolved.end.value_or(1.0));
-      sliderDouble("minimum", c.minimum, 0.0, 1.0);
-    }
+    ImGui::TextUnformatted(name);
+    sectionWidgets(scene::depthCueSchema(std::string("lighting.") + name), c, resolved,
+                   c.enabled ? std::initializer_list<std::string_view>{}
+                             : std::initializer_list<std::string_view>{"start", "end", "minimum"});
     ImGui::PopID();
   };
   section("depth cues");
@@ -486,27 +363,26 @@ void Window::lightingPanel(scene::Scene& s) {
 void Window::ssaoPanel(scene::Scene& s) {
   if (!ImGui::CollapsingHeader("SSAO (preview)")) return;
   scene::SsaoSettings& a = s.preview.ssao;
-  const scene::SsaoSettings& r = displayed_.preview.ssao;
-  ImGui::Checkbox("enabled", &a.enabled);
-  enumCombo("method", a.method, scene::kSsaoMethodNames);
-  dragInt("samples", a.samples, 1, 256);
-  const double radius = r.radius.value_or(displayed_.lighting.ao.distance.value_or(1.0));
-  optionalDouble("radius", a.radius, radius);
-  if (a.method == scene::SsaoMethod::Hemisphere) {
-    optionalDouble("bias", a.bias, r.bias.value_or(scene::kSsaoBiasPerRadius * radius));
-  } else {
-    dragDouble("exaggeration", a.exaggeration, 0.1, 0.0, 1e4);
-    sliderDouble("noise (texels)", a.noise, 0.0, 4.0);
-    optionalDouble("near", a.nearPlane, r.nearPlane.value_or(renderer_->view().nearPlane));
-    optionalDouble("far", a.farPlane, r.farPlane.value_or(renderer_->view().farPlane));
-  }
+  // The resolved defaults of the radius and the planes come from the view, not the file.
+  scene::SsaoSettings r = displayed_.preview.ssao;
+  if (!r.radius) r.radius = displayed_.lighting.ao.distance;
+  if (!r.bias && r.radius) r.bias = scene::kSsaoBiasPerRadius * *r.radius;
+  if (!r.nearPlane) r.nearPlane = renderer_->view().nearPlane;
+  if (!r.farPlane) r.farPlane = renderer_->view().farPlane;
+  // Each method's own keys (scene/scene.h, SsaoSettings).
+  if (a.method == scene::SsaoMethod::Hemisphere)
+    sectionWidgets(scene::ssaoSchema(), a, r,
+                   {"blur_radius", "exaggeration", "noise", "near", "far"});
+  else
+    sectionWidgets(scene::ssaoSchema(), a, r, {"bias", "thickness"});
 }
 
 void Window::contextPanel(scene::Scene& s) {
   if (!ImGui::CollapsingHeader("Context")) return;
   scene::ContextSettings& c = s.context;
   bool visibilityChanged = false;
-  const auto list = [&](const char* kind, auto& items, std::vector<bool>& hidden) {
+  const auto list = [&](const char* kind, auto& items, std::vector<bool>& hidden,
+                        const auto& schema) {
     hidden.resize(items.size(), false);
     for (std::size_t i = 0; i < items.size(); ++i) {
       ImGui::PushID(kind);
@@ -519,24 +395,25 @@ void Window::contextPanel(scene::Scene& s) {
       }
       ImGui::SameLine();
       ImGui::SetNextItemWidth(120.0f);
-      sliderDouble("opacity", items[i].opacity, 0.0, 1.0);
+      rowWidget(schema, "opacity", items[i], items[i]);
       ImGui::SameLine();
       ImGui::SetNextItemWidth(80.0f);
-      enumCombo("##texture", items[i].texture, scene::kContextTextureNames);
+      rowWidget(schema, "texture", items[i], items[i]);
       ImGui::PopID();
       ImGui::PopID();
     }
   };
-  list("isosurface", c.isosurfaces, hiddenIsosurfaces_);
-  list("lattice", c.lattices, hiddenLattices_);
-  list("slice", c.slices, hiddenSlices_);
-  list("plane", c.planes, hiddenPlanes_);
-  ImGui::Checkbox("box", &c.box.enabled);
-  if (c.box.enabled) {
-    ImGui::SameLine();
-    ImGui::SetNextItemWidth(120.0f);
-    sliderDouble("box radius", c.box.radius, 0.001, 1.0);
-  }
+  list("isosurface", c.isosurfaces, hiddenIsosurfaces_, scene::isosurfaceSchema());
+  list("lattice", c.lattices, hiddenLattices_, scene::latticeSchema());
+  list("slice", c.slices, hiddenSlices_, scene::sliceSchema());
+  list("plane", c.planes, hiddenPlanes_, scene::planeSchema());
+  ImGui::TextUnformatted("box");
+  ImGui::PushID("box");
+  sectionWidgets(scene::boxSchema(), c.box, displayed_.context.box,
+                 c.box.enabled ? std::initializer_list<std::string_view>{}
+                               : std::initializer_list<std::string_view>{"radius", "color",
+                                                                         "texture"});
+  ImGui::PopID();
   if (c.isosurfaces.empty() && c.lattices.empty() && c.slices.empty() && c.planes.empty())
     ImGui::TextDisabled("the scene has no [[context.*]] objects");
   if (visibilityChanged) requestPrepare();
@@ -544,45 +421,28 @@ void Window::contextPanel(scene::Scene& s) {
 
 void Window::filterPanel(scene::Scene& s) {
   if (!ImGui::CollapsingHeader("Filters")) return;
-  enumCombo("orientation", s.filters.orientation, scene::kOrientationNames);
-  dragDouble("displace", s.filters.displace, 0.01);
-  helpMarker("Positions move by displace x displacement (0: off).");
+  sectionWidgets(scene::filterSchema(), s.filters, displayed_.filters);
 }
 
 void Window::dataPanel(scene::Scene& s) {
   if (!ImGui::CollapsingHeader("Data")) return;
   scene::DataSettings& d = s.data;
-  dragDouble("time start", d.timeStart, 0.001);
-  dragDouble("time step", d.timeStep, 0.0005, 1e-9, 1e9, "%.6g");
+  rowWidget(scene::dataSchema(), "time_start", d, displayed_.data);
+  rowWidget(scene::dataSchema(), "time_step", d, displayed_.data);
   if (d.source != scene::DataSourceKind::Quake) {
     ImGui::TextDisabled("file source: the files are set in the scene file");
     return;
   }
-  scene::QuakeSettings& q = d.quake;
-  ImGui::DragInt3("dims", &q.dims.x, 0.2f, 2, 512);
-  dragVec3("spacing", q.spacing);
-  dragVec3("origin", q.origin);
-  enumCombo("source time function", q.stf, scene::kStfNames);
-  dragDouble("duration", q.duration, 0.001, 1e-6, 100.0);
-  sliderDouble("strike", q.strike, 0.0, 360.0, "%.1f");
-  sliderDouble("dip", q.dip, 0.0, 90.0, "%.1f");
-  sliderDouble("rake", q.rake, -180.0, 180.0, "%.1f");
-  dragDouble("vp", q.vp);
-  dragDouble("vs", q.vs);
-  dragDouble("density", q.density);
-  dragDouble("moment", q.moment);
-  ImGui::Checkbox("basin", &q.basin.enabled);
+  sectionWidgets(scene::quakeSchema(), d.quake, displayed_.data.quake);
+  rowWidget(scene::basinSchema(), "enabled", d.quake.basin, displayed_.data.quake.basin);
 }
 
 void Window::outputPanel(scene::Scene& s) {
   if (!ImGui::CollapsingHeader("Output")) return;
   scene::OutputSettings& o = s.output;
-  dragInt("width", o.width, 1, 65536, 1.0f);
-  dragInt("height", o.height, 1, 65536, 1.0f);
-  dragInt("samples", o.samples, 1, 65536);
-  enumCombo("pixel filter", o.filter, scene::kPixelFilterNames);
-  colorEdit("background", o.background);
-  ImGui::Checkbox("transparent", &o.transparent);
+  for (const std::string_view key :
+       {"width", "height", "samples", "filter", "filter_radius", "background", "transparent"})
+    rowWidget(scene::outputSchema(), key, o, displayed_.output);
   if (frame_) ImGui::TextDisabled("writes %s", o.file.c_str());
   int scale = previewScale_;
   if (ImGui::Combo("preview resolution", &scale, kPreviewScaleNames,

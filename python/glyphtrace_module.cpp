@@ -43,6 +43,7 @@
 #include "scene/memory_source.h"
 #include "scene/output_file.h"
 #include "scene/scene_parser.h"
+#include "scene/scene_schema.h"
 #include "tracer/image_output.h"
 #include "tracer/pipeline.h"
 
@@ -705,6 +706,26 @@ PYBIND11_MODULE(_glyphtrace, m) {
         return py::make_tuple(b.handle, b.addresses);
       },
       py::arg("positions"), py::arg("vectors"), py::arg("scalars") = py::none());
+
+  // Every key of the schema (scene/scene_schema.h), the table the parser reads: what keys(),
+  // tab completion and glyphtrace.schema() list.
+  m.def("_schema", [] {
+    py::list out;
+    for (const scene::SectionDoc& section : scene::schemaDocs())
+      for (const scene::KeyDoc& key : section.keys) {
+        py::dict row;
+        row["key"] = section.path.empty() ? key.name : section.path + "." + key.name;
+        row["section"] = section.heading;
+        row["section_id"] = section.id;
+        row["type"] = key.type;
+        row["default"] = key.defaultText;
+        row["allowed"] = key.allowedText;
+        row["doc"] = key.doc;
+        row["choices"] = key.choices;
+        out.append(row);
+      }
+    return out;
+  });
 
   py::class_<PyScene>(m, "_Scene")
       .def_static("load", &PyScene::load, py::arg("path"))

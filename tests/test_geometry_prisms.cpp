@@ -26,6 +26,10 @@
 namespace gt::geometry {
 namespace {
 
+// A typical triglyph for the cases that do not vary its proportions (the scene's defaults).
+constexpr float kRatio = 0.3f;
+constexpr float kTaper = 0.5f;
+
 using namespace reference;  // tests/geometry_test_support.h
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
@@ -454,7 +458,7 @@ TEST(Triglyph, TaperOneGivesSideFacesParallelToTheAxis) {
   }
   report("triglyph taper 1: |side normal . axis|", worst.value, kDirectionTolerance);
   // And with the default taper the sides lean towards the head (outward normal · a > 0).
-  const Triglyph tapered(glm::vec3(0), glm::vec3(0, 0, 1), 1.0f);
+  const Triglyph tapered(glm::vec3(0), glm::vec3(0, 0, 1), 1.0f, kRatio, kTaper);
   for (int k = 0; k < 3; ++k) EXPECT_GT(tapered.FaceNormal(Triglyph::Face(2 + k)).z, 0.01f);
 }
 
@@ -516,7 +520,7 @@ TEST(Triglyph, OrientationDependsOnlyOnTheAxis) {
     const float size = float(std::pow(10.0, uniform(rng, -2.0, 2.0)));
     const glm::vec3 c1 = toFloat(randomInBall(rng) * (kCentreSpread * size));
     const glm::vec3 c2 = toFloat(randomInBall(rng) * (kCentreSpread * size));
-    const Triglyph a(c1, axis, size), b(c2, axis, size);
+    const Triglyph a(c1, axis, size, kRatio, kTaper), b(c2, axis, size, kRatio, kTaper);
     const RefTriglyph ref = RefTriglyph::make(c1, axis, size, 0.3f, 0.5f);
     const double unit = kFloatEps * (glm::length(toDouble(c1)) + glm::length(toDouble(c2)) + size);
     for (int k = 0; k < Triglyph::kVertexCount; ++k) {
@@ -530,8 +534,8 @@ TEST(Triglyph, OrientationDependsOnlyOnTheAxis) {
     }
   }
   // −0 and +0 are the same vector: the same triglyph (Duff's copysign would tell them apart).
-  const Triglyph plus(glm::vec3(0), glm::vec3(1, 0, 0.0f), 1.0f);
-  const Triglyph minus(glm::vec3(0), glm::vec3(1, 0, -0.0f), 1.0f);
+  const Triglyph plus(glm::vec3(0), glm::vec3(1, 0, 0.0f), 1.0f, kRatio, kTaper);
+  const Triglyph minus(glm::vec3(0), glm::vec3(1, 0, -0.0f), 1.0f, kRatio, kTaper);
   for (int k = 0; k < Triglyph::kVertexCount; ++k) {
     EXPECT_EQ(plus.Vertex(k), minus.Vertex(k)) << "vertex " << k;
   }
@@ -598,7 +602,8 @@ TEST(Triglyph, EdgeDistanceIsZeroOnEdgesAndGrowsIntoFaces) {
   // (L0 − L1)/2 = 0.1299038 over H, are w·H/√(H² + 0.1299038²) = 0.2016508 away: nearer than
   // the head edge (5/9)·H = 1.1119 and the tail edge. Straight (taper 1): a 2 × √3·0.3
   // rectangle, nearest edges the long ones at √3·0.3/2 = 0.2598076.
-  const Triglyph glyph(glm::vec3(3, -2, 7), toFloat(glm::normalize(dvec3(1, 2, -2))), 1.0f);
+  const Triglyph glyph(glm::vec3(3, -2, 7), toFloat(glm::normalize(dvec3(1, 2, -2))), 1.0f,
+                       kRatio, kTaper);
   const Triglyph straight(glm::vec3(3, -2, 7), toFloat(glm::normalize(dvec3(1, 2, -2))), 1.0f, 0.3f,
                           1.0f);
   auto capCentroid = [](const Triglyph& g, int first) {
@@ -696,8 +701,9 @@ TEST(Triglyph, ZeroAxisAndDegenerateParametersNeverHit) {
     const glm::vec3 centre = toFloat(randomInBall(rng) * kCentreSpread);
     const glm::vec3 axis = toFloat(randomUnit(rng));
     for (const Triglyph& g :
-         {Triglyph(centre, glm::vec3(0.0f), 1.0f), Triglyph(centre, axis, 0.0f),
-          Triglyph(centre, axis, -1.0f), Triglyph(centre, axis, 1.0f, 0.0f),
+         {Triglyph(centre, glm::vec3(0.0f), 1.0f, kRatio, kTaper),
+          Triglyph(centre, axis, 0.0f, kRatio, kTaper), Triglyph(centre, axis, -1.0f, kRatio, kTaper),
+          Triglyph(centre, axis, 1.0f, 0.0f, kTaper),
           Triglyph(centre, axis, 1.0f, 0.3f, 0.0f), Triglyph(centre, axis, 1.0f, 0.3f, -0.5f)}) {
       const Ray ray{toFloat(toDouble(centre) + 0.1 * randomInBall(rng)), toFloat(randomUnit(rng))};
       EXPECT_TRUE(g.empty());
@@ -714,7 +720,7 @@ TEST(Triglyph, ZeroAxisAndDegenerateParametersNeverHit) {
 
 // Along the axis: tail cap at c − s·a, head cap at c + s·a.
 TEST(Triglyph, AxialRayHitsBothCaps) {
-  const Triglyph g(glm::vec3(0), glm::vec3(0, 0, 1), 2.0f);
+  const Triglyph g(glm::vec3(0), glm::vec3(0, 0, 1), 2.0f, kRatio, kTaper);
   const Crossings got = g.Intersect({glm::vec3(0, 0, -10), glm::vec3(0, 0, 1)}, 0.0f, kInf);
   ASSERT_EQ(got.count, 2);
   EXPECT_FLOAT_EQ(got.t[0], 8.0f);

@@ -862,9 +862,9 @@ TEST(Comet, ZeroAxisIsSphereOfHeadRadius) {
 
 TEST(Comet, DegenerateParametersNeverHit) {
   const Ray ray{glm::vec3(0, 0, -5), glm::vec3(0, 0, 1)};
-  for (const Comet& c : {Comet(glm::vec3(0), glm::vec3(0, 0, 1), 0.0f),
+  for (const Comet& c : {Comet(glm::vec3(0), glm::vec3(0, 0, 1), 0.0f, 0.35f),
                          Comet(glm::vec3(0), glm::vec3(0, 0, 1), 1.0f, 0.0f),
-                         Comet(glm::vec3(0), glm::vec3(0, 0, 1), -1.0f)}) {
+                         Comet(glm::vec3(0), glm::vec3(0, 0, 1), -1.0f, 0.35f)}) {
     EXPECT_EQ(c.Intersect(ray, -kInf, kInf).count, 0);
   }
 }
@@ -920,7 +920,7 @@ TEST(Arrow, AtCentreIsCentredShiftedBySizeAlongAxis) {
     const glm::vec3 axis = toFloat(randomUnit(rng));
     const float s = float(size);
     const Arrow atCentre(centre, axis, s, 0.12f, 0.6f, 0.3f, ArrowBase::AtCentre);
-    const Arrow centred(centre + s * axis, axis, s);
+    const Arrow centred(centre + s * axis, axis, s, 0.12f, 0.6f, 0.3f);
     const RefArrow ref = RefArrow::make(centre, axis, s, 0.12f, 0.6f, 0.3f, ArrowBase::AtCentre);
     const Ray ray = outsideRay(rng, ref);
     const auto a = atCentre.Intersect(ray, 0.0f, kInf);
@@ -950,7 +950,7 @@ TEST(Arrow, ZeroAxisNeverHitsAndHasPointBounds) {
   Rng rng(0x5eed1303);
   for (int i = 0; i < 1000; ++i) {
     const glm::vec3 centre = toFloat(randomInBall(rng) * kCentreSpread);
-    const Arrow arrow(centre, glm::vec3(0.0f), 1.0f);
+    const Arrow arrow(centre, glm::vec3(0.0f), 1.0f, 0.12f, 0.6f, 0.3f);
     const Ray ray{toFloat(toDouble(centre) + randomInBall(rng)), toFloat(randomUnit(rng))};
     EXPECT_EQ(arrow.Intersect(ray, -kInf, kInf).count, 0);
     EXPECT_FALSE(arrow.IntersectP(ray, -kInf, kInf));
@@ -1082,7 +1082,7 @@ TEST(Arrow, TextureDirectionIsTheAxialProjection) {
   report("arrow: azimuth of d vs the point's (rad), per float scale", azimuth.value,
          kAzimuthTolerance);
   // The poles: the base disc's centre and the apex.
-  const Arrow arrow(glm::vec3(3, -2, 1), glm::vec3(0, 0, 1), 2.0f);
+  const Arrow arrow(glm::vec3(3, -2, 1), glm::vec3(0, 0, 1), 2.0f, 0.12f, 0.6f, 0.3f);
   EXPECT_EQ(arrow.TextureDirection(glm::vec3(3, -2, -1)), glm::vec3(0, 0, -1));
   EXPECT_EQ(arrow.TextureDirection(glm::vec3(3, -2, 3)), glm::vec3(0, 0, 1));
 }
@@ -1114,7 +1114,7 @@ TEST(Arrow, BoundingRadiusHoldsTheWholeArrow) {
 // Along the axis the arrow is a known stack: base disc at 0, apex at 2s.
 TEST(Arrow, AxialRayHitsBaseAndApex) {
   const float s = 2.0f;
-  const Arrow arrow(glm::vec3(0), glm::vec3(0, 0, 1), s);
+  const Arrow arrow(glm::vec3(0), glm::vec3(0, 0, 1), s, 0.12f, 0.6f, 0.3f);
   const auto got = arrow.Intersect({glm::vec3(0, 0, -10), glm::vec3(0, 0, 1)}, 0.0f, kInf);
   ASSERT_EQ(got.count, 2);
   EXPECT_FLOAT_EQ(got.t[0], 10.0f - s);

@@ -24,7 +24,7 @@ from . import _glyphtrace as _core
 from ._glyphtrace import DataError, Image, SceneError
 
 __version__ = _core.__version__
-__all__ = ["Scene", "SceneError", "DataError", "Image", "render"]
+__all__ = ["Scene", "SceneError", "DataError", "Image", "render", "schema"]
 
 
 # ------------------------------------------------------------------------------ values as TOML
@@ -89,9 +89,29 @@ def _flatten(table, prefix=""):
 
 
 def _resolved_values(scene):
-    """The one lookup of a scene's keys and values: what scene::toToml writes for it, flattened.
-    (The schema table, when it comes, will answer this instead.)"""
+    """A scene's values: what scene::toToml writes for it, flattened (unset optionals absent)."""
     return _flatten(tomllib.loads(scene._core.to_toml()))
+
+
+def schema():
+    """Every scene key, from the table the parser itself reads (scene/scene_schema.h; the same
+    rows as docs/scene-format.md): a list of dicts with key, section, type, default, allowed,
+    doc and choices. Keys of [[context.*]] objects are listed under their section."""
+    return _core._schema()
+
+
+def _keys_for(source):
+    """The dotted keys a scene with data source `source` takes, in the table's order."""
+    out = []
+    for row in _core._schema():
+        section = row["section"]
+        if section.startswith("[[") or row["type"] == "table":
+            continue  # arrays of objects and sub-tables are not single keys
+        if " with " in section and '"%s"' % source not in section.split(" with ", 1)[1]:
+            continue  # another data source's keys, or a mode's
+        if row["key"] not in out:
+            out.append(row["key"])
+    return out
 
 
 # ------------------------------------------------------------------------------ scenes
@@ -140,16 +160,19 @@ class Scene:
         inner = {k[len(key) + 1:]: v for k, v in values.items() if k.startswith(key + ".")}
         if inner:  # a table: its keys, as a dict of dotted names
             return inner
-        close = difflib.get_close_matches(key, list(values), n=3)
-        raise KeyError("%s: not a key of this resolved scene (unset optional keys are left "
-                       "out)%s" % (key, "; did you mean " + ", ".join(close) + "?" if close else ""))
+        if key in self.keys():
+            return None  # a key of the schema left unset (an optional, resolved at render)
+        close = difflib.get_close_matches(key, self.keys(), n=3)
+        raise KeyError("%s: not a key of this scene%s" %
+                       (key, "; did you mean " + ", ".join(close) + "?" if close else ""))
 
     def __contains__(self, key):
-        return key in _resolved_values(self)
+        return key in self.keys()
 
     def keys(self):
-        """The dotted keys of the resolved scene, as `to_toml()` writes them."""
-        return list(_resolved_values(self))
+        """The dotted keys this scene takes (its data source's among them), from the schema
+        table the parser reads: the ones set and the ones left at their defaults."""
+        return _keys_for(_resolved_values(self).get("data.source", "quake"))
 
     def __dir__(self):
         return sorted(set(object.__dir__(self)) | set(self.keys()))

@@ -49,6 +49,24 @@ def test_keys_and_dir_list_the_resolved_keys():
     assert table["fov"] == 36.0
 
 
+def test_keys_come_from_the_schema_table():
+    scene = glyphtrace.Scene()
+    keys = scene.keys()
+    # Unset optionals are keys too: they read as None until set.
+    assert "camera.position" in keys and scene["camera.position"] is None
+    assert "glyphs.halo.width" in keys
+    # Only the scene's own data source's keys: a quake takes dims, not an HDF5 dataset path.
+    assert "data.dims" in keys and "data.positions" not in keys
+    scene.update({"data.source": "npy", "data.file": "v.npy"})
+    assert "data.positions" not in scene.keys() and "data.spacing" in scene.keys()
+    # Every row the schema lists has its meaning, type and default for help texts.
+    rows = {r["key"]: r for r in glyphtrace.schema()}
+    shape = rows["glyphs.shape"]
+    assert shape["type"] == "enum" and "arrow" in shape["choices"]
+    assert shape["default"] == '`"ellipsoid"`' and shape["doc"]
+    assert rows["glyphs.arrow.shaft_ratio"]["allowed"] == "`(0, 1]`"
+
+
 def test_unknown_key_reads_raise_key_error_with_suggestions():
     scene = glyphtrace.Scene()
     with pytest.raises(KeyError, match="glyphs.shape"):
