@@ -6,27 +6,8 @@
 //
 // Coordinates are the scene's: x east, y north, z up, metres; time in seconds.
 //
-// | parameter        | default              | meaning                                        |
-// |------------------|----------------------|------------------------------------------------|
-// | dims             | [56, 34, 24]         | grid points (thesis §6.1)                      |
-// | spacing          | [100, 100, 100]      | metres between grid points                     |
-// | origin           | [0, 0, 0]            | position of grid point (0, 0, 0)               |
-// | vp, vs           | 6000, 3464           | P and S speeds, m/s                            |
-// | density          | 2700                 | kg/m^3                                         |
-// | moment           | 1e15                 | scalar moment M0, N·m                          |
-// | stf              | "gaussian"           | "gaussian" (moment rate is a Gaussian) or "brune" |
-// | duration         | 0.05                 | Gaussian half-width h / Brune corner time tau  |
-// | strike, dip, rake| 30, 60, 90           | degrees, Aki & Richards conventions            |
-// | source_position  | grid centre          | hypocentre, metres                             |
-// | [data.basin]     | off                  | a layered model with a sediment basin, as the  |
-// |                  |                      | scalar "vs" (see BasinSettings in scene.h)     |
-//
-//   [data]
-//   source = "quake"
-//   time = 0.35
-//   strike = 30
-//   dip = 60
-//   rake = 90
+// The keys and defaults: docs/scene-format.md, [data] with source = "quake" (generated from the
+// schema); an example scene: docs/data-sources.md.
 #pragma once
 
 #include <glm/mat3x3.hpp>

@@ -2,7 +2,8 @@
 //
 // Nothing in here is unchecked: scene::loadScene() (scene_parser.h) builds a Scene only after
 // every key has been type- and range-checked, so downstream code never re-validates.
-// Keys, types and defaults are documented in docs/scene-format.md; keep the two in step.
+// The defaults below are the scene file's: each key's row in scene/scene_schema.cpp reads its
+// default from these initialisers, and docs/scene-format.md's tables are generated from the rows.
 #pragma once
 
 #include <cstdint>

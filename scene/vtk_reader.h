@@ -13,32 +13,8 @@
 // vtktypeint64, float, double) and narrowed to float; binary `long` is 8 bytes, as VTK writes it
 // on 64-bit Linux and macOS, and `vtkIdType` 4 bytes, as the legacy writer stores ids.
 //
-// | setting    | default | meaning                                                        |
-// |------------|---------|----------------------------------------------------------------|
-// | file       | —       | path, or printf pattern of a series ("vel_%04d.vtk")           |
-// | vectors    | ""      | name of the point array; "": the first VECTORS, or with        |
-// |            |         | components = 1 the first one-component SCALARS                 |
-// | components | 3       | 3: vectors; 1: a scalar field                                  |
-// | first      | 0       | file number of timestep 0                                      |
-// | stride     | 1       | file numbers advance by this per timestep                      |
-// | count      | scan    | number of timesteps (default: every file present from `first`) |
-// | time_start | 0       | time of timestep 0 (common to file sources)                    |
-// | time_step  | 1       | time between timesteps                                         |
-// | time       | —       | the timestep nearest this time is drawn                        |
-// | timestep   | 0       | draws timestep k instead of the one nearest `time`             |
-//
-//   [data]
-//   source = "vtk"
-//   file = "run/velocity_%04d.vtk"
-//   vectors = "velocity"
-//   components = 3
-//   first = 0
-//   stride = 10
-//   count = 50                 # else every file present from `first` on
-//   time_start = 0.0
-//   time_step = 0.01
-//   time = 0.35                # draws the nearest timestep ...
-//   # timestep = 7             # ... or name one outright
+// The keys: docs/scene-format.md (generated from the schema), [data] with source = "vtk"; an
+// example scene: docs/data-sources.md.
 //
 // Opening checks the series' numbering and scans the whole first file: header, geometry, the
 // size of every section, that the array exists (skipped ASCII values are only checked to start

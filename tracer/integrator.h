@@ -12,17 +12,7 @@
 // Light attenuation (§3.6) scales the shaded colour of every surface point (halos excepted) by
 // scene::depthCueFactor at its distance from the camera position: the camera carries the light.
 //
-// | parameter                 | default          | meaning                                   |
-// |---------------------------|------------------|-------------------------------------------|
-// | lighting.ambient          | 0.6              | ambient level                             |
-// | lighting.ao.samples       | 16               | AO rays per camera sample (0 = off)       |
-// | lighting.ao.distance      | 4 × glyph size   | farthest occluder that counts             |
-// | lighting.ao.strength      | 1                | 0 = ignore AO, 1 = full AO                |
-// | lighting.ao.mode          | "darken"         | or "lighten" (§5.5.1)                     |
-// | lighting.light.direction  | [-0.4, -0.6, 1]  | towards the light                         |
-// | lighting.light.intensity  | 0.7              | n·l is scaled by this                     |
-// | lighting.light.shadows    | false            | hard shadows from the directional light   |
-// | lighting.attenuation      | off              | §3.6: start, end, minimum                 |
+// The keys and their defaults: docs/scene-format.md, [lighting] (generated from the schema).
 #pragma once
 
 #include <cstdint>

@@ -4,17 +4,8 @@
 // computed from its own samples only: tiles never exchange splats, which keeps images
 // bit-identical for any tile size and lets finished tiles stream straight to disk.
 //
-// | filter          | default radius | shape                                            |
-// |-----------------|----------------|--------------------------------------------------|
-// | box             | 0.5            | constant                                         |
-// | tent            | 1              | 1 − |x|/r                                        |
-// | gaussian        | 1.5            | exp(−x²/2σ²) − exp(−r²/2σ²), σ = r/3             |
-// | mitchell        | 2              | Mitchell–Netravali, B = C = 1/3 (negative lobes) |
-// | blackman-harris | 2              | 4-term Blackman–Harris window                    |
-//
-//   [output]
-//   filter = "gaussian"
-//   filter_radius = 1.5
+// The filters' shapes: docs/rendering.md, "Pixel filter and samples"; the keys (output.filter,
+// output.filter_radius): docs/scene-format.md.
 #pragma once
 
 #include <vector>
