@@ -89,6 +89,7 @@ if(GLYPHTRACE_BUILD_TESTS)
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
 endif()
+add_subdirectory(fuzz)  # the replay tests in every build; the libFuzzer targets on request
 if(GLYPHTRACE_BUILD_BENCH)
   add_subdirectory(bench)
 endif()

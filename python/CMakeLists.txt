@@ -5,7 +5,12 @@
 # On by default when Python 3 with NumPy and pybind11 are found (Debian: python3-dev
 # python3-numpy pybind11-dev, scripts/install-deps.sh); asked for and missing, it is an error.
 find_package(Python3 COMPONENTS Interpreter Development.Module NumPy QUIET)
-find_package(pybind11 CONFIG QUIET)
+# pybind11 looks for Python itself, and its legacy search stops configuring on an interpreter
+# it cannot query (a pyenv shim on PATH): hand it the interpreter found above, and only then.
+if(Python3_FOUND AND Python3_NumPy_FOUND)
+  set(PYTHON_EXECUTABLE ${Python3_EXECUTABLE})
+  find_package(pybind11 CONFIG QUIET)
+endif()
 if(Python3_FOUND AND Python3_NumPy_FOUND AND pybind11_FOUND)
   set(gt_python_found ON)
 else()

@@ -72,6 +72,10 @@ add_test(NAME Docs.KeyTablesMatchTheSchema
   COMMAND scene_docs --check ${PROJECT_SOURCE_DIR}/docs/scene-format.md
           ${PROJECT_SOURCE_DIR}/docs/data-sources.md)
 
+# The fuzzers' dictionary of scene keys (fuzz/scene.dict) is generated from the same schema.
+add_test(NAME Docs.FuzzDictionaryMatchesTheSchema
+  COMMAND scene_docs --check-dict ${PROJECT_SOURCE_DIR}/fuzz/scene.dict)
+
 # The layers (docs/architecture.md), as CMake resolves every library's links: see
 # tests/layers_check.cmake for what may not link what.
 add_test(NAME Layers.DependenciesRunDownward

@@ -4,6 +4,8 @@
 //   scene_docs --check docs/scene-format.md docs/data-sources.md   (the ctest)
 // --check exits 1 when a table differs from the schema, a marker names no section, or a section
 // appears in none of the files, and prints what to run.
+//   scene_docs --write-dict fuzz/scene.dict | --check-dict fuzz/scene.dict
+// writes (checks) the libFuzzer dictionary of every key, table header and enum value.
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -28,10 +30,53 @@ std::string readAll(const std::filesystem::path& file) {
 
 }  // namespace
 
+// libFuzzer's dictionary format: one quoted token per line, with \" and \\ escaped.
+std::string dictionary() {
+  std::set<std::string> tokens;
+  for (const auto& section : gt::scene::schemaDocs()) {
+    if (!section.path.empty()) {
+      tokens.insert(section.heading.substr(0, section.heading.find(" with ")));
+      tokens.insert(section.path);
+    }
+    for (const auto& key : section.keys) {
+      tokens.insert(key.name + " = ");
+      for (const std::string& choice : key.choices) tokens.insert("\"" + choice + "\"");
+    }
+  }
+  std::string out =
+      "# Every scene key, table and enum value, from the schema (tools/scene_docs.cpp).\n";
+  for (const std::string& token : tokens) {
+    std::string escaped;
+    for (const char c : token) {
+      if (c == '"' || c == '\\') escaped += '\\';
+      escaped += c;
+    }
+    out += "\"" + escaped + "\"\n";
+  }
+  return out;
+}
+
 int main(int argc, char** argv) {
   const std::string mode = argc > 1 ? argv[1] : "";
+  if ((mode == "--write-dict" || mode == "--check-dict") && argc == 3) {
+    try {
+      const std::string text = dictionary();
+      if (mode == "--write-dict") {
+        gt::scene::writeTextFile(argv[2], text);
+        return 0;
+      }
+      if (readAll(argv[2]) == text) return 0;
+      std::cerr << argv[2] << " differs from the schema; run: build/bin/scene_docs --write-dict "
+                << argv[2] << "\n";
+      return 1;
+    } catch (const std::exception& e) {
+      std::cerr << "scene_docs: " << e.what() << "\n";
+      return 2;
+    }
+  }
   if ((mode != "--write" && mode != "--check") || argc < 3) {
-    std::cerr << "usage: scene_docs --write|--check FILE.md...\n";
+    std::cerr << "usage: scene_docs --write|--check FILE.md...\n"
+                 "       scene_docs --write-dict|--check-dict FILE.dict\n";
     return 2;
   }
   try {
