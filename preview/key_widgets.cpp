@@ -136,8 +136,9 @@ bool keyWidget(const scene::Key& key, const scene::ValueRef& value,
         } else if constexpr (std::is_same_v<P, std::optional<double>>) {
           const auto* r = std::get_if<std::optional<double>*>(&resolved);
           const double fallback = std::isfinite(key.range.lo) ? key.range.lo + 1.0 : 1.0;
-          changed = optionalWidget<double>(l, *p, r != nullptr ? **r : std::nullopt, fallback,
-                                           [&](double& v) { return numberWidget(l, key.range, v); });
+          changed =
+              optionalWidget<double>(l, *p, r != nullptr ? **r : std::nullopt, fallback,
+                                     [&](double& v) { return numberWidget(l, key.range, v); });
         } else if constexpr (std::is_same_v<P, std::string>) {
           if (key.stringChoices != nullptr) {
             static thread_local std::vector<std::string> names;
@@ -157,8 +158,9 @@ bool keyWidget(const scene::Key& key, const scene::ValueRef& value,
                              std::is_same_v<P, std::optional<glm::dvec2>>) {
           using V = typename P::value_type;
           const auto* r = std::get_if<P*>(&resolved);
-          changed = optionalWidget<V>(l, *p, r != nullptr ? **r : std::nullopt, V(0.5),
-                                      [&](V& v) { return vectorWidget(key, l, &v.x, V::length()); });
+          changed = optionalWidget<V>(l, *p, r != nullptr ? **r : std::nullopt, V(0.5), [&](V& v) {
+            return vectorWidget(key, l, &v.x, V::length());
+          });
         }
       },
       value);

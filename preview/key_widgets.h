@@ -13,7 +13,8 @@ namespace gt::preview::ui {
 // One value's widget; `resolved` is what an unset optional currently resolves to (shown greyed
 // beside an "auto" box). Returns whether the value changed. Rows the window cannot edit (paths,
 // arrays of points or names) draw nothing and return false.
-bool keyWidget(const scene::Key& key, const scene::ValueRef& value, const scene::ValueRef& resolved);
+bool keyWidget(const scene::Key& key, const scene::ValueRef& value,
+               const scene::ValueRef& resolved);
 
 // Every row of a section that has a member and is not named in `skip`, in table order.
 template <class S>

@@ -328,8 +328,8 @@ void Window::colourPanel(scene::Scene& s) {
   const scene::GlyphSettings& r = displayed_.glyphs;
   rowWidget(scene::glyphSchema(), "color", g, r);
   if (g.color) return;
-  for (const std::string_view key : {"colormap", "color_by", "color_range", "auto_range",
-                                     "color_jitter"})
+  for (const std::string_view key :
+       {"colormap", "color_by", "color_range", "auto_range", "color_jitter"})
     rowWidget(scene::glyphSchema(), key, g, r);
 }
 
@@ -410,9 +410,9 @@ void Window::contextPanel(scene::Scene& s) {
   ImGui::TextUnformatted("box");
   ImGui::PushID("box");
   sectionWidgets(scene::boxSchema(), c.box, displayed_.context.box,
-                 c.box.enabled ? std::initializer_list<std::string_view>{}
-                               : std::initializer_list<std::string_view>{"radius", "color",
-                                                                         "texture"});
+                 c.box.enabled
+                     ? std::initializer_list<std::string_view>{}
+                     : std::initializer_list<std::string_view>{"radius", "color", "texture"});
   ImGui::PopID();
   if (c.isosurfaces.empty() && c.lattices.empty() && c.slices.empty() && c.planes.empty())
     ImGui::TextDisabled("the scene has no [[context.*]] objects");

@@ -5,8 +5,8 @@
 #include <string>
 
 #include "scene/field_reader.h"
-#include "scene/memory_source.h"
 #include "scene/hdf5_reader.h"
+#include "scene/memory_source.h"
 #include "scene/npy_reader.h"
 #include "scene/quake_source.h"
 #include "scene/raw_reader.h"

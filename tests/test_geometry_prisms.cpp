@@ -602,8 +602,8 @@ TEST(Triglyph, EdgeDistanceIsZeroOnEdgesAndGrowsIntoFaces) {
   // (L0 − L1)/2 = 0.1299038 over H, are w·H/√(H² + 0.1299038²) = 0.2016508 away: nearer than
   // the head edge (5/9)·H = 1.1119 and the tail edge. Straight (taper 1): a 2 × √3·0.3
   // rectangle, nearest edges the long ones at √3·0.3/2 = 0.2598076.
-  const Triglyph glyph(glm::vec3(3, -2, 7), toFloat(glm::normalize(dvec3(1, 2, -2))), 1.0f,
-                       kRatio, kTaper);
+  const Triglyph glyph(glm::vec3(3, -2, 7), toFloat(glm::normalize(dvec3(1, 2, -2))), 1.0f, kRatio,
+                       kTaper);
   const Triglyph straight(glm::vec3(3, -2, 7), toFloat(glm::normalize(dvec3(1, 2, -2))), 1.0f, 0.3f,
                           1.0f);
   auto capCentroid = [](const Triglyph& g, int first) {
@@ -702,8 +702,8 @@ TEST(Triglyph, ZeroAxisAndDegenerateParametersNeverHit) {
     const glm::vec3 axis = toFloat(randomUnit(rng));
     for (const Triglyph& g :
          {Triglyph(centre, glm::vec3(0.0f), 1.0f, kRatio, kTaper),
-          Triglyph(centre, axis, 0.0f, kRatio, kTaper), Triglyph(centre, axis, -1.0f, kRatio, kTaper),
-          Triglyph(centre, axis, 1.0f, 0.0f, kTaper),
+          Triglyph(centre, axis, 0.0f, kRatio, kTaper),
+          Triglyph(centre, axis, -1.0f, kRatio, kTaper), Triglyph(centre, axis, 1.0f, 0.0f, kTaper),
           Triglyph(centre, axis, 1.0f, 0.3f, 0.0f), Triglyph(centre, axis, 1.0f, 0.3f, -0.5f)}) {
       const Ray ray{toFloat(toDouble(centre) + 0.1 * randomInBall(rng)), toFloat(randomUnit(rng))};
       EXPECT_TRUE(g.empty());
