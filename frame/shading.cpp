@@ -42,6 +42,8 @@ ShadingSettings shadingSettingsFor(const scene::Scene& resolved) {
   out.aoSamples = s.lighting.ao.samples;
   out.aoDistance = static_cast<float>(s.lighting.ao.distance.value_or(1.0));
   out.aoStrength = static_cast<float>(s.lighting.ao.strength);
+  out.aoError = static_cast<float>(s.lighting.ao.error.value_or(0.0));
+  out.aoMinSamples = s.lighting.ao.minSamples;
   out.lightDirection = glm::normalize(glm::vec3(s.lighting.light.direction));
   out.lightIntensity = static_cast<float>(s.lighting.light.intensity);
   out.shadows = s.lighting.light.shadows;

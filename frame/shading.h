@@ -17,6 +17,9 @@ struct ShadingSettings {
   int aoSamples = 16;
   float aoDistance = 1.0f;
   float aoStrength = 1.0f;
+  // Adaptive AO (tracer/integrator.h): the target standard error, 0 for fixed sampling.
+  float aoError = 0.0f;
+  int aoMinSamples = scene::AmbientOcclusionSettings{}.minSamples;
   glm::vec3 lightDirection{0.0f, 0.0f, 1.0f};  // unit, towards the light
   float lightIntensity = 0.7f;
   bool shadows = false;

@@ -530,6 +530,8 @@ struct AmbientOcclusionSettings {
   std::optional<double> distance;  // max occluder distance; default 4 × glyph size
   double strength = 1.0;           // 0 = no AO, 1 = full
   AoMode mode = AoMode::Darken;    // §5.5.1's print-friendly AO lightens toward white instead
+  std::optional<double> error;     // adaptive AO's target standard error; unset: fixed sampling
+  int minSamples = 4;              // adaptive AO: pilot rays, and the fewest rays that estimate
 
   bool operator==(const AmbientOcclusionSettings&) const = default;
 };

@@ -1230,7 +1230,8 @@ std::vector<ScalarSource> readScalarSources(TableReader& r, const Key& k) {
            allowed("up to " + std::to_string(kMaxScalarSources)));
   for (auto&& [key, value] : *t.raw()) {
     const std::string where = t.string(key.str(), "", k.allowed);
-    if (where.empty()) t.fail(&value, t.fullKey(key.str()), "the name is empty", allowed(k.allowed));
+    if (where.empty())
+      t.fail(&value, t.fullKey(key.str()), "the name is empty", allowed(k.allowed));
     out.push_back({std::string(key.str()), where});
   }
   t.finish();
@@ -1510,9 +1511,23 @@ void readDepthCue(TableReader r, DepthCueSettings& d, std::string_view path) {
   r.finish();
 }
 
+void readAo(TableReader r, AmbientOcclusionSettings& a) {
+  readRows(r, aoSchema(), a);
+  // min_samples only matters once `error` turns adaptive AO on; unset, a scene with fewer than
+  // the default's samples stays valid.
+  if (a.error && a.samples > 0 && a.minSamples > a.samples) {
+    const std::string_view key = r.node("min_samples") != nullptr ? "min_samples" : "samples";
+    r.fail(r.node(key), r.fullKey(key),
+           "min_samples " + std::to_string(a.minSamples) + " exceeds samples " +
+               std::to_string(a.samples),
+           allowed("min_samples <= samples when error is set"));
+  }
+  r.finish();
+}
+
 void readLighting(TableReader r, LightingSettings& l) {
   readRows(r, lightingSchema(), l);
-  readTable(r.table("ao"), aoSchema(), l.ao);
+  readAo(r.table("ao"), l.ao);
   TableReader light = r.table("light");
   readRows(light, lightSchema(), l.light);
   if (l.light.direction == glm::dvec3(0.0))

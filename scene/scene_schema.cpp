@@ -56,6 +56,10 @@ namespace {
 constexpr IntRange kCameraSamples{1, 65536};
 constexpr IntRange kTileSize{1, 4096};
 constexpr IntRange kAoSamples{0, 4096};
+constexpr IntRange kAoMinSamples{1, kAoSamples.hi};
+// A visibility lies in [0, 1], so one ray's standard deviation is at most 1/2: a larger target
+// error is met by any single ray.
+constexpr double kMaxAoError = 0.5;
 constexpr IntRange kSsaoSamples{1, 256};
 constexpr double kMaxFilterRadius = 8.0;
 constexpr double kHalfTurn = 180.0;  // degrees
@@ -511,8 +515,7 @@ const Section<Hdf5Settings>& hdf5Schema() {
                .unsetMeans = "the preset's, or `components`",
                .doc = "The dataset of vectors: (N, 3) at `positions`, or (nz, ny, nx, 3) on a "
                       "grid; a leading axis more is the time series."}),
-          field<&Hdf5Settings::components>(
-              componentNamesKey("three dataset paths [x, y, z]")),
+          field<&Hdf5Settings::components>(componentNamesKey("three dataset paths [x, y, z]")),
           field<&Hdf5Settings::positions>({.name = "positions",
                                            .allowed = kDatasetAllowed,
                                            .unsetMeans = "a grid (gadget: `Coordinates`)",
@@ -530,10 +533,11 @@ const Section<Hdf5Settings>& hdf5Schema() {
                .allowed = kAttributeAllowed,
                .unsetMeans = "`spacing`",
                .doc = "Take the grid spacing from this attribute instead."}),
-          field<&Hdf5Settings::originAttribute>({.name = "origin_attribute",
-                                                 .allowed = kAttributeAllowed,
-                                                 .unsetMeans = "`origin`",
-                                                 .doc = "Take the grid origin from this attribute."}),
+          field<&Hdf5Settings::originAttribute>(
+              {.name = "origin_attribute",
+               .allowed = kAttributeAllowed,
+               .unsetMeans = "`origin`",
+               .doc = "Take the grid origin from this attribute."}),
       }};
   return s;
 }
@@ -560,14 +564,13 @@ const Section<XdmfSettings>& xdmfSchema() {
 }
 
 const Section<MemorySettings>& memorySchema() {
-  static const Section<MemorySettings> s{
-      .id = "data:memory",
-      .path = "data",
-      .when = "source = \"memory\"",
-      .fields = {
-          field<&MemorySettings::spacing>(spacingKey()),
-          field<&MemorySettings::origin>(originKey()),
-      }};
+  static const Section<MemorySettings> s{.id = "data:memory",
+                                         .path = "data",
+                                         .when = "source = \"memory\"",
+                                         .fields = {
+                                             field<&MemorySettings::spacing>(spacingKey()),
+                                             field<&MemorySettings::origin>(originKey()),
+                                         }};
   return s;
 }
 
@@ -1098,6 +1101,18 @@ const Section<AmbientOcclusionSettings>& aoSchema() {
                .doc = "`darken`: colour × (ambient × (1 − o) + light), o = strength × (1 − "
                       "visibility). `lighten` (§5.5.1's print-friendly AO): the lit colour "
                       "blended toward white by o, so crevices turn pale and spend no ink."}),
+          field<&AmbientOcclusionSettings::error>(
+              {.name = "error",
+               .range = openClosed(0.0, kMaxAoError),
+               .unsetMeans = "fixed sampling: `samples` rays at every point",
+               .doc = "Adaptive AO: trace rays at a point until the estimated standard error of "
+                      "its visibility is below this, `samples` rays at most (docs/rendering.md)."}),
+          field<&AmbientOcclusionSettings::minSamples>(
+              {.name = "min_samples",
+               .integers = kAoMinSamples,
+               .allowed = "at most `samples` when `error` is set",
+               .doc = "Adaptive AO: the pilot rays that choose a point's count, and the fewest "
+                      "rays its estimate uses."}),
       }};
   return s;
 }

@@ -1,5 +1,7 @@
 // Ambient occlusion against closed forms, and its convergence against random sampling.
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <numbers>
 #include <random>
 #include <string>
@@ -185,6 +187,153 @@ TEST(AmbientOcclusion, ErrorShrinksFasterThanRandomSampling) {
   EXPECT_NEAR(randomGain, 4.0, 1.0);
   EXPECT_GT(sobolGain, 1.4 * randomGain);
   EXPECT_LT(sobolMany, 0.6 * randomMany);
+}
+
+// --- adaptive AO ---------------------------------------------------------------------------------
+
+frame::ShadingSettings adaptiveAo(int samples, float error, int minSamples) {
+  frame::ShadingSettings s = unboundedAo();
+  s.aoSamples = samples;
+  s.aoError = error;
+  s.aoMinSamples = minSamples;
+  return s;
+}
+
+TEST(AdaptiveAo, CountFollowsTheAgrestiCoullVariance) {
+  constexpr int kPilot = 8, kMost = 1000;
+  for (const float error : {0.02f, 0.05f, 0.1f, 0.3f}) {
+    for (int open = 0; open <= kPilot; ++open) {
+      const int n = adaptiveAoCount(open, kPilot, error, kMost);
+      EXPECT_GE(n, kPilot);
+      EXPECT_LE(n, kMost);
+      // Symmetric in open and closed, as visibility and occlusion are.
+      EXPECT_EQ(n, adaptiveAoCount(kPilot - open, kPilot, error, kMost));
+      // The count meets the target under the estimated variance, and one ray fewer would not
+      // (unless clamped).
+      const double p = (open + 0.5) / (kPilot + 1.0);
+      const double v = p * (1.0 - p);
+      if (n > kPilot && n < kMost) {
+        EXPECT_LE(std::sqrt(v / n), error * (1.0 + 1e-6));
+        EXPECT_GT(std::sqrt(v / (n - 1)), error);
+      }
+      // A tighter target never needs fewer rays.
+      EXPECT_GE(adaptiveAoCount(open, kPilot, error / 2, kMost), n);
+    }
+    // An undecided pilot needs more rays than a unanimous one: the half ray each way keeps a
+    // unanimous pilot's variance above 0 without making it the largest.
+    EXPECT_GT(adaptiveAoCount(kPilot / 2, kPilot, error, kMost),
+              adaptiveAoCount(kPilot, kPilot, error, kMost) - (error >= 0.3f ? 1 : 0));
+  }
+  EXPECT_GT(adaptiveAoCount(kPilot, kPilot, 0.02f, kMost), kPilot) << "unanimity is not proof";
+  // No pilot where none could save a ray: error 0, a tiny error, or too few samples.
+  EXPECT_FALSE(adaptiveAoPilots(0.0f, 4, 64));
+  EXPECT_FALSE(adaptiveAoPilots(1e-4f, 4, 64));
+  EXPECT_FALSE(adaptiveAoPilots(0.1f, 4, 7));
+  EXPECT_TRUE(adaptiveAoPilots(0.1f, 4, 64));
+}
+
+// With a target error too small for any pilot to save a ray, adaptive AO is fixed sampling,
+// bit for bit, ray for ray.
+TEST(AdaptiveAo, TinyErrorIsFixedSamplingExactly) {
+  const scene::GlyphSet glyphs = singleGlyph(glm::vec3(0, 0, 1), glm::vec3(0, 0, 1), 1.0f);
+  const EmbreeScene scene(glyphs, {scene::GlyphShape::Sphere, 1.0f});
+  const Sampler sampler(13);
+  const Integrator fixed(scene, adaptiveAo(64, 0.0f, 4), sampler);
+  const Integrator tiny(scene, adaptiveAo(64, 1e-4f, 4), sampler);
+  int partly = 0;
+  for (int p = 0; p < 200; ++p) {
+    const glm::vec3 point(0.02f * static_cast<float>(p), 0.3f, 0.0f);
+    for (std::uint32_t sample = 0; sample < 3; ++sample) {
+      const auto a = fixed.ambientOcclusion(point, glm::vec3(0, 0, 1), kNoGlyph, p, sample);
+      const auto b = tiny.ambientOcclusion(point, glm::vec3(0, 0, 1), kNoGlyph, p, sample);
+      ASSERT_EQ(std::memcmp(&a.visibility, &b.visibility, sizeof(float)), 0) << p;
+      ASSERT_EQ(a.visibility,
+                fixed.ambientVisibility(point, glm::vec3(0, 0, 1), kNoGlyph, p, sample, 64));
+      ASSERT_EQ(a.rays, 64u);
+      ASSERT_EQ(b.rays, 64u);
+      partly += a.visibility > 0.0f && a.visibility < 1.0f;
+    }
+  }
+  EXPECT_GT(partly, 300) << "the points should be partly occluded";
+}
+
+// A sphere of radius R resting on a plane: a point of the plane at distance x from the contact
+// point sees the sphere's centre at distance d = √(x² + R²) and cos θ = R / d, so its occlusion
+// is (R/d)² cos θ = R³ / (x² + R²)^1.5 (the form factor above).
+double sphereOnPlaneOcclusion(double x, double R) {
+  return R * R * R / std::pow(x * x + R * R, 1.5);
+}
+
+struct BiasStats {
+  double meanError = 0.0;    // mean of (estimate − truth) over the trials
+  double standardError = 0;  // of that mean
+  double meanRays = 0.0;     // AO rays per estimate, pilot included
+};
+
+// `trials` independent estimates (one pixel each: its own scrambles) at distance x, by `estimate`.
+template <class Estimate>
+BiasStats biasAt(double x, double R, int trials, std::uint64_t firstPixel, Estimate estimate) {
+  const double truth = 1.0 - sphereOnPlaneOcclusion(x, R);
+  double sum = 0.0, sumSq = 0.0, rays = 0.0;
+  for (int t = 0; t < trials; ++t) {
+    // Round the contact point, so that every azimuth is seen.
+    const double phi = 2.0 * std::numbers::pi * t / trials;
+    const glm::vec3 point(static_cast<float>(x * std::cos(phi)),
+                          static_cast<float>(x * std::sin(phi)), 0.0f);
+    const Integrator::AmbientEstimate a =
+        estimate(point, firstPixel + static_cast<std::uint64_t>(t));
+    const double e = a.visibility - truth;
+    sum += e;
+    sumSq += e * e;
+    rays += a.rays;
+  }
+  BiasStats b;
+  b.meanError = sum / trials;
+  const double variance = std::max(0.0, sumSq / trials - b.meanError * b.meanError);
+  b.standardError = std::sqrt(variance / (trials - 1));
+  b.meanRays = rays / trials;
+  return b;
+}
+
+// The pilot-then-estimate scheme against the closed form: no bias beyond the noise, while it
+// saves rays. The same pilot averaged into the estimate (the obvious scheme) is biased, and the
+// test tells: the bound below has the power to see a bias of that size.
+TEST(AdaptiveAo, SphereOnPlaneStaysUnbiased) {
+  constexpr double kR = 1.0;
+  constexpr int kSamples = 64, kMin = 4, kTrials = 4096;
+  constexpr float kError = 0.1f;
+  const scene::GlyphSet glyphs = singleGlyph(glm::vec3(0, 0, kR), glm::vec3(0, 0, 1), kR);
+  const EmbreeScene scene(glyphs, {scene::GlyphShape::Sphere, 1.0f});
+  const Sampler sampler(21);
+  const Integrator integrator(scene, adaptiveAo(kSamples, kError, kMin), sampler);
+  const glm::vec3 up(0, 0, 1);
+  std::uint64_t pixel = 0;
+  double worstNaive = 0.0;
+  for (const double x : {0.5, 1.0, 2.0, 3.0}) {
+    const BiasStats adaptive =
+        biasAt(x, kR, kTrials, pixel, [&](const glm::vec3& p, std::uint64_t px) {
+          return integrator.ambientOcclusion(p, up, kNoGlyph, px, 0);
+        });
+    // The pilot reused: the first kMin of the point's own rays choose n, then the mean of its
+    // first n rays (sample 0: ambientVisibility's rays are then prefixes of one sequence).
+    const BiasStats naive =
+        biasAt(x, kR, kTrials, pixel, [&](const glm::vec3& p, std::uint64_t px) {
+          const float pilot = integrator.ambientVisibility(p, up, kNoGlyph, px, 0, kMin);
+          const int open = static_cast<int>(std::lround(pilot * kMin));
+          const int n = adaptiveAoCount(open, kMin, kError, kSamples);
+          return Integrator::AmbientEstimate{
+              integrator.ambientVisibility(p, up, kNoGlyph, px, 0, n),
+              static_cast<std::uint32_t>(n)};
+        });
+    pixel += kTrials;
+    std::printf("x = %.1f: adaptive bias %+.5f ± %.5f, %.1f rays; pilot reused %+.5f ± %.5f\n", x,
+                adaptive.meanError, adaptive.standardError, adaptive.meanRays, naive.meanError,
+                naive.standardError);
+    EXPECT_LT(std::abs(adaptive.meanError), 4.0 * adaptive.standardError + 1e-4) << "x = " << x;
+    EXPECT_LT(adaptive.meanRays, kSamples) << "x = " << x;
+    worstNaive = std::max(worstNaive, std::abs(naive.meanError) / naive.standardError);
+  }
+  EXPECT_GT(worstNaive, 4.0) << "the bound cannot see the reused pilot's bias";
 }
 
 }  // namespace

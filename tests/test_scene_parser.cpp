@@ -1267,6 +1267,23 @@ TEST(Context, MistakesAreNamed) {
                        "colorbar.corner: \"middle\" is not one of the choices"));
 }
 
+// Adaptive AO's min_samples is checked against samples once error turns it on; without error a
+// scene with fewer samples than the default min_samples stays valid.
+TEST(Context, AdaptiveAoMinSamplesIsCheckedAgainstSamples) {
+  EXPECT_TRUE(contains(errorOf("[lighting.ao]\nsamples = 8\nerror = 0.05\nmin_samples = 16\n"),
+                       "lighting.ao.min_samples: min_samples 16 exceeds samples 8"));
+  EXPECT_TRUE(contains(errorOf("[lighting.ao]\nsamples = 2\nerror = 0.05\n"),
+                       "lighting.ao.samples: min_samples 4 exceeds samples 2"));
+  EXPECT_TRUE(contains(errorOf("[lighting.ao]\nerror = 0\n"), "lighting.ao.error: 0 is out"));
+  const Scene fixed = parseScene("[lighting.ao]\nsamples = 2\n", "x.toml");
+  EXPECT_FALSE(fixed.lighting.ao.error);
+  const Scene adaptive =
+      parseScene("[lighting.ao]\nsamples = 64\nerror = 0.05\nmin_samples = 8\n", "x.toml");
+  ASSERT_TRUE(adaptive.lighting.ao.error);
+  EXPECT_EQ(*adaptive.lighting.ao.error, 0.05);
+  EXPECT_EQ(adaptive.lighting.ao.minSamples, 8);
+}
+
 // A bad tick format is the file's mistake, found where it is written, before any rendering.
 TEST(Context, ColorbarFormatErrorsCarryTheirPosition) {
   EXPECT_EQ(errorOf("[colorbar]\ntitle = \"T\"\nformat = \"%d\"\n"),

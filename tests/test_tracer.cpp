@@ -564,8 +564,16 @@ TEST(EmbreeAdapter, EmptyGlyphSetHitsNothing) {
 
 // --- reproducibility -----------------------------------------------------------------------------
 
+// AO rays per camera sample; with error > 0, adaptive AO (tracer/integrator.h).
+struct AoSampling {
+  int samples = 4;
+  float error = 0.0f;
+  int minSamples = 4;
+};
+
 std::vector<PixelResult> renderWith(const scene::GlyphSet& glyphs, int threads, int tileSize,
-                                    scene::GlyphShape shape, float opacity = 1.0f) {
+                                    scene::GlyphShape shape, float opacity = 1.0f,
+                                    AoSampling ao = {}, std::uint64_t* rays = nullptr) {
   scene::GlyphSet painted = glyphs;
   paint(painted, glm::vec3(0.8f), opacity);
   const EmbreeScene embree(painted, {shape, 0.35f}, threads);
@@ -577,7 +585,9 @@ std::vector<PixelResult> renderWith(const scene::GlyphSet& glyphs, int threads, 
   const Camera camera(c, w, h);
   const Sampler sampler(99);
   frame::ShadingSettings shading;
-  shading.aoSamples = 4;
+  shading.aoSamples = ao.samples;
+  shading.aoError = ao.error;
+  shading.aoMinSamples = ao.minSamples;
   shading.aoDistance = 6.0f;
   shading.shadows = true;
   const Integrator integrator(embree, shading, sampler);
@@ -590,7 +600,8 @@ std::vector<PixelResult> renderWith(const scene::GlyphSet& glyphs, int threads, 
   rs.threads = threads;
   const Renderer renderer(camera, integrator, filter, sampler, rs);
   ImageFilm film(w, h);
-  renderer.render(film);
+  const RenderStats stats = renderer.render(film);
+  if (rays != nullptr) *rays = stats.rays;
   std::vector<PixelResult> out;
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) out.push_back(film.at(x, y));
@@ -627,6 +638,49 @@ TEST(Reproducibility, BitIdenticalForAnyThreadCountAndTileSize) {
     EXPECT_TRUE(ids.count(kBackgroundId));
     EXPECT_LT(minAo, 0.9f);
   }
+}
+
+// Adaptive AO decides each point's ray count from that point's own rays only, so the image is
+// still a pure function of the scene: the same bits for any thread count and tile size.
+TEST(Reproducibility, AdaptiveAoIsBitIdenticalForAnyThreadCountAndTileSize) {
+  const scene::GlyphSet glyphs = randomGlyphs(2000, 5);
+  const AoSampling adaptive{.samples = 32, .error = 0.1f, .minSamples = 4};
+  const auto shape = scene::GlyphShape::Sphere;
+  const auto reference = renderWith(glyphs, 1, 16, shape, 1.0f, adaptive);
+  EXPECT_TRUE(bitIdentical(reference, renderWith(glyphs, 2, 16, shape, 1.0f, adaptive)));
+  EXPECT_TRUE(bitIdentical(reference, renderWith(glyphs, 5, 16, shape, 1.0f, adaptive)));
+  EXPECT_TRUE(bitIdentical(reference, renderWith(glyphs, 2, 7, shape, 1.0f, adaptive)));
+  EXPECT_TRUE(bitIdentical(reference, renderWith(glyphs, 5, 7, shape, 1.0f, adaptive)));
+  EXPECT_FALSE(bitIdentical(reference, renderWith(glyphs, 1, 16, shape, 1.0f, {.samples = 32})))
+      << "adaptive AO changed nothing";
+}
+
+// On a sparse scene most points see no occluder, and their unanimous pilots cut their rays;
+// the image's AO stays close to fixed sampling's.
+TEST(Reproducibility, AdaptiveAoTracesFewerRaysOnAnOpenScene) {
+  const scene::GlyphSet glyphs = randomGlyphs(150, 8);
+  const auto shape = scene::GlyphShape::Sphere;
+  std::uint64_t fixedRays = 0, adaptiveRays = 0, tinyRays = 0;
+  const auto fixed = renderWith(glyphs, 2, 16, shape, 1.0f, {.samples = 64}, &fixedRays);
+  const auto adaptive = renderWith(glyphs, 2, 16, shape, 1.0f,
+                                   {.samples = 64, .error = 0.1f, .minSamples = 4}, &adaptiveRays);
+  const auto tiny = renderWith(glyphs, 2, 16, shape, 1.0f,
+                               {.samples = 64, .error = 1e-4f, .minSamples = 4}, &tinyRays);
+  EXPECT_TRUE(bitIdentical(fixed, tiny)) << "a tiny error must be fixed sampling";
+  EXPECT_EQ(fixedRays, tinyRays);
+  EXPECT_LT(static_cast<double>(adaptiveRays), 0.5 * static_cast<double>(fixedRays));
+  double fixedAo = 0.0, adaptiveAo = 0.0;
+  int hits = 0, occluded = 0;
+  for (std::size_t i = 0; i < fixed.size(); ++i) {
+    if (fixed[i].id == kBackgroundId) continue;
+    ++hits;
+    occluded += fixed[i].ao < 0.95f;
+    fixedAo += fixed[i].ao;
+    adaptiveAo += adaptive[i].ao;
+  }
+  ASSERT_GT(hits, 200);
+  EXPECT_GT(occluded, 10) << "some AO must show";
+  EXPECT_NEAR(adaptiveAo / hits, fixedAo / hits, 0.01);
 }
 
 TEST(Reproducibility, TransparentGlyphsAreBitIdenticalToo) {

@@ -30,6 +30,7 @@ constexpr float kRestartBehind = 1.0f / 4096.0f;
 // Separate streams of transparency coins for AO and shadow rays of the same sample.
 constexpr std::uint64_t kAmbientOcclusionSalt = 0xa0a0a0a0a0a0a0a1ULL;
 constexpr std::uint64_t kShadowSalt = 0x5bd1e9955bd1e995ULL;
+constexpr std::uint64_t kAmbientOcclusionPilotSalt = 0x9e3779b97f4a7c15ULL;
 }  // namespace
 
 glm::vec3 cosineHemisphere(const glm::vec2& u) {
@@ -68,25 +69,80 @@ float Integrator::ambientVisibility(const SpawnPoint& from, const glm::vec3& nor
                                     std::uint64_t pixel, std::uint32_t sampleIndex,
                                     int samples) const {
   if (samples <= 0) return 1.0f;
-  const geometry::Frame frame = geometry::frameAround(normal);
-  const SampleSequence directions = sampler_.sequence(pixel, SampleDimension::AmbientOcclusion);
+  // One low-discrepancy sequence per pixel spans all camera samples, so the AO directions of
+  // the whole pixel are stratified together, not just those of one camera sample.
+  const int open =
+      openRays(from, geometry::frameAround(normal), pixel, SampleDimension::AmbientOcclusion,
+               sampleIndex * static_cast<std::uint32_t>(samples), samples, kAmbientOcclusionSalt);
+  return static_cast<float>(open) / static_cast<float>(samples);
+}
+
+int Integrator::openRays(const SpawnPoint& from, const geometry::Frame& frame, std::uint64_t pixel,
+                         SampleDimension dimension, std::uint32_t first, int count,
+                         std::uint64_t salt) const {
+  const SampleSequence directions = sampler_.sequence(pixel, dimension);
   int open = 0;
-  for (int k = 0; k < samples; ++k) {
-    // One low-discrepancy sequence per pixel spans all camera samples, so the AO directions of
-    // the whole pixel are stratified together, not just those of one camera sample.
-    const auto index = sampleIndex * static_cast<std::uint32_t>(samples) + k;
+  for (int k = 0; k < count; ++k) {
+    const std::uint32_t index = first + static_cast<std::uint32_t>(k);
     const glm::vec3 local = cosineHemisphere(directions.at(index));
     const glm::vec3 dir =
         frame.tangent * local.x + frame.bitangent * local.y + frame.axis * local.z;
     // The ray starts on the glyph itself: its own (convex) glyph is skipped, not offset around,
     // so touching neighbours still occlude.
-    const std::uint64_t key = transmissionKey(pixel, index, kAmbientOcclusionSalt);
+    const std::uint64_t key = transmissionKey(pixel, index, salt);
     if (!scene_.occluded({from.point, dir}, 0.0f, settings_.aoDistance, from, key,
                          settings_.haloCastsAo)) {
       ++open;
     }
   }
-  return static_cast<float>(open) / static_cast<float>(samples);
+  return open;
+}
+
+int adaptiveAoCount(int open, int pilot, float error, int most) {
+  const double p = (open + 0.5) / (pilot + 1.0);
+  const double e = error;
+  const double needed = std::ceil(p * (1.0 - p) / (e * e));
+  return static_cast<int>(
+      std::clamp(needed, static_cast<double>(pilot), static_cast<double>(most)));
+}
+
+bool adaptiveAoPilots(float error, int pilot, int samples) {
+  if (!(error > 0.0f) || pilot <= 0) return false;
+  const int most = samples - pilot;  // the pilot counts against lighting.ao.samples
+  // The least variance any pilot can report is that of all rays open (or all closed).
+  return most >= pilot && adaptiveAoCount(pilot, pilot, error, most) < most;
+}
+
+Integrator::AmbientEstimate Integrator::ambientOcclusion(const glm::vec3& point,
+                                                         const glm::vec3& normal,
+                                                         std::uint32_t ignoreGlyph,
+                                                         std::uint64_t pixel,
+                                                         std::uint32_t sampleIndex) const {
+  return ambientOcclusion(scene_.spawnAt(ignoreGlyph, point), normal, pixel, sampleIndex);
+}
+
+Integrator::AmbientEstimate Integrator::ambientOcclusion(const SpawnPoint& from,
+                                                         const glm::vec3& normal,
+                                                         std::uint64_t pixel,
+                                                         std::uint32_t sampleIndex) const {
+  const int samples = settings_.aoSamples;
+  if (samples <= 0) return {1.0f, 0};
+  const int pilot = settings_.aoMinSamples;
+  if (!adaptiveAoPilots(settings_.aoError, pilot, samples)) {
+    return {ambientVisibility(from, normal, pixel, sampleIndex, samples),
+            static_cast<std::uint32_t>(samples)};
+  }
+  const geometry::Frame frame = geometry::frameAround(normal);
+  const int pilotOpen =
+      openRays(from, frame, pixel, SampleDimension::AmbientOcclusionPilot,
+               sampleIndex * static_cast<std::uint32_t>(pilot), pilot, kAmbientOcclusionPilotSalt);
+  const int n = adaptiveAoCount(pilotOpen, pilot, settings_.aoError, samples - pilot);
+  // The first n of the rays fixed sampling would trace: an Owen-shuffled prefix, still
+  // stratified (a (0, m, 2)-net whenever n is a power of two).
+  const int open =
+      openRays(from, frame, pixel, SampleDimension::AmbientOcclusion,
+               sampleIndex * static_cast<std::uint32_t>(samples), n, kAmbientOcclusionSalt);
+  return {static_cast<float>(open) / static_cast<float>(n), static_cast<std::uint32_t>(pilot + n)};
 }
 
 std::optional<TraceHit> Integrator::sceneHit(const geometry::Ray& ray) const {
@@ -97,8 +153,9 @@ Integrator::Surface Integrator::light(const glm::vec3& albedo, const glm::vec3& 
                                       const SpawnPoint& from, std::uint64_t pixel,
                                       std::uint32_t sampleIndex, int bands) const {
   std::uint32_t rays = 0;
-  const float visibility = ambientVisibility(from, n, pixel, sampleIndex, settings_.aoSamples);
-  rays += static_cast<std::uint32_t>(std::max(settings_.aoSamples, 0));
+  const AmbientEstimate ao = ambientOcclusion(from, n, pixel, sampleIndex);
+  const float visibility = ao.visibility;
+  rays += ao.rays;
   const float occlusion = settings_.aoStrength * (1.0f - visibility);
 
   float nDotL = std::max(0.0f, glm::dot(n, settings_.lightDirection));

@@ -9,6 +9,14 @@
 // occlusion instead blends the lit colour towards white by strength · (1 − visibility), so
 // crevices turn pale rather than dark and spend no ink.
 //
+// Adaptive AO (lighting.ao.error = E, docs/rendering.md): a point first traces min_samples pilot
+// rays from a scramble of their own; their open count sets how many AO rays n the estimate
+// needs for a standard error E; the visibility is then the mean of the first n of the point's
+// usual AO rays, which are the same rays fixed sampling traces. The pilot only chooses n and is
+// not averaged in: n is then independent of the rays it counts, so the estimate stays unbiased
+// (averaging the pilot in biases it, e.g. toward 1 where the pilot happened to see no occluder).
+// Everything is keyed by (pixel, sample, dimension, seed), so images stay bit-identical.
+//
 // Light attenuation (§3.6) scales the shaded colour of every surface point (halos excepted) by
 // scene::depthCueFactor at its distance from the camera position: the camera carries the light.
 //
@@ -19,6 +27,8 @@
 // | lighting.ao.distance      | 4 × glyph size   | farthest occluder that counts             |
 // | lighting.ao.strength      | 1                | 0 = ignore AO, 1 = full AO                |
 // | lighting.ao.mode          | "darken"         | or "lighten" (§5.5.1)                     |
+// | lighting.ao.error         | unset            | adaptive AO's target standard error       |
+// | lighting.ao.min_samples   | 4                | adaptive AO's pilot rays                  |
 // | lighting.light.direction  | [-0.4, -0.6, 1]  | towards the light                         |
 // | lighting.light.intensity  | 0.7              | n·l is scaled by this                     |
 // | lighting.light.shadows    | false            | hard shadows from the directional light   |
@@ -32,6 +42,7 @@
 #include <glm/vec4.hpp>
 
 #include "frame/shading.h"
+#include "geometry/frame.h"
 #include "geometry/ray.h"
 #include "materials/colormap.h"
 #include "materials/textures.h"
@@ -63,6 +74,17 @@ class Integrator {
   float ambientVisibility(const SpawnPoint& from, const glm::vec3& normal, std::uint64_t pixel,
                           std::uint32_t sampleIndex, int samples) const;
 
+  // The AO visibility with the settings' fixed or adaptive sampling, and the AO rays it took.
+  struct AmbientEstimate {
+    float visibility;
+    std::uint32_t rays;
+  };
+  AmbientEstimate ambientOcclusion(const glm::vec3& point, const glm::vec3& normal,
+                                   std::uint32_t ignoreGlyph, std::uint64_t pixel,
+                                   std::uint32_t sampleIndex) const;
+  AmbientEstimate ambientOcclusion(const SpawnPoint& from, const glm::vec3& normal,
+                                   std::uint64_t pixel, std::uint32_t sampleIndex) const;
+
   // One surface's colour, AO visibility and the secondary rays it took.
   struct Surface {
     glm::vec3 color;
@@ -86,6 +108,10 @@ class Integrator {
   // viewer and the secondary rays leaving from `from`; `bands` > 0 cel-shades n·l.
   Surface light(const glm::vec3& albedo, const glm::vec3& n, const SpawnPoint& from,
                 std::uint64_t pixel, std::uint32_t sampleIndex, int bands) const;
+  // How many of `count` AO rays from `from` are open, the rays' directions being the points
+  // first, first + 1, ... of the pixel's `dimension` sequence.
+  int openRays(const SpawnPoint& from, const geometry::Frame& frame, std::uint64_t pixel,
+               SampleDimension dimension, std::uint32_t first, int count, std::uint64_t salt) const;
   // The seed of the transparency coins of one secondary ray (tracer/embree_scene.h).
   std::uint64_t transmissionKey(std::uint64_t pixel, std::uint32_t index, std::uint64_t salt) const;
 
@@ -93,6 +119,15 @@ class Integrator {
   frame::ShadingSettings settings_;
   const Sampler& sampler_;
 };
+
+// Adaptive AO's main ray count for a standard error `error`, from `open` of `pilot` pilot
+// rays: ⌈v / error²⌉ with the Agresti–Coull (z = 1) variance v = p̃(1 − p̃), p̃ = (open + ½) /
+// (pilot + 1), clamped to [pilot, most]. Binary visibility makes the plain sample variance 0
+// after a few equal rays; the half ray each way keeps v > 0 (docs/rendering.md).
+int adaptiveAoCount(int open, int pilot, float error, int most);
+// Whether a point with these settings traces a pilot: only when some pilot outcome would save
+// rays (error = 0, or too few samples for a pilot to pay, is fixed sampling, pilot-free).
+bool adaptiveAoPilots(float error, int pilot, int samples);
 
 // Malley's method: a concentric-disk point lifted to the hemisphere around +z.
 glm::vec3 cosineHemisphere(const glm::vec2& u);

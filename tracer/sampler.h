@@ -19,6 +19,9 @@ enum class SampleDimension : std::uint32_t {
   PixelFilter = 0,
   AmbientOcclusion = 1,
   Light = 2,
+  // Adaptive AO's pilot rays: a scramble of their own, so they are independent of the AO rays
+  // that make the estimate (tracer/integrator.h says why that keeps it unbiased).
+  AmbientOcclusionPilot = 3,
 };
 
 enum class SamplerKind {
