@@ -131,6 +131,8 @@ struct Options {
   std::string tachyonDir;          // non-empty: comparison mode
   bool writeDat = true;            // --no-dat: keep DIR/scene.dat from an earlier run
   float aoDistance = -1.0f;        // < 0: 4 · glyph size
+  float aoError = 0.0f;            // --tachyon: adaptive AO's target error (0: fixed)
+  int aoMinSamples = gt::scene::AmbientOcclusionSettings{}.minSamples;
 };
 
 // Prints the usage (to stderr with `message` and exit status 2, or to stdout for --help).
@@ -152,7 +154,10 @@ struct Options {
                "                      triglyph square twig)\n"
                "  --no-builtin        skip Embree's built-in spheres\n"
                "  --quick             CI size: 64000 glyphs, 320x180, 4 AO samples, 2 reps\n"
-               "  --no-dat            with --tachyon: keep DIR/scene.dat from an earlier run\n");
+               "  --no-dat            with --tachyon: keep DIR/scene.dat from an earlier run\n"
+               "  --ao-error E        with --tachyon: adaptive AO (lighting.ao.error), at most\n"
+               "                      --ao-samples rays a hit\n"
+               "  --ao-min-samples M  with --ao-error: its pilot rays (lighting.ao.min_samples)\n");
   std::exit(message != nullptr ? 2 : 0);
 }
 
@@ -211,6 +216,10 @@ Options parseOptions(int argc, char** argv) {
       o.tachyonDir = next();
     } else if (a == "--no-dat") {
       o.writeDat = false;
+    } else if (a == "--ao-error") {
+      o.aoError = std::stof(next());
+    } else if (a == "--ao-min-samples") {
+      o.aoMinSamples = std::stoi(next());
     } else if (a == "--ao-distance") {
       const std::string s = next();
       o.aoDistance = s == "inf" ? std::numeric_limits<float>::infinity() : std::stof(s);
@@ -1135,6 +1144,8 @@ int runTachyonMode(const Options& o) {
   shading.aoSamples = o.aoSamples;
   shading.aoDistance = o.aoDistance;
   shading.aoStrength = 1.0f;
+  shading.aoError = o.aoError;
+  shading.aoMinSamples = o.aoMinSamples;
   shading.lightIntensity = 0.0f;  // no direct light: Tachyon's scene has none either
   shading.shadows = false;
   shading.background = glm::vec3(1.0f);
