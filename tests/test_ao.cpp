@@ -208,22 +208,31 @@ TEST(AdaptiveAo, CountFollowsTheAgrestiCoullVariance) {
       EXPECT_LE(n, kMost);
       // Symmetric in open and closed, as visibility and occlusion are.
       EXPECT_EQ(n, adaptiveAoCount(kPilot - open, kPilot, error, kMost));
-      // The count meets the target under the estimated variance, and one ray fewer would not
-      // (unless clamped).
+      // A power of two (a whole net of the point's rays) unless clamped.
+      if (n < kMost) {
+        EXPECT_EQ(n & (n - 1), 0) << n;
+      }
+      // The count meets the target under the estimated variance, and half as many would not
+      // (unless the pilot's size is the floor).
       const double p = (open + 0.5) / (kPilot + 1.0);
       const double v = p * (1.0 - p);
-      if (n > kPilot && n < kMost) {
+      if (n < kMost) {
         EXPECT_LE(std::sqrt(v / n), error * (1.0 + 1e-6));
-        EXPECT_GT(std::sqrt(v / (n - 1)), error);
+      }
+      if (n / 2 >= kPilot) {
+        EXPECT_GT(std::sqrt(v / (n / 2)), error);
       }
       // A tighter target never needs fewer rays.
       EXPECT_GE(adaptiveAoCount(open, kPilot, error / 2, kMost), n);
     }
-    // An undecided pilot needs more rays than a unanimous one: the half ray each way keeps a
-    // unanimous pilot's variance above 0 without making it the largest.
-    EXPECT_GT(adaptiveAoCount(kPilot / 2, kPilot, error, kMost),
-              adaptiveAoCount(kPilot, kPilot, error, kMost) - (error >= 0.3f ? 1 : 0));
+    // An undecided pilot needs no fewer rays than a unanimous one.
+    EXPECT_GE(adaptiveAoCount(kPilot / 2, kPilot, error, kMost),
+              adaptiveAoCount(kPilot, kPilot, error, kMost));
   }
+  // ... and more where the target is tight: the half ray each way keeps a unanimous pilot's
+  // variance above 0 without making it the largest.
+  EXPECT_GT(adaptiveAoCount(kPilot / 2, kPilot, 0.02f, kMost),
+            adaptiveAoCount(kPilot, kPilot, 0.02f, kMost));
   EXPECT_GT(adaptiveAoCount(kPilot, kPilot, 0.02f, kMost), kPilot) << "unanimity is not proof";
   // No pilot where none could save a ray: error 0, a tiny error, or too few samples.
   EXPECT_FALSE(adaptiveAoPilots(0.0f, 4, 64));

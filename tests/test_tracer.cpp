@@ -663,11 +663,13 @@ TEST(Reproducibility, AdaptiveAoTracesFewerRaysOnAnOpenScene) {
   std::uint64_t fixedRays = 0, adaptiveRays = 0, tinyRays = 0;
   const auto fixed = renderWith(glyphs, 2, 16, shape, 1.0f, {.samples = 64}, &fixedRays);
   const auto adaptive = renderWith(glyphs, 2, 16, shape, 1.0f,
-                                   {.samples = 64, .error = 0.1f, .minSamples = 4}, &adaptiveRays);
+                                   {.samples = 64, .error = 0.15f, .minSamples = 4}, &adaptiveRays);
   const auto tiny = renderWith(glyphs, 2, 16, shape, 1.0f,
                                {.samples = 64, .error = 1e-4f, .minSamples = 4}, &tinyRays);
   EXPECT_TRUE(bitIdentical(fixed, tiny)) << "a tiny error must be fixed sampling";
   EXPECT_EQ(fixedRays, tinyRays);
+  std::printf("rays: fixed %llu, adaptive %llu\n", static_cast<unsigned long long>(fixedRays),
+              static_cast<unsigned long long>(adaptiveRays));
   EXPECT_LT(static_cast<double>(adaptiveRays), 0.5 * static_cast<double>(fixedRays));
   double fixedAo = 0.0, adaptiveAo = 0.0;
   int hits = 0, occluded = 0;

@@ -101,16 +101,19 @@ int Integrator::openRays(const SpawnPoint& from, const geometry::Frame& frame, s
 int adaptiveAoCount(int open, int pilot, float error, int most) {
   const double p = (open + 0.5) / (pilot + 1.0);
   const double e = error;
-  const double needed = std::ceil(p * (1.0 - p) / (e * e));
-  return static_cast<int>(
-      std::clamp(needed, static_cast<double>(pilot), static_cast<double>(most)));
+  const double needed = std::max(std::ceil(p * (1.0 - p) / (e * e)), static_cast<double>(pilot));
+  // Up to a power of two: the first 2^k rays of a point are a (0, k, 2)-net, while a prefix cut
+  // in between leaves strata unevenly filled; measured on bench/ao_convergence.sh's scene, the
+  // uncut prefixes need 12 % fewer rays for the same RMSE (docs/performance.md).
+  const double rounded = std::exp2(std::ceil(std::log2(needed)));
+  return static_cast<int>(std::min(rounded, static_cast<double>(most)));
 }
 
 bool adaptiveAoPilots(float error, int pilot, int samples) {
   if (!(error > 0.0f) || pilot <= 0) return false;
-  const int most = samples - pilot;  // the pilot counts against lighting.ao.samples
-  // The least variance any pilot can report is that of all rays open (or all closed).
-  return most >= pilot && adaptiveAoCount(pilot, pilot, error, most) < most;
+  // The least variance any pilot can report is that of all rays open (or all closed): pilot
+  // only where that outcome would trace fewer rays in all than fixed sampling.
+  return pilot + adaptiveAoCount(pilot, pilot, error, samples) < samples;
 }
 
 Integrator::AmbientEstimate Integrator::ambientOcclusion(const glm::vec3& point,
@@ -136,7 +139,7 @@ Integrator::AmbientEstimate Integrator::ambientOcclusion(const SpawnPoint& from,
   const int pilotOpen =
       openRays(from, frame, pixel, SampleDimension::AmbientOcclusionPilot,
                sampleIndex * static_cast<std::uint32_t>(pilot), pilot, kAmbientOcclusionPilotSalt);
-  const int n = adaptiveAoCount(pilotOpen, pilot, settings_.aoError, samples - pilot);
+  const int n = adaptiveAoCount(pilotOpen, pilot, settings_.aoError, samples);
   // The first n of the rays fixed sampling would trace: an Owen-shuffled prefix, still
   // stratified (a (0, m, 2)-net whenever n is a power of two).
   const int open =

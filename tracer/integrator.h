@@ -122,11 +122,12 @@ class Integrator {
 
 // Adaptive AO's main ray count for a standard error `error`, from `open` of `pilot` pilot
 // rays: ⌈v / error²⌉ with the Agresti–Coull (z = 1) variance v = p̃(1 − p̃), p̃ = (open + ½) /
-// (pilot + 1), clamped to [pilot, most]. Binary visibility makes the plain sample variance 0
-// after a few equal rays; the half ray each way keeps v > 0 (docs/rendering.md).
+// (pilot + 1), at least `pilot`, rounded up to a power of two, at most `most`. Binary
+// visibility makes the plain sample variance 0 after a few equal rays; the half ray each way
+// keeps v > 0 (docs/rendering.md).
 int adaptiveAoCount(int open, int pilot, float error, int most);
-// Whether a point with these settings traces a pilot: only when some pilot outcome would save
-// rays (error = 0, or too few samples for a pilot to pay, is fixed sampling, pilot-free).
+// Whether a point with these settings traces a pilot: only when some pilot outcome would trace
+// fewer rays in all than `samples` (error = 0 is fixed sampling, pilot-free).
 bool adaptiveAoPilots(float error, int pilot, int samples);
 
 // Malley's method: a concentric-disk point lifted to the hemisphere around +z.
