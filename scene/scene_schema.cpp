@@ -56,6 +56,10 @@ namespace {
 constexpr IntRange kCameraSamples{1, 65536};
 constexpr IntRange kTileSize{1, 4096};
 constexpr IntRange kAoSamples{0, 4096};
+constexpr IntRange kAoMinSamples{1, kAoSamples.hi};
+// A visibility lies in [0, 1], so one ray's standard deviation is at most 1/2: a larger target
+// error is met by any single ray.
+constexpr double kMaxAoError = 0.5;
 constexpr IntRange kSsaoSamples{1, 256};
 constexpr double kMaxFilterRadius = 8.0;
 constexpr double kHalfTurn = 180.0;  // degrees
@@ -1097,6 +1101,18 @@ const Section<AmbientOcclusionSettings>& aoSchema() {
                .doc = "`darken`: colour × (ambient × (1 − o) + light), o = strength × (1 − "
                       "visibility). `lighten` (§5.5.1's print-friendly AO): the lit colour "
                       "blended toward white by o, so crevices turn pale and spend no ink."}),
+          field<&AmbientOcclusionSettings::error>(
+              {.name = "error",
+               .range = openClosed(0.0, kMaxAoError),
+               .unsetMeans = "fixed sampling: `samples` rays at every point",
+               .doc = "Adaptive AO: trace rays at a point until the estimated standard error of "
+                      "its visibility is below this, `samples` rays at most (docs/rendering.md)."}),
+          field<&AmbientOcclusionSettings::minSamples>(
+              {.name = "min_samples",
+               .integers = kAoMinSamples,
+               .allowed = "at most `samples` when `error` is set",
+               .doc = "Adaptive AO: the pilot rays that choose a point's count, and the fewest "
+                      "rays its estimate uses."}),
       }};
   return s;
 }
