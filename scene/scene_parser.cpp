@@ -1230,7 +1230,8 @@ std::vector<ScalarSource> readScalarSources(TableReader& r, const Key& k) {
            allowed("up to " + std::to_string(kMaxScalarSources)));
   for (auto&& [key, value] : *t.raw()) {
     const std::string where = t.string(key.str(), "", k.allowed);
-    if (where.empty()) t.fail(&value, t.fullKey(key.str()), "the name is empty", allowed(k.allowed));
+    if (where.empty())
+      t.fail(&value, t.fullKey(key.str()), "the name is empty", allowed(k.allowed));
     out.push_back({std::string(key.str()), where});
   }
   t.finish();

@@ -511,8 +511,7 @@ const Section<Hdf5Settings>& hdf5Schema() {
                .unsetMeans = "the preset's, or `components`",
                .doc = "The dataset of vectors: (N, 3) at `positions`, or (nz, ny, nx, 3) on a "
                       "grid; a leading axis more is the time series."}),
-          field<&Hdf5Settings::components>(
-              componentNamesKey("three dataset paths [x, y, z]")),
+          field<&Hdf5Settings::components>(componentNamesKey("three dataset paths [x, y, z]")),
           field<&Hdf5Settings::positions>({.name = "positions",
                                            .allowed = kDatasetAllowed,
                                            .unsetMeans = "a grid (gadget: `Coordinates`)",
@@ -530,10 +529,11 @@ const Section<Hdf5Settings>& hdf5Schema() {
                .allowed = kAttributeAllowed,
                .unsetMeans = "`spacing`",
                .doc = "Take the grid spacing from this attribute instead."}),
-          field<&Hdf5Settings::originAttribute>({.name = "origin_attribute",
-                                                 .allowed = kAttributeAllowed,
-                                                 .unsetMeans = "`origin`",
-                                                 .doc = "Take the grid origin from this attribute."}),
+          field<&Hdf5Settings::originAttribute>(
+              {.name = "origin_attribute",
+               .allowed = kAttributeAllowed,
+               .unsetMeans = "`origin`",
+               .doc = "Take the grid origin from this attribute."}),
       }};
   return s;
 }
@@ -560,14 +560,13 @@ const Section<XdmfSettings>& xdmfSchema() {
 }
 
 const Section<MemorySettings>& memorySchema() {
-  static const Section<MemorySettings> s{
-      .id = "data:memory",
-      .path = "data",
-      .when = "source = \"memory\"",
-      .fields = {
-          field<&MemorySettings::spacing>(spacingKey()),
-          field<&MemorySettings::origin>(originKey()),
-      }};
+  static const Section<MemorySettings> s{.id = "data:memory",
+                                         .path = "data",
+                                         .when = "source = \"memory\"",
+                                         .fields = {
+                                             field<&MemorySettings::spacing>(spacingKey()),
+                                             field<&MemorySettings::origin>(originKey()),
+                                         }};
   return s;
 }
 

@@ -251,9 +251,10 @@ const Place kRaw{
 const Place kNpy{"data", false, {{"data", "source = \"npy\""}, {"data", "file = \"v.npy\""}}};
 const Place kVtk{"data", false, {{"data", "source = \"vtk\""}, {"data", "file = \"v.vtk\""}}};
 const Place kTable{"data", false, {{"data", "source = \"table\""}, {"data", "file = \"t.csv\""}}};
-const Place kHdf5{"data",
-                  false,
-                  {{"data", "source = \"hdf5\""}, {"data", "file = \"v.h5\""}, {"data", "preset = \"gadget\""}}};
+const Place kHdf5{
+    "data",
+    false,
+    {{"data", "source = \"hdf5\""}, {"data", "file = \"v.h5\""}, {"data", "preset = \"gadget\""}}};
 const Place kXdmf{"data", false, {{"data", "source = \"xdmf\""}, {"data", "file = \"v.xmf\""}}};
 const Place kMemory{"data", false, {{"data", "source = \"memory\""}}};
 const Place kIsosurface{"context.isosurface", true, {{"context.isosurface", "value = 1"}}};
