@@ -23,6 +23,7 @@ add_library(gt_scene STATIC
   scene_defaults.cpp
   depth_cue.cpp
   glyph_builder.cpp
+  glyph_subset.cpp
   visibility_functions.cpp
   derived_fields.cpp
   glyph_set.cpp

@@ -9,6 +9,7 @@
 
 #include "scene/derived_fields.h"
 #include "scene/field_reader.h"
+#include "scene/glyph_subset.h"
 
 namespace gt::scene {
 namespace {
@@ -134,6 +135,21 @@ FilteredField FilterChain::run(std::optional<std::int64_t> timestep) {
       out.scaleInput = evaluateQuantity(g.scaleBy, f, *data);
       break;
   }
+  if (!subset_) {
+    // Chosen once, from the points' indices and positions as read: a grid's positions are the
+    // same at every timestep; moving scattered points are thinned as they are at timestep 0,
+    // whichever frame comes first.
+    const bool moving = !data->grid && g.subsample.method == SubsampleMethod::Uniform &&
+                        source_->timestepCount().value_or(1) > 1;
+    const auto geometry = moving ? series_.data(frameTime(0)) : data;
+    subset_ =
+        std::make_shared<const std::vector<std::uint8_t>>(glyphSubset(g, scene_.seed, *geometry));
+  }
+  if (!subset_->empty() && subset_->size() != f.positions.size())
+    throw DataError("glyphs: the subset was chosen over " + std::to_string(subset_->size()) +
+                    " points, but this frame has " + std::to_string(f.positions.size()) +
+                    "; stride and subsample need the same points in every frame");
+  out.subset = subset_;
   out.colorValue = g.colorBy == g.scaleBy && g.scale != ScaleMapping::LinearHistory
                        ? out.scaleInput
                        : evaluateQuantity(g.colorBy, f, *data);

@@ -52,6 +52,9 @@ struct FilteredField {
   // The data as read at the frame (shared with the chain's cache, not copied): context objects
   // evaluate their own quantities on it.
   std::shared_ptr<const VectorField> data;
+  // [glyphs] stride and subsample (scene/glyph_subset.h): one flag per point, 1 where the point
+  // gets a glyph; empty when all do. The chain chooses it once and shares it with every frame.
+  std::shared_ptr<const std::vector<std::uint8_t>> subset;
 };
 
 // A quantity (kQuantityNames) per point: of the glyphs' vectors (`glyphs`: magnitude,
@@ -82,6 +85,7 @@ class FilterChain {
   Scene scene_;
   std::unique_ptr<DataSource> source_;
   TimeSeries series_;
+  std::shared_ptr<const std::vector<std::uint8_t>> subset_;  // chosen at the first frame
 };
 
 }  // namespace gt::scene

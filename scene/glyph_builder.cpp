@@ -13,6 +13,7 @@
 #include "materials/colormap.h"
 #include "scene/depth_cue.h"
 #include "scene/field_stats.h"
+#include "scene/glyph_subset.h"
 #include "scene/visibility_functions.h"
 
 namespace gt::scene {
@@ -131,9 +132,18 @@ GlyphSet buildGlyphs(const Scene& scene, const FilteredField& frame, GlyphBuildR
     }
   };
 
+  std::vector<std::uint8_t> ownSubset;
+  const std::vector<std::uint8_t>* subset = frame.subset.get();
+  if (!subset) {
+    ownSubset = glyphSubset(g, scene.seed, frame.data ? *frame.data : field);
+    subset = &ownSubset;
+  }
+  const bool thinning = !subset->empty();
+
   // What becomes of point i: one decision, made alike in both passes below.
-  enum class Fate { NonFinite, NonFiniteQuantity, HiddenZero, Culled, Dot, Glyph };
+  enum class Fate { Thinned, NonFinite, NonFiniteQuantity, HiddenZero, Culled, Dot, Glyph };
   const auto fateOf = [&](std::size_t i, double& norm, float& vis) {
+    if (thinning && (*subset)[i] == 0) return Fate::Thinned;
     const glm::vec3& v = field.vectors[i];
     if (!finite3(v) || !finite3(field.positions[i])) return Fate::NonFinite;
     if (!std::isfinite(frame.scaleInput[i]) || !std::isfinite(frame.colorValue[i]))
@@ -160,6 +170,9 @@ GlyphSet buildGlyphs(const Scene& scene, const FilteredField& frame, GlyphBuildR
       double norm = 0.0;
       float vis = 0.0f;
       switch (fateOf(i, norm, vis)) {
+        case Fate::Thinned:
+          ++r.thinned;
+          break;
         case Fate::NonFinite:
           ++r.skippedNonFinite;
           break;
@@ -187,6 +200,7 @@ GlyphSet buildGlyphs(const Scene& scene, const FilteredField& frame, GlyphBuildR
     local.skippedNonFiniteQuantity += reports[c].skippedNonFiniteQuantity;
     local.hiddenZero += reports[c].hiddenZero;
     local.culledSmall += reports[c].culledSmall;
+    local.thinned += reports[c].thinned;
   }
   const std::size_t total = start[chunks];
 

@@ -49,9 +49,12 @@ struct GlyphBuildReport {
   std::size_t hiddenZero = 0;
   std::size_t culledSmall = 0;
   std::size_t skippedNonFiniteQuantity = 0;  // finite vector, but NaN scale or colour input
+  std::size_t thinned = 0;                   // left out by [glyphs] stride or subsample
 };
 
-// `scene` must be resolved (resolveDefaults).
+// `scene` must be resolved (resolveDefaults). Points outside frame.subset (chosen here from
+// frame.data, or the field, when the frame carries none) get no glyph, before any visibility
+// function reads them: the colour and scale ranges stay those of all the points.
 // `sourceIndex`, when given, receives the data-point index of each glyph (for picking and
 // tests; the glyph set itself does not carry it).
 GlyphSet buildGlyphs(const Scene& scene, const FilteredField& frame,

@@ -278,6 +278,20 @@ enum class AutoRange { Frame, Series };
 enum class ZeroVectorLook { Hide, Dot };
 // What the visibility value of §2.5 drives: glyph scale (§2.6), opacity (§2.7) or both.
 enum class VisibilityTarget { Scale, Opacity, Both };
+// How [glyphs.subsample] thins the points (scene/glyph_subset.h): not at all, a random subset,
+// or an even spatial spread (Poisson-disk).
+enum class SubsampleMethod { None, Random, Uniform };
+
+// [glyphs.subsample]: a subset of the data points, chosen by index and position only (never by
+// the values), so every frame of a series draws the same points.
+struct SubsampleSettings {
+  SubsampleMethod method = SubsampleMethod::None;
+  std::optional<std::int64_t> count;  // how many points to keep; or
+  std::optional<double> fraction;     // that fraction of the points the stride keeps
+  std::optional<std::int64_t> seed;   // default: the scene's seed
+
+  bool operator==(const SubsampleSettings&) const = default;
+};
 
 // Dipole constants of thesis §5.4.1; the defaults depend on the shape (see defaultDipole()).
 struct DipoleSettings {
@@ -387,6 +401,8 @@ struct GlyphSettings {
   TriglyphSettings triglyph;
   TwigSettings twig;
   HaloSettings halo;
+  glm::ivec3 stride{1, 1, 1};  // grids: every sx-th, sy-th and sz-th point along i, j and k
+  SubsampleSettings subsample;
 
   bool operator==(const GlyphSettings&) const = default;
 };

@@ -75,6 +75,11 @@ inline constexpr std::array kVisibilityTargetNames{
     EnumName<VisibilityTarget>{"opacity", VisibilityTarget::Opacity},
     EnumName<VisibilityTarget>{"both", VisibilityTarget::Both},
 };
+inline constexpr std::array kSubsampleMethodNames{
+    EnumName<SubsampleMethod>{"none", SubsampleMethod::None},
+    EnumName<SubsampleMethod>{"random", SubsampleMethod::Random},
+    EnumName<SubsampleMethod>{"uniform", SubsampleMethod::Uniform},
+};
 inline constexpr std::array kHaloStyleNames{
     EnumName<HaloStyle>{"none", HaloStyle::None},
     EnumName<HaloStyle>{"hard", HaloStyle::Hard},
@@ -180,6 +185,7 @@ static_assert(inEnumOrder(kDataSourceNames));
 static_assert(inEnumOrder(kShapeNames));
 static_assert(inEnumOrder(kVisibilityTargetNames));
 static_assert(inEnumOrder(kHaloStyleNames));
+static_assert(inEnumOrder(kSubsampleMethodNames));
 static_assert(inEnumOrder(kHaloUnitNames));
 static_assert(inEnumOrder(kArrowBaseNames));
 static_assert(inEnumOrder(kTextureNames));
@@ -226,6 +232,9 @@ constexpr const auto& enumNames(GlyphShape) {
 }
 constexpr const auto& enumNames(VisibilityTarget) {
   return kVisibilityTargetNames;
+}
+constexpr const auto& enumNames(SubsampleMethod) {
+  return kSubsampleMethodNames;
 }
 constexpr const auto& enumNames(HaloStyle) {
   return kHaloStyleNames;

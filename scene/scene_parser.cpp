@@ -1395,6 +1395,20 @@ void readTable(TableReader r, const Section<S>& section, S& s) {
   r.finish();
 }
 
+void readSubsample(TableReader r, SubsampleSettings& s) {
+  readRows(r, subsampleSchema(), s);
+  // Exactly one of count and fraction says how many; with method = "none" neither means a thing.
+  const bool thinning = s.method != SubsampleMethod::None;
+  if (s.count && s.fraction)
+    r.fail(r.node("fraction"), r.fullKey("fraction"), "is given beside count",
+           allowed("count or fraction, not both"));
+  if (thinning && !s.count && !s.fraction)
+    r.fail(r.node("method"), r.fullKey("method"),
+           quote(nameOf(kSubsampleMethodNames, s.method)) + " needs count or fraction",
+           allowed("count = N or fraction = f beside method"));
+  r.finish();
+}
+
 void readGlyphs(TableReader r, GlyphSettings& g) {
   readRows(r, glyphSchema(), g, {}, [&](const Key& k) {
     // bezier: the curve's rules span its points.
@@ -1419,6 +1433,7 @@ void readGlyphs(TableReader r, GlyphSettings& g) {
   readTable(r.table("triglyph"), triglyphSchema(), g.triglyph);
   readTable(r.table("twig"), twigSchema(), g.twig);
   readTable(r.table("halo"), haloSchema(), g.halo);
+  readSubsample(r.table("subsample"), g.subsample);
   readTable(r.table("cross"), crossSchema(), g.cross);
   {
     TableReader rings = r.table("rings");
@@ -1664,6 +1679,7 @@ toml::table writeGlyphs(const GlyphSettings& g) {
   t.insert_or_assign("comet", rowsOf(cometSchema(), g.comet));
   t.insert_or_assign("twig", rowsOf(twigSchema(), g.twig));
   t.insert_or_assign("halo", rowsOf(haloSchema(), g.halo));
+  t.insert_or_assign("subsample", rowsOf(subsampleSchema(), g.subsample));
   t.insert_or_assign("triglyph", rowsOf(triglyphSchema(), g.triglyph));
   t.insert_or_assign("cross", rowsOf(crossSchema(), g.cross));
   t.insert_or_assign("rings", rowsOf(ringSchema(), g.rings));

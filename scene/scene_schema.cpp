@@ -675,6 +675,43 @@ const Section<GlyphSettings>& glyphSchema() {
                .range = closed(0.0, kColorJitterMaxAmount),
                .doc = "§3.4: each glyph's colour is multiplied by 1 + a·u, u uniform in [−1, 1] "
                       "from its data-point index and the seed only."}),
+          field<&GlyphSettings::stride>(
+              {.name = "stride",
+               .integers = {1, kGridDim.hi},
+               .allowed = "grids only: anything but `[1, 1, 1]` is an error for scattered points",
+               .doc = "Draw every sx-th, sy-th and sz-th grid point along i, j and k (those whose "
+                      "indices are multiples), before `subsample` and the visibility function."}),
+      }};
+  return s;
+}
+
+const Section<SubsampleSettings>& subsampleSchema() {
+  static const Section<SubsampleSettings> s{
+      .id = "glyphs.subsample",
+      .path = "glyphs.subsample",
+      .fields = {
+          field<&SubsampleSettings::method>(
+              {.name = "method",
+               .doc =
+                   "Keep a random subset of the points, or an even spatial spread of them "
+                   "(Poisson-disk: no two closer than a radius r, every point within about 2r of a "
+                   "kept one; `scene/glyph_subset.h`). Chosen by index and position, so every "
+                   "frame keeps the same points, whatever the thread count."}),
+          field<&SubsampleSettings::count>(
+              {.name = "count",
+               .integers = {1, kInt64Max},
+               .allowed = "`count` or `fraction` (one of them) when `method` is not `\"none\"`",
+               .doc = "How many points to keep (all of them when there are fewer)."}),
+          field<&SubsampleSettings::fraction>(
+              {.name = "fraction",
+               .range = openClosed(0.0, 1.0),
+               .doc = "The fraction of the points (those `stride` keeps) to keep, rounded, at "
+                      "least 1."}),
+          field<&SubsampleSettings::seed>({.name = "seed",
+                                           .integers = {0, kInt64Max},
+                                           .unsetMeans = "the top-level `seed`",
+                                           .doc = "Seed of the random choice and of the order "
+                                                  "in which the uniform spread tries points."}),
       }};
   return s;
 }
@@ -1459,6 +1496,7 @@ const std::vector<SectionDoc>& schemaDocs() {
     v.push_back(docOf(triglyphSchema()));
     v.push_back(docOf(twigSchema()));
     v.push_back(docOf(haloSchema()));
+    v.push_back(docOf(subsampleSchema()));
     v.push_back(docOf(arrowSchema()));
     v.push_back(docOf(isosurfaceSchema()));
     v.push_back(docOf(latticeSchema()));

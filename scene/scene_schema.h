@@ -262,6 +262,7 @@ const Section<CometSettings>& cometSchema();
 const Section<TriglyphSettings>& triglyphSchema();
 const Section<TwigSettings>& twigSchema();
 const Section<HaloSettings>& haloSchema();
+const Section<SubsampleSettings>& subsampleSchema();
 const Section<CrossSettings>& crossSchema();
 const Section<RingSettings>& ringSchema();
 const Section<ArrowSettings>& arrowSchema();

@@ -142,6 +142,8 @@ std::vector<std::pair<std::string, std::string>> needs(const std::string& fullKe
       {"glyphs.arrow.shaft_ratio", {{"glyphs.arrow", "head_radius_ratio = 1.0"}}},
       {"glyphs.arrow.head_radius_ratio", {{"glyphs.arrow", "shaft_ratio = 0.001"}}},
       {"glyphs.halo.units", {{"output", "dpi = 300"}}},
+      {"glyphs.subsample.method=\"random\"", {{"glyphs.subsample", "count = 10"}}},
+      {"glyphs.subsample.method=\"uniform\"", {{"glyphs.subsample", "fraction = 0.5"}}},
       {"glyphs.auto_range", {{"data", "source = \"npy\""}, {"data", "file = \"v.npy\""}}},
       {"data.preset=\"none\"", {{"data", "vectors = \"/v\""}}},
       {"data.first", {{"data", "file = \"v.npy\""}}},
@@ -302,6 +304,8 @@ TEST(SceneSchema, EveryRowAndEnumValueRoundTrips) {
        std::function([](Scene& s) -> TwigSettings& { return s.glyphs.twig; }));
   walk(haloSchema(), Place{"glyphs.halo"},
        std::function([](Scene& s) -> HaloSettings& { return s.glyphs.halo; }));
+  walk(subsampleSchema(), Place{"glyphs.subsample"},
+       std::function([](Scene& s) -> SubsampleSettings& { return s.glyphs.subsample; }));
   walk(crossSchema(), Place{"glyphs.cross"},
        std::function([](Scene& s) -> CrossSettings& { return s.glyphs.cross; }));
   walk(ringSchema(), Place{"glyphs.rings"},
@@ -358,6 +362,7 @@ TEST(SceneSchema, EachSectionTakesExactlyItsRows) {
   EXPECT_EQ(listedKeys(Place{"glyphs.triglyph"}), rowNames(triglyphSchema()));
   EXPECT_EQ(listedKeys(Place{"glyphs.twig"}), rowNames(twigSchema()));
   EXPECT_EQ(listedKeys(Place{"glyphs.halo"}), rowNames(haloSchema()));
+  EXPECT_EQ(listedKeys(Place{"glyphs.subsample"}), rowNames(subsampleSchema()));
   EXPECT_EQ(listedKeys(Place{"glyphs.cross"}), rowNames(crossSchema()));
   EXPECT_EQ(listedKeys(Place{"glyphs.rings"}), rowNames(ringSchema()));
   EXPECT_EQ(listedKeys(Place{"glyphs.arrow"}), rowNames(arrowSchema()));
