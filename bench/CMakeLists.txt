@@ -30,6 +30,15 @@ if(GLYPHTRACE_BUILD_TESTS)
   set_tests_properties(bench_hdf5_quick PROPERTIES LABELS bench TIMEOUT 120)
 endif()
 
+# [glyphs.subsample] on TeraShake's grid; the quick run fails when a count is not met or when
+# thread counts choose different subsets. docs/performance.md has the full-size figures.
+add_executable(bench_subsample bench_subsample.cpp)
+target_link_libraries(bench_subsample PRIVATE gt_scene TBB::tbb)
+if(GLYPHTRACE_BUILD_TESTS)
+  add_test(NAME bench_subsample_quick COMMAND bench_subsample --quick)
+  set_tests_properties(bench_subsample_quick PROPERTIES LABELS bench TIMEOUT 120)
+endif()
+
 add_executable(bench_isosurface bench_isosurface.cpp)
 target_link_libraries(bench_isosurface PRIVATE gt_geometry TBB::tbb)
 

@@ -7,8 +7,11 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 
 #include <tbb/parallel_sort.h>
+#include <glm/common.hpp>
+#include <glm/vector_relational.hpp>
 
 #include "scene/field_reader.h"
 #include "scene/field_stats.h"
@@ -188,26 +191,41 @@ PoissonDiskSubset poissonDiskSubset(const std::vector<glm::vec3>& positions,
     std::vector<std::uint32_t> kept = start;
     for (const std::uint32_t i : start) keptIn[grid.linear(grid.cellOf(positions[i]))] = i;
     const double r2 = r * r;
+    // The neighbour cells that can hold a point closer than r (the closest gap between the two
+    // cells, side·|(|o| − 1)+|, under r), nearest first: most candidates are refused, and a near
+    // neighbour refuses them soonest.
+    std::vector<std::pair<int, glm::ivec3>> near;
+    for (int z = -grid.reach.z; z <= grid.reach.z; ++z)
+      for (int y = -grid.reach.y; y <= grid.reach.y; ++y)
+        for (int x = -grid.reach.x; x <= grid.reach.x; ++x) {
+          const glm::ivec3 gap = glm::max(glm::abs(glm::ivec3(x, y, z)) - 1, glm::ivec3(0));
+          const int gap2 = gap.x * gap.x + gap.y * gap.y + gap.z * gap.z;
+          if (double(gap2) * grid.side * grid.side < r2) near.push_back({gap2, {x, y, z}});
+        }
+    std::stable_sort(near.begin(), near.end(),
+                     [](const auto& a, const auto& b) { return a.first < b.first; });
+    std::vector<glm::ivec3> offsets;
+    for (const auto& entry : near) offsets.push_back(entry.second);
     for (const std::uint64_t key : candidates) {
       if (kept.size() >= stop) break;
       const auto i = static_cast<std::uint32_t>(key & kIndexBits);
       const glm::dvec3 p(positions[i]);
       const glm::ivec3 c = grid.cellOf(positions[i]);
       if (keptIn[grid.linear(c)] != kEmpty) continue;  // taken, maybe by i itself (`start`)
-      const glm::ivec3 from = glm::max(c - grid.reach, glm::ivec3(0));
-      const glm::ivec3 to = glm::min(c + grid.reach, grid.cells - 1);
       bool free = true;
-      for (int z = from.z; z <= to.z && free; ++z)
-        for (int y = from.y; y <= to.y && free; ++y)
-          for (int x = from.x; x <= to.x; ++x) {
-            const std::uint32_t j = keptIn[grid.linear({x, y, z})];
-            if (j == kEmpty) continue;
-            const glm::dvec3 q = glm::dvec3(positions[j]) - p;
-            if (q.x * q.x + q.y * q.y + q.z * q.z < r2) {
-              free = false;
-              break;
-            }
-          }
+      for (const glm::ivec3& o : offsets) {
+        const glm::ivec3 q = c + o;
+        if (glm::any(glm::lessThan(q, glm::ivec3(0))) ||
+            glm::any(glm::greaterThanEqual(q, grid.cells)))
+          continue;
+        const std::uint32_t j = keptIn[grid.linear(q)];
+        if (j == kEmpty) continue;
+        const glm::dvec3 e = glm::dvec3(positions[j]) - p;
+        if (e.x * e.x + e.y * e.y + e.z * e.z < r2) {
+          free = false;
+          break;
+        }
+      }
       if (!free) continue;
       keptIn[grid.linear(c)] = i;
       kept.push_back(i);
