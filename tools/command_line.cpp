@@ -84,7 +84,7 @@ void addPreviewCommand(CLI::App& app, PreviewOptions& o) {
   preview
       ->add_option("--supersample", o.supersample,
                    "Offscreen: render K × K samples per pixel and box-filter them (default 2)")
-      ->check(CLI::Range(1, 8));
+      ->check(CLI::Range(1, kMaxSupersample));
   preview->add_option("--set", o.sets, "Override a scene key: --set camera.fov=30 (repeatable)");
   preview->add_flag("--quiet", o.quiet, "No progress or summary on stderr");
 }
@@ -105,9 +105,9 @@ void addCompareCommand(CLI::App& app, CompareOptions& o) {
   compare
       ->add_option("--supersample", o.supersample,
                    "The preview's K x K samples per pixel, box-filtered (default 2)")
-      ->check(CLI::Range(1, 8));
+      ->check(CLI::Range(1, kMaxSupersample));
   compare->add_option("--bins", o.bins, "Depth bins of the error (default 8)")
-      ->check(CLI::Range(1, 1000));
+      ->check(CLI::Range(1, kMaxDepthBins));
   compare->add_option("--threads", o.threads, "Tracer threads (0 = all cores)")
       ->check(CLI::NonNegativeNumber);
   compare->add_option("--set", o.sets,

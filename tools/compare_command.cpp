@@ -15,22 +15,15 @@ namespace fs = std::filesystem;
 
 int runCompare(const CompareOptions& o) {
   try {
-    // Both renderers box-filter, so what differs is the occlusion, not the pixel filters;
-    // --set output.filter=... still wins.
-    std::vector<scene::Override> overrides{{"output.filter", "\"box\""},
-                                           {"output.filter_radius", "0.5"}};
+    std::vector<scene::Override> overrides = compareOverrides();
     for (const std::string& s : o.sets) overrides.push_back(scene::parseOverride(s));
     if (o.width) overrides.push_back({"output.width", std::to_string(*o.width)});
     if (o.height) overrides.push_back({"output.height", std::to_string(*o.height)});
     scene::Scene scene = scene::loadScene(o.scene, overrides);
-    if (scene.lighting.ao.samples == 0)
-      throw std::invalid_argument(
-          "compare: lighting.ao.samples = 0 turns AO off, so there is no true AO to compare "
-          "with; allowed: lighting.ao.samples >= 1, e.g. --set lighting.ao.samples=16");
+    checkTrueAo(scene);
     const fs::path figurePath = fs::absolute(o.output);
     tracer::checkOutputWritable(figurePath);
-    const scene::PixelType pixelType =
-        tracer::resolvePixelType(tracer::formatForPath(figurePath), scene::PixelType::Auto);
+    const tracer::OutputOptions output = reportOutputOptions(figurePath);
     if (!o.json.empty()) scene::checkFileWritable(fs::absolute(o.json));
     scene.output.file = figurePath;
 
@@ -44,10 +37,7 @@ int runCompare(const CompareOptions& o) {
     const ComparisonFigure figure = comparisonFigure(renders, metrics);
 
     tracer::ImageMetadata metadata = tracer::metadataFor(frame);
-    metadata.extra.emplace_back("renderer",
-                                "compare: preview (" + gl.description() + ") against the tracer");
-    tracer::OutputOptions output;
-    output.pixelType = pixelType;
+    metadata.extra.emplace_back("renderer", reportRenderer(gl));
     tracer::writeImage(figurePath, *figure.film, output, metadata);
     if (!o.json.empty()) scene::writeTextFile(fs::absolute(o.json), toJson(metrics));
     if (!o.quiet) {

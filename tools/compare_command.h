@@ -6,7 +6,11 @@
 #include <string>
 #include <vector>
 
+#include "tools/preview_command.h"  // kMaxSupersample
+
 namespace gt::tools {
+
+inline constexpr int kMaxDepthBins = 1000;  // --bins
 
 struct CompareOptions {
   std::string scene;

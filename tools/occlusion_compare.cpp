@@ -64,6 +64,28 @@ glm::vec4 opaqueOver(const glm::vec4& top, const glm::vec4& bottom) {
 
 }  // namespace
 
+std::vector<scene::Override> compareOverrides() {
+  return {{"output.filter", "\"box\""}, {"output.filter_radius", "0.5"}};
+}
+
+void checkTrueAo(const scene::Scene& resolved) {
+  if (resolved.lighting.ao.samples == 0)
+    throw std::invalid_argument(
+        "compare: lighting.ao.samples = 0 turns AO off, so there is no true AO to compare "
+        "with; allowed: lighting.ao.samples >= 1, e.g. --set lighting.ao.samples=16");
+}
+
+tracer::OutputOptions reportOutputOptions(const std::filesystem::path& figure) {
+  tracer::OutputOptions output;
+  output.pixelType =
+      tracer::resolvePixelType(tracer::formatForPath(figure), scene::PixelType::Auto);
+  return output;
+}
+
+std::string reportRenderer(const preview::HeadlessContext& gl) {
+  return "compare: preview (" + gl.description() + ") against the tracer";
+}
+
 OcclusionRenders renderOcclusionPair(const frame::PreparedFrame& frame, int supersample,
                                      const tracer::RenderControl& control) {
   const scene::Scene& s = frame.resolved;

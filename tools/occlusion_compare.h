@@ -27,16 +27,32 @@
 #pragma once
 
 #include <cstddef>
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include <glm/vec4.hpp>
 
+#include "preview/gl_context.h"
+#include "scene/scene_parser.h"
 #include "tracer/film.h"
+#include "tracer/image_output.h"
 #include "tracer/pipeline.h"
 
 namespace gt::tools {
+
+// What `glyphtrace compare` sets before the user's --set, which still win: both renderers
+// box-filter, so what differs is the occlusion, not the pixel filters.
+std::vector<scene::Override> compareOverrides();
+// Throws std::invalid_argument when `resolved` has no true AO to compare with
+// (lighting.ao.samples = 0).
+void checkTrueAo(const scene::Scene& resolved);
+// The report's file: default options, the format's default pixel type (not output.pixel_type:
+// the figure is a picture of the comparison, not the scene's image).
+tracer::OutputOptions reportOutputOptions(const std::filesystem::path& figure);
+// The report's metadata "renderer".
+std::string reportRenderer(const preview::HeadlessContext& gl);
 
 struct OcclusionRenders {
   int width = 0, height = 0;

@@ -1,15 +1,14 @@
 #include "tools/preview_command.h"
 
 #include <atomic>
-#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <functional>
 
 #include "preview/gl_context.h"
-#include "preview/preview_renderer.h"
 #include "preview/window.h"
 #include "scene/scene_parser.h"
+#include "tools/offscreen_preview.h"
 #include "tracer/image_output.h"
 #include "tracer/pipeline.h"
 
@@ -17,21 +16,6 @@ namespace gt::tools {
 namespace fs = std::filesystem;
 
 namespace {
-
-// The preview image as a film, for tracer::writeImage (same formats, metadata and atomic write).
-tracer::ImageFilm filmOf(const preview::PreviewImage& image) {
-  tracer::ImageFilm film(image.width, image.height);
-  tracer::TileBuffer tile;
-  tile.rect = {0, 0, image.width, image.height};
-  tile.pixels.resize(image.rgba.size());
-  for (std::size_t i = 0; i < image.rgba.size(); ++i) {
-    const bool background = !std::isfinite(image.depth[i]);
-    tile.pixels[i] = {image.rgba[i], image.depth[i], image.normal[i], image.visibility[i],
-                      background ? tracer::kBackgroundId : 0u};
-  }
-  film.consume(tile);
-  return film;
-}
 
 // The window's Render (Ctrl+R): the tracer, which the preview library does not link.
 preview::TracedImage traceForWindow(const frame::PreparedFrame& frame, int threads,
@@ -82,20 +66,13 @@ int runPreview(const PreviewOptions& o) {
 
     frame::PreparedFrame frame = frame::prepareFrame(scene);
     const preview::HeadlessContext gl;
-    preview::PreviewRenderer renderer;
-    renderer.setFrame(frame);
-    renderer.render(frame.resolved, frame.resolved.output.width, frame.resolved.output.height,
-                    o.supersample);
-    const preview::PreviewImage image = renderer.read();
+    const OffscreenPreview preview = renderOffscreenPreview(frame, o.supersample, gl);
     tracer::ImageMetadata metadata = tracer::metadataFor(frame);
-    metadata.extra.emplace_back("renderer", "preview (" + gl.description() + ")");
-    tracer::OutputOptions output =
-        tracer::outputOptionsFor(frame.resolved, tracer::kWholeImageStrip);
-    output.tiled = false;  // a preview frame is screen-sized
-    tracer::writeImage(outputPath, filmOf(image), output, metadata);
+    metadata.extra.emplace_back("renderer", preview.renderer);
+    tracer::writeImage(outputPath, preview.film, previewOutputOptions(frame.resolved), metadata);
     if (!o.quiet) {
       std::fprintf(stderr, "glyphtrace: preview of %zu glyphs (%zu bytes each on the GPU) on %s\n",
-                   frame.glyphs.count(), renderer.gpuBytesPerGlyph(), gl.description().c_str());
+                   preview.glyphs, preview.gpuBytesPerGlyph, gl.description().c_str());
       std::fprintf(stderr, "glyphtrace: wrote %s\n", outputPath.c_str());
     }
     return 0;

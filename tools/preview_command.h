@@ -9,6 +9,10 @@
 
 namespace gt::tools {
 
+// The largest --supersample of `preview --offscreen` and `compare` (and glyphtrace.preview's
+// and compare's supersample): K × K samples per pixel, so 64 at most.
+inline constexpr int kMaxSupersample = 8;
+
 struct PreviewOptions {
   std::string scene;
   std::string offscreen;  // the image to write; empty: the window
