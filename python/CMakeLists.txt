@@ -40,7 +40,10 @@ set(GT_PYTHON_EXECUTABLE ${Python3_EXECUTABLE} CACHE INTERNAL "the interpreter t
 pybind11_add_module(glyphtrace_python MODULE glyphtrace_module.cpp)
 target_include_directories(glyphtrace_python PRIVATE ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated
   $<TARGET_PROPERTY:tomlplusplus::tomlplusplus,INTERFACE_INCLUDE_DIRECTORIES>)
-target_link_libraries(glyphtrace_python PRIVATE gt_tracer gt_frame gt_scene Python3::NumPy)
+# gt_compare brings gt_preview and gt_tracer: glyphtrace.preview and compare are the commands'
+# own functions (tools/offscreen_preview.h, tools/occlusion_compare.h).
+target_link_libraries(glyphtrace_python PRIVATE gt_compare gt_preview gt_tracer gt_frame gt_scene
+  Python3::NumPy)
 # toml++ header-only as in scene/ (scene/CMakeLists.txt says why): it drops a replaced [data]
 # table from a scene's text.
 target_compile_definitions(glyphtrace_python PRIVATE TOML_HEADER_ONLY=1 TOML_FLOAT_CHARCONV=1

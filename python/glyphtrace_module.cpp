@@ -9,8 +9,10 @@
 // - render: the CLI's pipeline (frame::FrameSequence, tracer::renderFrame) on a worker thread
 //   while this thread waits with the GIL released, waking every kPollInterval to look for a
 //   pending signal (Ctrl-C) and to report progress; a signal sets the renderer's cancel flag;
+// - preview and compare: `glyphtrace preview --offscreen` (tools/offscreen_preview.h) and
+//   `glyphtrace compare` (tools/occlusion_compare.h, gt_compare), through the same functions;
 // - Image: the film, and save() through the CLI's writer and metadata (tracer::writeImage,
-//   tracer::metadataFor), so the file has the bytes `glyphtrace render` writes.
+//   tracer::metadataFor), so the file has the bytes the command that made it writes.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -44,6 +46,10 @@
 #include "scene/output_file.h"
 #include "scene/scene_parser.h"
 #include "scene/scene_schema.h"
+#include "tools/compare_command.h"  // its defaults and ranges
+#include "tools/occlusion_compare.h"
+#include "tools/offscreen_preview.h"
+#include "tools/preview_command.h"  // its defaults and ranges
 #include "tracer/image_output.h"
 #include "tracer/pipeline.h"
 
@@ -120,8 +126,13 @@ class PyScene {
     return s;
   }
 
-  // The scene as the CLI would read `text` with these --set overrides.
-  scene::Scene resolve() const { return resolveWith(overrides_, dataReplaced_, memory_); }
+  // The scene as the CLI would read `text` with these --set overrides, after `first` (what a
+  // command sets before the user's --set, e.g. tools::compareOverrides()).
+  scene::Scene resolve(const std::vector<scene::Override>& first = {}) const {
+    std::vector<scene::Override> all = first;
+    all.insert(all.end(), overrides_.begin(), overrides_.end());
+    return resolveWith(all, dataReplaced_, memory_);
+  }
 
   // Applies overrides in order, as repeated --set does; all or nothing.
   void set(const std::vector<std::pair<std::string, std::string>>& assignments) {
@@ -465,35 +476,60 @@ BuiltField pointsField(const py::object& positions, const py::object& vectors,
 
 // ------------------------------------------------------------------------------ rendering
 
+// Which command's file an Image's save() writes.
+enum class ImageKind { Render, Preview, Report };
+
 struct PyImage {
+  ImageKind kind = ImageKind::Render;
   std::shared_ptr<const tracer::ImageFilm> film;
   scene::Scene resolved;  // the arrays dropped: an image does not keep its data alive
+  std::vector<std::pair<std::string, std::string>> extraMetadata;  // e.g. the preview's renderer
   tracer::RenderStats stats;
   double bvhSeconds = 0.0;
   std::vector<std::string> warnings;
   py::object rgb, alpha, aov;
 
-  // Writes the image as `glyphtrace render -o path` would: the same pixels, the same writer,
-  // the same metadata (the resolved scene names the file it was written to, as the CLI's does).
+  tracer::ImageMetadata metadataOf(const frame::PreparedFrame& frame) const {
+    tracer::ImageMetadata m = tracer::metadataFor(frame);
+    m.extra.insert(m.extra.end(), extraMetadata.begin(), extraMetadata.end());
+    return m;
+  }
+
+  // Writes the image as the command that made it would (`glyphtrace render -o path`, `preview
+  // --offscreen path`, `compare -o path`): the same pixels, writer, options and metadata (the
+  // resolved scene names the file it was written to, as the CLI's does).
   void save(const std::optional<fs::path>& path) const {
     scene::Scene out = resolved;
     if (path) out.output.file = fs::absolute(*path);
     const fs::path target = out.output.file;
     py::gil_scoped_release nogil;
     tracer::checkOutputWritable(target);
-    if (out.colorbar.enabled && out.colorbar.svg) scene::checkFileWritable(*out.colorbar.svg);
-    tracer::resolvePixelType(tracer::formatForPath(target), out.output.pixelType);
+    const bool colorbarSvg = kind == ImageKind::Render && out.colorbar.svg;
+    if (out.colorbar.enabled && colorbarSvg) scene::checkFileWritable(*out.colorbar.svg);
     frame::PreparedFrame frame;
     frame.resolved = out;
-    tracer::writeImage(target, *film, tracer::outputOptionsFor(out, out.output.tileSize),
-                       tracer::metadataFor(frame));
-    if (out.colorbar.svg) scene::writeTextFile(*out.colorbar.svg, tracer::colorbarSvgFor(frame));
+    tracer::OutputOptions options;
+    switch (kind) {
+      case ImageKind::Render:
+        tracer::resolvePixelType(tracer::formatForPath(target), out.output.pixelType);
+        options = tracer::outputOptionsFor(out, out.output.tileSize);
+        break;
+      case ImageKind::Preview:
+        tracer::resolvePixelType(tracer::formatForPath(target), out.output.pixelType);
+        options = tools::previewOutputOptions(out);
+        break;
+      case ImageKind::Report:
+        options = tools::reportOutputOptions(target);
+        break;
+    }
+    tracer::writeImage(target, *film, options, metadataOf(frame));
+    if (colorbarSvg) scene::writeTextFile(*out.colorbar.svg, tracer::colorbarSvgFor(frame));
   }
 
   py::dict metadata() const {
     frame::PreparedFrame frame;
     frame.resolved = resolved;
-    const tracer::ImageMetadata m = tracer::metadataFor(frame);
+    const tracer::ImageMetadata m = metadataOf(frame);
     py::dict d;
     d["version"] = m.version;
     d["scene_sha256"] = m.sceneSha256;
@@ -563,37 +599,32 @@ void fillArrays(PyImage& img) {
   img.aov = aov;
 }
 
-// The render runs on a worker; this thread (holding the GIL between waits) watches for Ctrl-C.
-PyImage render(const PyScene& pyScene, std::optional<int> threads, const py::object& progress) {
-  if (threads && *threads < 1)
-    valueError("threads: " + std::to_string(*threads) +
-               "; allowed: None (every core) or a count >= 1");
-  const scene::Scene resolved = pyScene.resolve();
-
+// What a worker reports to the waiting thread.
+struct WorkerControl {
   std::atomic<bool> cancel{false};
   std::atomic<std::size_t> tilesDone{0};
   std::atomic<std::size_t> tilesTotal{0};
+  // For tracer::RenderControl::progress.
+  void update(const tracer::RenderProgress& p) {
+    tilesTotal = p.tilesTotal;
+    tilesDone = p.tilesDone;
+  }
+};
+
+// Runs `work(control)` on a worker thread while this thread (holding the GIL between waits)
+// watches for Ctrl-C and reports progress; rethrows the worker's exception, or the Python one
+// (KeyboardInterrupt, or the progress callback's) after the worker has stopped and is joined.
+template <class Work>
+void runInterruptibly(const py::object& progress, Work&& work) {
+  WorkerControl control;
   std::mutex mutex;
   std::condition_variable finishedChanged;
   bool finished = false;
   std::exception_ptr failure;
-  tracer::RenderResult result;
-  scene::Scene frameScene;
 
   std::thread worker([&] {
     try {
-      frame::FrameSequence sequence(resolved);
-      frame::PreparedFrame frame = sequence.prepare();
-      tracer::RenderControl control;
-      control.threads = threads.value_or(0);
-      control.aovs = true;  // the Image offers them; the colour does not depend on it
-      control.cancel = &cancel;
-      control.progress = [&](const tracer::RenderProgress& p) {
-        tilesTotal = p.tilesTotal;
-        tilesDone = p.tilesDone;
-      };
-      result = tracer::renderFrame(frame, control);
-      frameScene = std::move(frame.resolved);
+      work(control);
     } catch (...) {
       failure = std::current_exception();
     }
@@ -606,14 +637,14 @@ PyImage render(const PyScene& pyScene, std::optional<int> threads, const py::obj
   std::size_t reported = SIZE_MAX;
   const auto report = [&] {
     if (progress.is_none() || pythonError) return;
-    const std::size_t done = tilesDone;
-    if (done == reported || tilesTotal == 0) return;
+    const std::size_t done = control.tilesDone;
+    if (done == reported || control.tilesTotal == 0) return;
     reported = done;
     try {
-      progress(done, tilesTotal.load());
+      progress(done, control.tilesTotal.load());
     } catch (py::error_already_set& e) {
       pythonError.emplace(std::move(e));
-      cancel = true;
+      control.cancel = true;
     }
   };
   while (true) {
@@ -624,7 +655,7 @@ PyImage render(const PyScene& pyScene, std::optional<int> threads, const py::obj
     }
     if (!pythonError && PyErr_CheckSignals() != 0) {
       pythonError.emplace();  // takes the pending KeyboardInterrupt (or a handler's exception)
-      cancel = true;
+      control.cancel = true;
     }
     report();
   }
@@ -636,16 +667,117 @@ PyImage render(const PyScene& pyScene, std::optional<int> threads, const py::obj
   if (failure) std::rethrow_exception(failure);
   report();  // the last tiles, which may have finished since the last look
   if (pythonError) throw std::move(*pythonError);
+}
 
+void checkThreads(std::optional<int> threads) {
+  if (threads && *threads < 1)
+    valueError("threads: " + std::to_string(*threads) +
+               "; allowed: None (every core) or a count >= 1");
+}
+
+void checkSupersample(int supersample) {
+  if (supersample < 1 || supersample > tools::kMaxSupersample)
+    valueError("supersample: " + std::to_string(supersample) + "; allowed: 1 to " +
+               std::to_string(tools::kMaxSupersample) + " (K x K samples per pixel)");
+}
+
+// An Image of `film` and the frame's resolved scene, without the arrays.
+PyImage imageOf(ImageKind kind, std::unique_ptr<tracer::ImageFilm> film, scene::Scene resolved) {
   PyImage img;
-  img.film = std::shared_ptr<const tracer::ImageFilm>(std::move(result.film));
-  img.resolved = std::move(frameScene);
+  img.kind = kind;
+  img.film = std::shared_ptr<const tracer::ImageFilm>(std::move(film));
+  img.resolved = std::move(resolved);
   img.resolved.data.memory.field.reset();
+  return img;
+}
+
+PyImage render(const PyScene& pyScene, std::optional<int> threads, const py::object& progress) {
+  checkThreads(threads);
+  const scene::Scene resolved = pyScene.resolve();
+  tracer::RenderResult result;
+  scene::Scene frameScene;
+  runInterruptibly(progress, [&](WorkerControl& c) {
+    frame::FrameSequence sequence(resolved);
+    frame::PreparedFrame frame = sequence.prepare();
+    tracer::RenderControl control;
+    control.threads = threads.value_or(0);
+    control.aovs = true;  // the Image offers them; the colour does not depend on it
+    control.cancel = &c.cancel;
+    control.progress = [&c](const tracer::RenderProgress& p) { c.update(p); };
+    result = tracer::renderFrame(frame, control);
+    frameScene = std::move(frame.resolved);
+  });
+  PyImage img = imageOf(ImageKind::Render, std::move(result.film), std::move(frameScene));
   img.stats = result.stats;
   img.bvhSeconds = result.bvhSeconds;
   img.warnings = result.warnings;
   fillArrays(img);
   return img;
+}
+
+// `glyphtrace preview --offscreen`: one frame of the GL preview, headless (EGL). Not
+// interruptible: a GL frame takes a fraction of a second.
+PyImage previewImage(const PyScene& pyScene, int supersample) {
+  checkSupersample(supersample);
+  const scene::Scene resolved = pyScene.resolve();
+  std::unique_ptr<tracer::ImageFilm> film;
+  scene::Scene frameScene;
+  std::string renderer;
+  double seconds = 0.0;
+  {
+    py::gil_scoped_release nogil;
+    const auto start = std::chrono::steady_clock::now();
+    frame::PreparedFrame frame = frame::prepareFrame(resolved);
+    const preview::HeadlessContext gl;
+    tools::OffscreenPreview p = tools::renderOffscreenPreview(frame, supersample, gl);
+    film = std::make_unique<tracer::ImageFilm>(std::move(p.film));
+    renderer = std::move(p.renderer);
+    frameScene = std::move(frame.resolved);
+    seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
+  PyImage img = imageOf(ImageKind::Preview, std::move(film), std::move(frameScene));
+  img.extraMetadata.emplace_back("renderer", renderer);
+  img.stats.seconds = seconds;
+  fillArrays(img);
+  return img;
+}
+
+// `glyphtrace compare`: (metrics as toJson writes them, parsed by Python's json; the report).
+// The tracer's half is interruptible and reports progress, as render() is.
+py::tuple compareScene(const PyScene& pyScene, int supersample, int bins,
+                       std::optional<int> threads, const py::object& progress) {
+  checkSupersample(supersample);
+  if (bins < 1 || bins > tools::kMaxDepthBins)
+    valueError("bins: " + std::to_string(bins) + "; allowed: 1 to " +
+               std::to_string(tools::kMaxDepthBins));
+  checkThreads(threads);
+  const scene::Scene resolved = pyScene.resolve(tools::compareOverrides());
+  tools::checkTrueAo(resolved);
+  std::string json, renderer;
+  tools::ComparisonFigure figure;
+  scene::Scene frameScene;
+  runInterruptibly(progress, [&](WorkerControl& c) {
+    frame::PreparedFrame frame = frame::prepareFrame(resolved);
+    const preview::HeadlessContext gl;  // current on this (the worker) thread
+    tracer::RenderControl control;
+    control.threads = threads.value_or(0);
+    control.cancel = &c.cancel;
+    control.progress = [&c](const tracer::RenderProgress& p) { c.update(p); };
+    const tools::OcclusionRenders renders = tools::renderOcclusionPair(frame, supersample, control);
+    if (c.cancel) return;  // the traced half is incomplete; the caller raises
+    tools::OcclusionMetrics metrics = tools::compareOcclusion(renders, bins);
+    metrics.scene = pyScene.name();
+    figure = tools::comparisonFigure(renders, metrics);
+    json = tools::toJson(metrics);
+    renderer = tools::reportRenderer(gl);
+    frameScene = std::move(frame.resolved);
+  });
+  PyImage img = imageOf(ImageKind::Report, std::move(figure.film), std::move(frameScene));
+  img.extraMetadata.emplace_back("renderer", renderer);
+  img.warnings = std::move(figure.warnings);
+  fillArrays(img);
+  py::object metrics = py::module_::import("json").attr("loads")(json);
+  return py::make_tuple(metrics, img);
 }
 
 }  // namespace
@@ -776,5 +908,11 @@ PYBIND11_MODULE(_glyphtrace, m) {
       });
 
   m.def("_render", &render, py::arg("scene"), py::arg("threads") = py::none(),
+        py::arg("progress") = py::none());
+  m.def("_preview", &previewImage, py::arg("scene"),
+        py::arg("supersample") = tools::PreviewOptions{}.supersample);
+  m.def("_compare", &compareScene, py::arg("scene"),
+        py::arg("supersample") = tools::CompareOptions{}.supersample,
+        py::arg("bins") = tools::CompareOptions{}.bins, py::arg("threads") = py::none(),
         py::arg("progress") = py::none());
 }

@@ -1,7 +1,8 @@
-// SSAO against true AO, for `glyphtrace compare` and the tests: the one place, with the
-// commands, that links both renderers (docs/architecture.md). The preview (SSAO, through
-// preview/ssao_pass.h) and the tracer (ray-traced AO, tracer::renderFrame) render the same frame
-// with the same camera, and their occlusion terms are compared pixel by pixel.
+// SSAO against true AO, for `glyphtrace compare`, glyphtrace.compare (python/) and the tests: the
+// one place, with the commands and the Python module, that links both renderers
+// (docs/architecture.md). The preview (SSAO, through preview/ssao_pass.h) and the tracer
+// (ray-traced AO, tracer::renderFrame) render the same frame with the same camera, and their
+// occlusion terms are compared pixel by pixel.
 //
 // The two terms are on one scale: VISIBILITY in [0, 1], 1 = open, before lighting (neither
 // lighting.ao.strength nor mode touches it). The tracer's is its film's AO AOV: the

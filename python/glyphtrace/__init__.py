@@ -24,7 +24,7 @@ from . import _glyphtrace as _core
 from ._glyphtrace import DataError, Image, SceneError
 
 __version__ = _core.__version__
-__all__ = ["Scene", "SceneError", "DataError", "Image", "render", "schema"]
+__all__ = ["Scene", "SceneError", "DataError", "Image", "render", "preview", "compare", "schema"]
 
 
 # ------------------------------------------------------------------------------ values as TOML
@@ -262,6 +262,21 @@ class _TextProgress:
             self._stream.flush()
 
 
+def _progress_callback(progress):
+    if progress is True:
+        return _TextProgress(sys.stderr)
+    if progress is False or progress is None:
+        return None
+    if callable(progress):
+        return progress
+    raise TypeError("progress: expected True, False or a callable(done, total)")
+
+
+def _check_scene(call, scene):
+    if not isinstance(scene, Scene):
+        raise TypeError("%s: expected a glyphtrace.Scene, found %s" % (call, type(scene).__name__))
+
+
 def render(scene, threads=None, progress=True):
     """Renders `scene` as `glyphtrace render` does and returns an Image.
 
@@ -269,18 +284,37 @@ def render(scene, threads=None, progress=True):
     progress: True for a bar on stderr, False for none, or a callable(tiles_done, tiles_total)
     called from this thread. The GIL is released while rendering; Ctrl-C (KeyboardInterrupt)
     stops the render within a second and raises, with no thread left behind."""
-    if not isinstance(scene, Scene):
-        raise TypeError("render: expected a glyphtrace.Scene, found %s" % type(scene).__name__)
-    if progress is True:
-        callback = _TextProgress(sys.stderr)
-    elif progress is False or progress is None:
-        callback = None
-    elif callable(progress):
-        callback = progress
-    else:
-        raise TypeError("progress: expected True, False or a callable(done, total)")
+    _check_scene("render", scene)
+    callback = _progress_callback(progress)
     try:
         return _core._render(scene._core, threads, callback)
+    finally:
+        if isinstance(callback, _TextProgress):
+            callback.close()
+
+
+def preview(scene, supersample=None):
+    """The scene drawn by the GL preview, headless (EGL; Mesa's llvmpipe without a GPU), as an
+    Image: the pixels `glyphtrace preview SCENE --offscreen FILE` writes, and save() writes that
+    file. supersample: K x K samples per pixel, box-filtered (None: the CLI's default, 2).
+    The preview draws no glyph ids (aov["id"] is 0 on every glyph) and its aov["ao"] is SSAO's
+    visibility."""
+    _check_scene("preview", scene)
+    kwargs = {} if supersample is None else {"supersample": supersample}
+    return _core._preview(scene._core, **kwargs)
+
+
+def compare(scene, supersample=None, bins=None, threads=None, progress=True):
+    """The preview's SSAO against the tracer's true AO, as `glyphtrace compare` computes them:
+    returns (metrics, report). metrics is the dict of the JSON `compare --json` writes (rmse,
+    ssim, depth_bins, ...); report is the figure as an Image (save() writes the file `compare -o`
+    writes). supersample (the preview's K x K) and bins (depth bins) default to the CLI's;
+    threads and progress are render()'s, for the tracer's half (Ctrl-C stops it)."""
+    _check_scene("compare", scene)
+    kwargs = {k: v for k, v in (("supersample", supersample), ("bins", bins)) if v is not None}
+    callback = _progress_callback(progress)
+    try:
+        return _core._compare(scene._core, threads=threads, progress=callback, **kwargs)
     finally:
         if isinstance(callback, _TextProgress):
             callback.close()
