@@ -138,8 +138,11 @@ class PyScene {
   void set(const std::vector<std::pair<std::string, std::string>>& assignments) {
     std::vector<scene::Override> next = overrides_;
     for (const auto& [key, value] : assignments) add(next, {key, value});
-    resolveWith(next, dataReplaced_, memory_);
+    const scene::Scene resolved = resolveWith(next, dataReplaced_, memory_);
     overrides_ = std::move(next);
+    // Another data source set by key replaces the arrays too: they are released, not kept
+    // for a later data.source = "memory".
+    if (resolved.data.source != scene::DataSourceKind::Memory) memory_.reset();
   }
 
   // set_grid / set_points: the arrays become the data, with `assignments` (source = "memory",

@@ -1,6 +1,7 @@
 # Data from memory: which arrays are read in place and which are copied, the messages for bad
 # shapes and types, and that every layout of the same values renders the same image.
 import gc
+import sys
 import weakref
 
 import numpy as np
@@ -187,3 +188,32 @@ def test_the_scene_holds_the_arrays_only_while_it_lives(small_scene):
     gc.collect()
     assert ref() is None
     assert img.rgb.shape == (32, 48, 3)  # the image never needed it
+
+
+@pytest.mark.parametrize("how", ["del", "set_grid", "set_points", "from_file"])
+def test_after_a_render_the_array_is_freed_with_its_scene(how, tmp_path):
+    # Rendered (and previewed) once, then the scene is deleted or its data replaced: nothing
+    # of glyphtrace's keeps the array alive, so it is freed as soon as the caller drops it.
+    v = swirl()
+    ref = weakref.ref(v)
+    base = sys.getrefcount(v)
+    small_scene = glyphtrace.Scene.from_toml(SMALL_SCENE)  # not the fixture's: `del` frees it
+    small_scene.set_grid(v)
+    assert sys.getrefcount(v) == base + 1  # the scene's one reference
+    img = glyphtrace.render(small_scene, progress=False)
+    shown = glyphtrace.preview(small_scene)
+    assert sys.getrefcount(v) == base + 1  # rendering took none of its own
+    if how == "del":
+        del small_scene
+    elif how == "set_grid":
+        small_scene.set_grid(swirl(timestep=1))
+    elif how == "set_points":
+        small_scene.set_points(np.zeros((2, 3)), np.ones((2, 3)))
+    else:  # a file source in place of the arrays
+        np.save(tmp_path / "v.npy", swirl())
+        small_scene.update({"data.source": "npy", "data.file": tmp_path / "v.npy"})
+    assert sys.getrefcount(v) == base
+    del v
+    gc.collect()
+    assert ref() is None
+    assert img.rgb.shape == shown.rgb.shape == (32, 48, 3)  # the images never needed it
