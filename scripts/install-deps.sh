@@ -32,6 +32,7 @@ packages=(
   libhdf5-dev                                           # the hdf5 and xdmf data sources (scene/hdf5_file.h, scene/xdmf_reader.h)
   python3-h5py                                          # their test fixtures, written at test time by h5py
   jupyter-nbconvert python3-nbconvert python3-ipykernel # the test that executes examples/notebook.ipynb
+  python3-xarray                                        # examples/xarray_field.py and its test
 )
 
 missing=()

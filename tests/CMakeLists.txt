@@ -81,7 +81,7 @@ add_test(NAME Layers.DependenciesRunDownward
 # `import glyphtrace` (python/): the pytest suites, one ctest test per file, against the package in
 # build/python. pytest and NumPy are requirements, not options: without them these fail.
 if(GLYPHTRACE_PYTHON)
-  foreach(suite scene arrays render interrupt preview_compare notebook)
+  foreach(suite scene arrays render interrupt preview_compare notebook xarray)
     add_test(NAME Python.${suite}
       COMMAND ${GT_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider
               ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${suite}.py)
