@@ -4,6 +4,7 @@
 
 #include <glm/common.hpp>
 
+#include "scene/camera_path.h"
 #include "scene/scene_defaults.h"
 
 namespace gt::frame {
@@ -11,9 +12,16 @@ namespace gt::frame {
 FrameSequence::FrameSequence(const scene::Scene& scene) : scene_(scene), chain_(scene) {}
 
 PreparedFrame FrameSequence::prepare(std::optional<std::int64_t> timestep) {
+  FrameRequest request;
+  request.timestep = timestep;
+  return prepare(request);
+}
+
+PreparedFrame FrameSequence::prepare(const FrameRequest& request) {
   PreparedFrame frame;
   frame.resolved = scene_;
-  scene::FilteredField filtered = chain_.run(timestep);
+  scene::FilteredField filtered =
+      request.dataTime ? chain_.runAtTime(*request.dataTime) : chain_.run(request.timestep);
   // The timestep actually shown, so the resolved scene in the image names it whether it came
   // from --frames, [data] timestep or the nearest timestep to [data] time.
   if (filtered.time.timestep) frame.resolved.data.timestep = filtered.time.timestep;
@@ -48,6 +56,19 @@ PreparedFrame FrameSequence::prepare(std::optional<std::int64_t> timestep) {
     ranges = *seriesRanges_;
   } else {
     ranges = scene::rangesOf(scene_, filtered);
+  }
+  if (scene::hasCameraPath(frame.resolved.camera)) {
+    scene::CameraSettings& camera = frame.resolved.camera;
+    // An orbit turns the camera the data frames when the file gives none: resolve that one
+    // first, on a copy, and turn it.
+    if (camera.keyframes.empty() && (!camera.position || !camera.lookAt)) {
+      scene::Scene framed = frame.resolved;
+      framed.camera.orbit = scene::CameraOrbit{};
+      scene::resolveDefaults(framed, filtered, frame.stats, ranges);
+      camera.position = framed.camera.position;
+      camera.lookAt = framed.camera.lookAt;
+    }
+    camera = scene::cameraAt(camera, request.cameraTime);
   }
   scene::resolveDefaults(frame.resolved, filtered, frame.stats, ranges);
   frame.glyphs = scene::buildGlyphs(frame.resolved, filtered, &frame.report);

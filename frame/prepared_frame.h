@@ -30,11 +30,23 @@ struct PreparedFrame {
 // The frames of one scene: one data source and one filter chain, whose caches (recent timesteps,
 // the running displacement) carry from frame to frame. Each frame is exactly the still of its
 // timestep: the caches change what is read, never what is computed.
+// One frame of a movie or a --frames series: the data at a timestep or a data time (neither:
+// the scene's [data] time / timestep) seen by the camera path at a camera time
+// (scene/camera_path.h's animationTime gives all three for frame k).
+struct FrameRequest {
+  std::optional<std::int64_t> timestep;
+  std::optional<double> dataTime;
+  double cameraTime = 0.0;
+};
+
 class FrameSequence {
  public:
   explicit FrameSequence(const scene::Scene& scene);
-  // The frame at `timestep`, or at the scene's [data] time / timestep.
+  // The frame at `timestep`, or at the scene's [data] time / timestep, at camera time 0.
   PreparedFrame prepare(std::optional<std::int64_t> timestep = std::nullopt);
+  // The frame a request names. Its resolved scene holds the camera the path gives at that time
+  // (the path itself cleared), so it is exactly the still of that camera and data time.
+  PreparedFrame prepare(const FrameRequest& request);
 
  private:
   scene::Scene scene_;

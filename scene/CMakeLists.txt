@@ -10,6 +10,7 @@ add_library(gt_scene STATIC
   data_files.cpp
   time_series.cpp
   filter_chain.cpp
+  camera_path.cpp
   raw_reader.cpp
   npy_reader.cpp
   vtk_reader.cpp

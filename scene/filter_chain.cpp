@@ -74,7 +74,17 @@ std::vector<float> evaluateQuantity(const std::string& name, const VectorField& 
 }
 
 FilteredField FilterChain::run(std::optional<std::int64_t> timestep) {
-  const FrameTime ft = frameTime(timestep);
+  return runAt(frameTime(timestep));
+}
+
+FilteredField FilterChain::runAtTime(double time) {
+  DataSettings data = scene_.data;
+  data.timestep.reset();
+  data.time = time;
+  return runAt(resolveFrameTime(data, *source_));
+}
+
+FilteredField FilterChain::runAt(const FrameTime& ft) {
   const std::shared_ptr<const VectorField> data = series_.data(ft);
   FilteredField out;
   out.time = ft;

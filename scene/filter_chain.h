@@ -73,12 +73,16 @@ class FilterChain {
 
   // The frame at the scene's [data] time / timestep, or at `timestep` when given.
   FilteredField run(std::optional<std::int64_t> timestep = std::nullopt);
+  // The frame at `time` (file sources: its nearest timestep), ignoring [data] timestep.
+  FilteredField runAtTime(double time);
   FrameTime frameTime(std::optional<std::int64_t> timestep) const;
 
   const DataSource& source() const { return *source_; }
   TimeSeries& series() { return series_; }
 
  private:
+  FilteredField runAt(const FrameTime& ft);
+
   Scene scene_;
   std::unique_ptr<DataSource> source_;
   TimeSeries series_;

@@ -32,6 +32,15 @@ inline constexpr double kMillimetresPerInch = 25.4;  // exact: the international
 inline constexpr double kMillimetresPerCentimetre = 10.0;
 inline constexpr double kPointsPerInch = 72.0;  // the PostScript (desktop publishing) point
 
+// [output.video]: how a movie (.mp4, .mkv, .webm) is encoded (tracer/video_writer.h).
+struct VideoSettings {
+  std::string codec = "auto";  // an FFmpeg encoder name; "auto": libx264, or libvpx-vp9 for .webm
+  int crf = 18;                // constant rate factor: 0 lossless (x264), 18 visually lossless
+  std::optional<double> fps;   // frames per second of the file; unset: animation.fps
+
+  bool operator==(const VideoSettings&) const = default;
+};
+
 struct OutputSettings {
   std::filesystem::path file = "out.png";  // relative paths resolve against the scene file
   int width = 1920;                        // pixels; output.print resolves to these
@@ -50,11 +59,35 @@ struct OutputSettings {
   // A tiled TIFF or EXR: tiles stream to the file as they finish, so memory stays bounded for
   // images of any size (tracer/image_output.h). PNG has no tiles.
   bool tiled = false;
+  VideoSettings video;  // [output.video]: a movie's encoder (-o movie.mp4 with --frames)
 
   bool operator==(const OutputSettings&) const = default;
 };
 
 enum class Projection { Perspective, Orthographic };
+
+// [[camera.keyframe]]: the camera at one camera time; a path passes through every key
+// (scene/camera_path.h).
+struct CameraKeyframe {
+  double time = 0.0;  // camera seconds
+  glm::dvec3 position{0.0};
+  glm::dvec3 lookAt{0.0};
+  glm::dvec3 up{0.0, 0.0, 1.0};
+  std::optional<double> fov;         // unset: camera.fov
+  std::optional<double> viewHeight;  // unset: camera.view_height
+
+  bool operator==(const CameraKeyframe&) const = default;
+};
+
+// [camera.orbit]: a turntable, the camera turned about an axis through a centre.
+struct CameraOrbit {
+  bool enabled = false;
+  glm::dvec3 axis{0.0, 0.0, 1.0};
+  double degreesPerSecond = 12.0;    // one turn in 30 s
+  std::optional<glm::dvec3> center;  // unset: the camera's look_at
+
+  bool operator==(const CameraOrbit&) const = default;
+};
 
 struct CameraSettings {
   Projection projection = Projection::Perspective;
@@ -62,8 +95,10 @@ struct CameraSettings {
   std::optional<glm::dvec3> position;
   std::optional<glm::dvec3> lookAt;
   glm::dvec3 up{0.0, 0.0, 1.0};
-  double fov = 40.0;                 // vertical field of view in degrees (perspective)
-  std::optional<double> viewHeight;  // world units spanned vertically (orthographic)
+  double fov = 40.0;                      // vertical field of view in degrees (perspective)
+  std::optional<double> viewHeight;       // world units spanned vertically (orthographic)
+  std::vector<CameraKeyframe> keyframes;  // sorted by time; empty: the camera holds still
+  CameraOrbit orbit;
 
   bool operator==(const CameraSettings&) const = default;
 };
@@ -594,6 +629,17 @@ struct PreviewSettings {
   bool operator==(const PreviewSettings&) const = default;
 };
 
+// [animation]: how movie frame k maps to a camera time (k / fps) and a data time.
+struct AnimationSettings {
+  double fps = 24.0;
+  std::optional<double> duration;  // camera seconds; with data_time, the span it maps onto
+  // Data time at camera time 0 and at `duration`, linear between; unset: frame k shows
+  // timestep k (the --frames numbering of stills).
+  std::optional<glm::dvec2> dataTime;
+
+  bool operator==(const AnimationSettings&) const = default;
+};
+
 struct Scene {
   int format = kSceneFormatVersion;
   std::uint64_t seed = 0;
@@ -606,6 +652,7 @@ struct Scene {
   ColorbarSettings colorbar;
   LightingSettings lighting;
   PreviewSettings preview;
+  AnimationSettings animation;
 
   std::filesystem::path sourcePath;  // the scene file; empty for scenes built in code
   std::string sourceText;            // its bytes, for the SHA-256 in image metadata

@@ -936,6 +936,11 @@ void readOutput(TableReader r, OutputSettings& out, const fs::path& baseDir) {
   readRows(r, outputSchema(), out, baseDir, [&](const Key& k) {
     if (k.name == "print") readPrintSize(r, out);  // which reads dpi, the next row, too
   });
+  {
+    TableReader video = r.table("video");
+    readRows(video, videoSchema(), out.video);
+    video.finish();
+  }
   const toml::node* fileNode = r.node("file");
   const std::string file = out.file.string();
   if (out.file.empty())
@@ -1002,6 +1007,48 @@ void readCamera(TableReader r, CameraSettings& cam) {
            "only used by the orthographic projection, but camera.projection is " +
                quote(nameOf(kProjectionNames, cam.projection)),
            allowed("view_height with projection = \"orthographic\"; fov for \"perspective\""));
+  // [[camera.keyframe]]: each key is a camera of its own, checked as camera's keys are.
+  for (TableReader& t : r.tables("keyframe")) {
+    CameraKeyframe& key = cam.keyframes.emplace_back();
+    readRows(t, keyframeSchema(), key);
+    const glm::dvec3 view = key.lookAt - key.position;
+    if (view == glm::dvec3(0.0))
+      t.fail(t.node("look_at"), t.fullKey("look_at"),
+             "look_at " + formatVec(key.lookAt) + " equals the key's position",
+             allowed("a point other than position"));
+    if (key.up == glm::dvec3(0.0) ||
+        glm::length(glm::cross(glm::normalize(key.up), glm::normalize(view))) < kMinUpViewSine)
+      t.fail(t.node("up") != nullptr ? t.node("up") : t.raw(), t.fullKey("up"),
+             "up " + formatVec(key.up) +
+                 " is zero or parallel to look_at - position = " + formatVec(view),
+             allowed("any nonzero vector not parallel to the view direction"));
+    if (key.viewHeight && cam.projection != Projection::Orthographic)
+      t.fail(t.node("view_height"), t.fullKey("view_height"),
+             "only used by the orthographic projection, but camera.projection is " +
+                 quote(nameOf(kProjectionNames, cam.projection)),
+             allowed("view_height with projection = \"orthographic\""));
+    if (cam.keyframes.size() > 1 && !(key.time > cam.keyframes[cam.keyframes.size() - 2].time))
+      t.fail(t.node("time"), t.fullKey("time"),
+             "time " + formatNumber(key.time) + " is not later than the key before (" +
+                 formatNumber(cam.keyframes[cam.keyframes.size() - 2].time) + ")",
+             allowed("keys in increasing time"));
+    t.finish();
+  }
+  TableReader orbit = r.table("orbit");
+  readRows(orbit, orbitSchema(), cam.orbit);
+  if (cam.orbit.axis == glm::dvec3(0.0))
+    orbit.fail(orbit.node("axis"), orbit.fullKey("axis"), "the axis is zero",
+               allowed("a nonzero vector"));
+  orbit.finish();
+  r.finish();
+}
+
+void readAnimation(TableReader r, AnimationSettings& a) {
+  readRows(r, animationSchema(), a);
+  if (a.dataTime && !a.duration)
+    r.fail(r.node("data_time"), r.fullKey("data_time"),
+           "data_time maps camera time 0 to duration onto the data, but there is no duration",
+           allowed("animation.duration = SECONDS beside data_time"));
   r.finish();
 }
 
@@ -1230,7 +1277,8 @@ std::vector<ScalarSource> readScalarSources(TableReader& r, const Key& k) {
            allowed("up to " + std::to_string(kMaxScalarSources)));
   for (auto&& [key, value] : *t.raw()) {
     const std::string where = t.string(key.str(), "", k.allowed);
-    if (where.empty()) t.fail(&value, t.fullKey(key.str()), "the name is empty", allowed(k.allowed));
+    if (where.empty())
+      t.fail(&value, t.fullKey(key.str()), "the name is empty", allowed(k.allowed));
     out.push_back({std::string(key.str()), where});
   }
   t.finish();
@@ -1562,6 +1610,7 @@ Scene readScene(TableReader r, const fs::path& baseDir) {
   }
   readLighting(r.table("lighting"), s.lighting);
   readPreview(r.table("preview"), s.preview);
+  readAnimation(r.table("animation"), s.animation);
   r.finish();
   return s;
 }
@@ -1773,8 +1822,18 @@ std::string toToml(const Scene& scene) {
     throw SceneError("toToml: seed " + std::to_string(scene.seed) +
                      " does not fit a TOML integer; allowed: " + IntRange{}.describe());
   toml::table root = rowsOf(topLevelSchema(), scene);
-  root.insert_or_assign("output", rowsOf(outputSchema(), scene.output));
-  root.insert_or_assign("camera", rowsOf(cameraSchema(), scene.camera));
+  toml::table output = rowsOf(outputSchema(), scene.output);
+  output.insert_or_assign("video", rowsOf(videoSchema(), scene.output.video));
+  root.insert_or_assign("output", std::move(output));
+  toml::table camera = rowsOf(cameraSchema(), scene.camera);
+  if (!scene.camera.keyframes.empty()) {
+    toml::array keys;
+    for (const CameraKeyframe& k : scene.camera.keyframes)
+      keys.push_back(rowsOf(keyframeSchema(), k));
+    camera.insert_or_assign("keyframe", std::move(keys));
+  }
+  camera.insert_or_assign("orbit", rowsOf(orbitSchema(), scene.camera.orbit));
+  root.insert_or_assign("camera", std::move(camera));
   root.insert_or_assign("data", writeData(scene.data));
   root.insert_or_assign("filters", rowsOf(filterSchema(), scene.filters));
   root.insert_or_assign("glyphs", writeGlyphs(scene.glyphs));
@@ -1782,6 +1841,7 @@ std::string toToml(const Scene& scene) {
   root.insert_or_assign("colorbar", rowsOf(colorbarSchema(), scene.colorbar));
   root.insert_or_assign("lighting", writeLighting(scene.lighting));
   root.insert_or_assign("preview", toml::table{{"ssao", rowsOf(ssaoSchema(), scene.preview.ssao)}});
+  root.insert_or_assign("animation", rowsOf(animationSchema(), scene.animation));
   std::ostringstream out;
   out << memoryComment(scene.data) << toml::toml_formatter(root, kTomlWriteFlags) << '\n';
   return out.str();

@@ -241,6 +241,116 @@ const Section<CameraSettings>& cameraSchema() {
   return s;
 }
 
+// Frames per second: from a slide show to well past any display's refresh.
+constexpr Interval kFpsRange = openClosed(0.0, 1000.0);
+// x264's CRF scale is 0-51, VP9's and AV1's 0-63; the encoder checks its own limit.
+constexpr IntRange kCrfRange{0, 63};
+
+const Section<VideoSettings>& videoSchema() {
+  static const Section<VideoSettings> s{
+      .id = "output.video",
+      .path = "output.video",
+      .fields = {
+          field<&VideoSettings::codec>(
+              {.name = "codec",
+               .allowed = "`\"auto\"` or an FFmpeg encoder this build of libavcodec has "
+                          "(`libx264`, `libx265`, `libvpx-vp9`, `libaom-av1`, ...); `.webm` takes "
+                          "only VP8, VP9 and AV1",
+               .doc = "The movie's encoder; `\"auto\"` is `libx264` (H.264), or `libvpx-vp9` for "
+                      "`.webm` (docs/animation.md)."}),
+          field<&VideoSettings::crf>(
+              {.name = "crf",
+               .integers = kCrfRange,
+               .allowed = "at most 51 for `libx264` and `libx265`",
+               .doc = "Constant rate factor: lower is better; 18 is visually lossless for H.264."}),
+          field<&VideoSettings::fps>({.name = "fps",
+                                      .range = kFpsRange,
+                                      .unsetMeans = "`animation.fps`",
+                                      .doc = "Frames per second the file plays at."}),
+      }};
+  return s;
+}
+
+const Section<CameraKeyframe>& keyframeSchema() {
+  static const Section<CameraKeyframe> s{
+      .id = "camera.keyframe",
+      .path = "camera.keyframe",
+      .array = true,
+      .fields = {
+          field<&CameraKeyframe::time>(
+              {.name = "time",
+               .range = atLeast(0.0),
+               .allowed = "each key later than the one before",
+               .required = true,
+               .doc = "Camera time of the key, seconds (frame k is at k / `animation.fps`)."}),
+          field<&CameraKeyframe::position>(
+              {.name = "position", .required = true, .doc = "Eye point at the key."}),
+          field<&CameraKeyframe::lookAt>({.name = "look_at",
+                                          .allowed = "not equal to `position`",
+                                          .required = true,
+                                          .doc = "Point aimed at, at the key."}),
+          field<&CameraKeyframe::up>({.name = "up",
+                                      .allowed = "nonzero; not parallel to `look_at − position`",
+                                      .doc = "Up direction at the key."}),
+          field<&CameraKeyframe::fov>({.name = "fov",
+                                       .range = openOpen(0.0, kHalfTurn),
+                                       .unsetMeans = "`camera.fov`",
+                                       .doc = "Vertical field of view at the key, degrees."}),
+          field<&CameraKeyframe::viewHeight>(
+              {.name = "view_height",
+               .range = kPositive,
+               .allowed = "only with `camera.projection = \"orthographic\"`",
+               .unsetMeans = "`camera.view_height`",
+               .doc = "World units spanned vertically at the key."}),
+      }};
+  return s;
+}
+
+const Section<CameraOrbit>& orbitSchema() {
+  static const Section<CameraOrbit> s{
+      .id = "camera.orbit",
+      .path = "camera.orbit",
+      .fields = {
+          field<&CameraOrbit::enabled>(
+              {.name = "enabled", .enabledWhenPresent = true, .doc = "Whether the camera turns."}),
+          field<&CameraOrbit::axis>({.name = "axis",
+                                     .allowed = "nonzero",
+                                     .doc = "The turntable's axis (right-handed)."}),
+          field<&CameraOrbit::degreesPerSecond>(
+              {.name = "degrees_per_second",
+               .doc = "Turn rate in camera time; negative turns the other way."}),
+          field<&CameraOrbit::center>({.name = "center",
+                                       .unsetMeans = "the camera's `look_at`",
+                                       .doc = "A point on the axis."}),
+      }};
+  return s;
+}
+
+const Section<AnimationSettings>& animationSchema() {
+  static const Section<AnimationSettings> s{
+      .id = "animation",
+      .path = "animation",
+      .fields = {
+          field<&AnimationSettings::fps>(
+              {.name = "fps",
+               .range = kFpsRange,
+               .doc = "Frames per camera second: frame k is at camera time k / fps."}),
+          field<&AnimationSettings::duration>(
+              {.name = "duration",
+               .range = kPositive,
+               .unsetMeans = "unset: a movie needs `--frames`",
+               .doc = "Length in camera seconds; a movie without `--frames` has "
+                      "round(duration × fps) frames."}),
+          field<&AnimationSettings::dataTime>(
+              {.name = "data_time",
+               .allowed = "needs `duration`",
+               .unsetMeans = "frame k shows timestep k",
+               .doc = "`[t0, t1]`: the data time at camera time 0 and at `duration`, linear "
+                      "between (and beyond)."}),
+      }};
+  return s;
+}
+
 const Section<DataSettings>& dataSchema() {
   static const Section<DataSettings> s{
       .id = "data",
@@ -511,8 +621,7 @@ const Section<Hdf5Settings>& hdf5Schema() {
                .unsetMeans = "the preset's, or `components`",
                .doc = "The dataset of vectors: (N, 3) at `positions`, or (nz, ny, nx, 3) on a "
                       "grid; a leading axis more is the time series."}),
-          field<&Hdf5Settings::components>(
-              componentNamesKey("three dataset paths [x, y, z]")),
+          field<&Hdf5Settings::components>(componentNamesKey("three dataset paths [x, y, z]")),
           field<&Hdf5Settings::positions>({.name = "positions",
                                            .allowed = kDatasetAllowed,
                                            .unsetMeans = "a grid (gadget: `Coordinates`)",
@@ -530,10 +639,11 @@ const Section<Hdf5Settings>& hdf5Schema() {
                .allowed = kAttributeAllowed,
                .unsetMeans = "`spacing`",
                .doc = "Take the grid spacing from this attribute instead."}),
-          field<&Hdf5Settings::originAttribute>({.name = "origin_attribute",
-                                                 .allowed = kAttributeAllowed,
-                                                 .unsetMeans = "`origin`",
-                                                 .doc = "Take the grid origin from this attribute."}),
+          field<&Hdf5Settings::originAttribute>(
+              {.name = "origin_attribute",
+               .allowed = kAttributeAllowed,
+               .unsetMeans = "`origin`",
+               .doc = "Take the grid origin from this attribute."}),
       }};
   return s;
 }
@@ -560,14 +670,13 @@ const Section<XdmfSettings>& xdmfSchema() {
 }
 
 const Section<MemorySettings>& memorySchema() {
-  static const Section<MemorySettings> s{
-      .id = "data:memory",
-      .path = "data",
-      .when = "source = \"memory\"",
-      .fields = {
-          field<&MemorySettings::spacing>(spacingKey()),
-          field<&MemorySettings::origin>(originKey()),
-      }};
+  static const Section<MemorySettings> s{.id = "data:memory",
+                                         .path = "data",
+                                         .when = "source = \"memory\"",
+                                         .fields = {
+                                             field<&MemorySettings::spacing>(spacingKey()),
+                                             field<&MemorySettings::origin>(originKey()),
+                                         }};
   return s;
 }
 
@@ -1473,6 +1582,10 @@ const std::vector<SectionDoc>& schemaDocs() {
     v.push_back(docOf(depthCueSchema("lighting.fog")));
     v.push_back(docOf(depthCueSchema("lighting.attenuation")));
     v.push_back(docOf(ssaoSchema()));
+    v.push_back(docOf(videoSchema()));
+    v.push_back(docOf(keyframeSchema()));
+    v.push_back(docOf(orbitSchema()));
+    v.push_back(docOf(animationSchema()));
     return v;
   }();
   return docs;

@@ -276,6 +276,10 @@ const Section<AmbientOcclusionSettings>& aoSchema();
 const Section<DirectionalLightSettings>& lightSchema();
 const Section<DepthCueSettings>& depthCueSchema(std::string_view path);  // fog, attenuation
 const Section<SsaoSettings>& ssaoSchema();
+const Section<VideoSettings>& videoSchema();
+const Section<CameraKeyframe>& keyframeSchema();
+const Section<CameraOrbit>& orbitSchema();
+const Section<AnimationSettings>& animationSchema();
 
 // ------------------------------------------------------------------------------ documentation
 

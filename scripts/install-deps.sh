@@ -28,6 +28,7 @@ packages=(
   libpugixml-dev liblz4-dev liblzma-dev                 # XML VTK: its XML, LZ4 and LZMA data (scene/vtk_xml_reader.cpp)
   python3-vtk9                                          # VTK's own writers make the XML VTK test files
   pybind11-dev python3-dev python3-numpy                # `import glyphtrace` (python/), NumPy arrays in and out
+  libavformat-dev libavcodec-dev libswscale-dev libavutil-dev  # movies: FFmpeg's libraries (tracer/video_writer.cpp)
   python3-pytest                                        # its tests (tests/python), run by ctest
   libhdf5-dev                                           # the hdf5 and xdmf data sources (scene/hdf5_file.h, scene/xdmf_reader.h)
   python3-h5py                                          # their test fixtures, written at test time by h5py

@@ -258,7 +258,7 @@ TEST(SceneErrors, MisspeltKeySuggestsTheKeyAndListsTheTable) {
   EXPECT_EQ(errorOf("[output]\nwidth = 640\nsampels = 4\n"),
             "t.toml:3:1: output.sampels: unknown key (did you mean 'samples'?); [output] takes: "
             "file, width, height, [output.print], dpi, samples, filter, filter_radius, "
-            "background, transparent, pixel_type, tile_size, tiled");
+            "background, transparent, pixel_type, tile_size, tiled, [output.video]");
 }
 
 TEST(SceneErrors, SuggestionsUseDamerauLevenshteinWithinTwo) {
@@ -291,7 +291,7 @@ TEST(SceneErrors, UnknownTables) {
   EXPECT_EQ(errorOf("[outptu]\nwidth = 3\n"),
             "t.toml:1:2: outptu: unknown table (did you mean 'output'?); the top level takes: "
             "format, seed, [output], [camera], [data], [filters], [glyphs], [context], [colorbar], "
-            "[lighting], [preview]");
+            "[lighting], [preview], [animation]");
   EXPECT_TRUE(contains(errorOf("[glyphs]\nshape = \"sphere\"\n[glyphs.dipol]\nka = 1\n"),
                        "t.toml:3:9: glyphs.dipol: unknown table (did you mean 'dipole'?); "
                        "[glyphs] takes: shape,"));

@@ -132,6 +132,8 @@ std::vector<std::pair<std::string, std::string>> needs(const std::string& fullKe
       {"output.pixel_type=\"half\"", {{"output", "file = \"t.exr\""}}},
       {"output.pixel_type=\"float\"", {{"output", "file = \"t.exr\""}}},
       {"camera.view_height", {{"camera", "projection = \"orthographic\""}}},
+      {"camera.keyframe.view_height", {{"camera", "projection = \"orthographic\""}}},
+      {"animation.data_time", {{"animation", "duration = 1"}}},
       {"data.vp", {{"data", "vs = 1.0"}}},
       {"data.basin.vs_surface",
        {{"data.basin", "vs_floor = 1e8"}, {"data.basin", "vs_rock = 2e8"}}},
@@ -251,11 +253,17 @@ const Place kRaw{
 const Place kNpy{"data", false, {{"data", "source = \"npy\""}, {"data", "file = \"v.npy\""}}};
 const Place kVtk{"data", false, {{"data", "source = \"vtk\""}, {"data", "file = \"v.vtk\""}}};
 const Place kTable{"data", false, {{"data", "source = \"table\""}, {"data", "file = \"t.csv\""}}};
-const Place kHdf5{"data",
-                  false,
-                  {{"data", "source = \"hdf5\""}, {"data", "file = \"v.h5\""}, {"data", "preset = \"gadget\""}}};
+const Place kHdf5{
+    "data",
+    false,
+    {{"data", "source = \"hdf5\""}, {"data", "file = \"v.h5\""}, {"data", "preset = \"gadget\""}}};
 const Place kXdmf{"data", false, {{"data", "source = \"xdmf\""}, {"data", "file = \"v.xmf\""}}};
 const Place kMemory{"data", false, {{"data", "source = \"memory\""}}};
+const Place kKeyframe{"camera.keyframe",
+                      true,
+                      {{"camera.keyframe", "time = 0"},
+                       {"camera.keyframe", "position = [1, 0, 0]"},
+                       {"camera.keyframe", "look_at = [0, 0, 0]"}}};
 const Place kIsosurface{"context.isosurface", true, {{"context.isosurface", "value = 1"}}};
 
 TEST(SceneSchema, EveryRowAndEnumValueRoundTrips) {
@@ -331,6 +339,14 @@ TEST(SceneSchema, EveryRowAndEnumValueRoundTrips) {
        std::function([](Scene& s) -> DepthCueSettings& { return s.lighting.attenuation; }));
   walk(ssaoSchema(), Place{"preview.ssao"},
        std::function([](Scene& s) -> SsaoSettings& { return s.preview.ssao; }));
+  walk(videoSchema(), Place{"output.video"},
+       std::function([](Scene& s) -> VideoSettings& { return s.output.video; }));
+  walk(keyframeSchema(), kKeyframe,
+       std::function([](Scene& s) -> CameraKeyframe& { return s.camera.keyframes.at(0); }));
+  walk(orbitSchema(), Place{"camera.orbit"},
+       std::function([](Scene& s) -> CameraOrbit& { return s.camera.orbit; }));
+  walk(animationSchema(), Place{"animation"},
+       std::function([](Scene& s) -> AnimationSettings& { return s.animation; }));
 }
 
 // The parser accepts exactly the table's keys: each unknown-key message lists them.
@@ -373,6 +389,10 @@ TEST(SceneSchema, EachSectionTakesExactlyItsRows) {
   EXPECT_EQ(listedKeys(Place{"lighting.attenuation"}),
             rowNames(depthCueSchema("lighting.attenuation")));
   EXPECT_EQ(listedKeys(Place{"preview.ssao"}), rowNames(ssaoSchema()));
+  EXPECT_EQ(listedKeys(Place{"output.video"}), rowNames(videoSchema()));
+  EXPECT_EQ(listedKeys(kKeyframe), rowNames(keyframeSchema()));
+  EXPECT_EQ(listedKeys(Place{"camera.orbit"}), rowNames(orbitSchema()));
+  EXPECT_EQ(listedKeys(Place{"animation"}), rowNames(animationSchema()));
 }
 
 // Every section is documented, and each documented enum lists exactly its names.

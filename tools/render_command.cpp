@@ -8,8 +8,10 @@
 #include <fstream>
 #include <stdexcept>
 
+#include <OpenImageIO/imageio.h>
 #include <CLI/CLI.hpp>
 
+#include "scene/camera_path.h"
 #include "scene/field_reader.h"
 #include "scene/file_series.h"
 #include "scene/scene_parser.h"
@@ -18,6 +20,8 @@
 #include "tracer/image_output.h"
 #include "tracer/pipeline.h"
 #include "tracer/render_job.h"
+#include "tracer/sha256.h"
+#include "tracer/video_writer.h"
 
 namespace gt::tools {
 namespace fs = std::filesystem;
@@ -85,6 +89,122 @@ void removeStaleTemporaries(const fs::path& output) {
     if (processAlive(pid)) continue;  // still being written
     fs::remove(e.path(), ec);
   }
+}
+
+// What frame number k of a --frames run or a movie shows ([animation], scene/camera_path.h).
+frame::FrameRequest requestFor(const scene::Scene& scene, std::int64_t k) {
+  const scene::AnimationTime at = scene::animationTime(scene.animation, k);
+  frame::FrameRequest request;
+  request.timestep = at.timestep;
+  request.dataTime = at.data;
+  request.cameraTime = at.camera;
+  return request;
+}
+
+// A kept movie frame, read back as the encoder takes it: 8-bit sRGB RGB.
+std::vector<unsigned char> readRgb8(const fs::path& png, int width, int height) {
+  auto in = OIIO::ImageInput::open(png.string());
+  if (!in) throw tracer::VideoError(png.string() + ": cannot read the kept frame");
+  const OIIO::ImageSpec& spec = in->spec();
+  if (spec.width != width || spec.height != height || spec.nchannels < 3)
+    throw tracer::VideoError(png.string() + ": the kept frame is not " + std::to_string(width) +
+                             "x" + std::to_string(height) + " RGB; render without --resume");
+  std::vector<unsigned char> rgb(static_cast<std::size_t>(width) * height * 3);
+  if (!in->read_image(0, 0, 0, 3, OIIO::TypeDesc::UINT8, rgb.data()))
+    throw tracer::VideoError(png.string() + ": cannot read the kept frame: " + in->geterror());
+  return rgb;
+}
+
+// A movie: each frame rendered through a lossless PNG kept in a folder beside the movie (the
+// movie's checkpoint: --resume renders only the frames missing there, and the frame being
+// rendered resumes from its own tile checkpoint), then read back and handed to the encoder at
+// once. The folder goes once the movie is in place; with --no-checkpoint each PNG goes as soon
+// as it is encoded.
+int renderMovie(const RenderOptions& o, const scene::Scene& scene, const FrameRange& frames,
+                tracer::RenderControl control, const tracer::FileRenderOptions& base, bool quiet) {
+  const fs::path movie = scene.output.file;
+  const int width = scene.output.width;
+  const int height = scene.output.height;
+  if (scene.output.transparent)
+    throw std::invalid_argument(movie.string() +
+                                ": output.transparent: movies have no alpha; allowed: "
+                                "transparent = false, or --frames into PNG files");
+  // Built by appending: GCC 12 warns (-Wrestrict, a false positive) on the "." + ... chain.
+  std::string keptName = ".";
+  keptName += movie.filename().string();
+  keptName += ".frames";
+  const fs::path kept = movie.parent_path() / keptName;
+  const fs::path idFile = kept / "identity";
+  // The folder's frames belong to this scene, build and frame range, or are not used.
+  const std::string identity =
+      tracer::sha256Hex(tracer::binaryIdentity() + "\n" + o.frames + "\n" + scene::toToml(scene));
+  std::error_code ec;
+  if (o.resume) {
+    if (!fs::exists(idFile))
+      throw tracer::CheckpointError(movie.string() + ": --resume: no kept frames in " +
+                                    kept.string() + "; render without --resume");
+    std::ifstream in(idFile);
+    std::string stored;
+    std::getline(in, stored);
+    if (stored != identity)
+      throw tracer::CheckpointError(
+          kept.string() +
+          ": its frames belong to another scene, build or --frames range; delete "
+          "it or render without --resume");
+  } else {
+    fs::remove_all(kept, ec);
+    fs::create_directories(kept);
+    scene::writeTextFile(idFile, identity);
+  }
+  removeStaleTemporaries(movie);
+  const double fps = scene.output.video.fps.value_or(scene.animation.fps);
+  // Opened before the first frame: a bad codec, CRF or size fails before any rendering.
+  tracer::VideoWriter writer(movie, width, height, scene.output.video, fps);
+  frame::FrameSequence sequence(scene);
+  const std::size_t count = frames.count();
+  for (std::size_t index = 0; index < count; ++index) {
+    const std::int64_t k = frames.first + static_cast<std::int64_t>(index) * frames.step;
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%06lld.png", static_cast<long long>(k));
+    const fs::path png = kept / name;
+    const fs::path tiles = tracer::Checkpoint::pathFor(png);
+    if (o.resume && fs::exists(png) && !fs::exists(tiles)) {
+      if (!quiet) std::fprintf(stderr, "glyphtrace: frame %zu of %zu: kept\n", index + 1, count);
+    } else {
+      if (!quiet)
+        std::fprintf(stderr, "glyphtrace: frame %zu of %zu: frame %lld\n", index + 1, count,
+                     static_cast<long long>(k));
+      frame::PreparedFrame frame = sequence.prepare(requestFor(scene, k));
+      frame.resolved.output.file = png;
+      frame.resolved.output.pixelType = scene::PixelType::UInt8;  // what the encoder takes
+      tracer::FileRenderOptions fileOptions = base;
+      fileOptions.checkpoint = true;  // the frame's tiles, for a kill mid-frame
+      fileOptions.resume = o.resume && fs::exists(tiles);
+      ProgressReporter reporter(quiet, stderr);
+      control.progress = [&](const tracer::RenderProgress& p) { reporter.update(p); };
+      control.cancel = &gCancel;
+      removeStaleTemporaries(png);
+      const tracer::FileRenderResult result =
+          tracer::renderToFile(frame, control, png, fileOptions);
+      if (result.stats.cancelled) {
+        std::fprintf(stderr,
+                     "glyphtrace: interrupted; no movie written; the finished frames are kept in "
+                     "%s\nglyphtrace: continue with: glyphtrace render %s --resume (and the same "
+                     "options)\n",
+                     kept.c_str(), o.scene.c_str());
+        return 130;
+      }
+      reporter.finish(result.stats);
+    }
+    writer.add(index, readRgb8(png, width, height));
+    if (o.noCheckpoint) fs::remove(png, ec);
+  }
+  writer.finish();
+  fs::remove_all(kept, ec);
+  if (!quiet)
+    std::fprintf(stderr, "glyphtrace: wrote %s (%zu frames, %s, %g fps)\n", movie.c_str(), count,
+                 writer.codec().c_str(), fps);
+  return 0;
 }
 
 }  // namespace
@@ -156,6 +276,38 @@ int renderOnRank(const RenderOptions& o, tracer::MpiSession* mpi, int rank, int 
     scene::Scene scene = scene::loadScene(o.scene, overridesFrom(o));
     if (!o.output.empty()) scene.output.file = fs::absolute(o.output);
     const fs::path outputPath = scene.output.file;
+    if (tracer::isMovieFile(outputPath)) {
+      scene::checkFileWritable(outputPath);
+      if (ranks > 1)
+        throw std::invalid_argument(
+            "a movie under mpirun is not supported yet; allowed: one process, or --frames into "
+            "numbered PNG files");
+      if (!o.pixel.empty()) throw std::invalid_argument("--pixel renders one still, not a movie");
+      FrameRange range;
+      if (!o.frames.empty()) {
+        range = parseFrameRange(o.frames);
+      } else if (const auto n = scene::animationFrameCount(scene.animation)) {
+        range.last = *n - 1;
+      } else {
+        throw std::invalid_argument(outputPath.string() +
+                                    ": a movie needs its frames; allowed: --frames A:B, or "
+                                    "animation.duration in the scene");
+      }
+      if (o.resume && o.noCheckpoint)
+        throw std::invalid_argument(
+            "--resume needs the kept frames that --no-checkpoint turns off");
+      tracer::RenderControl control;
+      control.threads = o.threads;
+      control.tileSize = o.tileSize;
+      tracer::FileRenderOptions base;
+      base.identity = tracer::binaryIdentity();
+      if (!o.tileCache.empty())
+        base.tileCacheBytes = tracer::parseByteSize(o.tileCache, "--tile-cache");
+      if (!o.maxMemory.empty()) base.maxMemory = tracer::parseByteSize(o.maxMemory, "--max-memory");
+      std::signal(SIGINT, onSignal);
+      std::signal(SIGTERM, onSignal);
+      return renderMovie(o, scene, range, control, base, quiet);
+    }
     tracer::checkOutputWritable(outputPath);
     if (scene.colorbar.enabled && scene.colorbar.svg) scene::checkFileWritable(*scene.colorbar.svg);
     tracer::resolvePixelType(tracer::formatForPath(outputPath), scene.output.pixelType);
@@ -217,7 +369,7 @@ int renderOnRank(const RenderOptions& o, tracer::MpiSession* mpi, int rank, int 
             frames->first + static_cast<std::int64_t>(index) * frames->step;
         framePath = frameFileName(outputPath.string(), timestep);
         tracer::checkOutputWritable(framePath);
-        frame = sequence.prepare(timestep);
+        frame = sequence.prepare(requestFor(scene, timestep));
         // The frame's own file, so its provenance is exactly that of the still rendered there.
         frame.resolved.output.file = framePath;
         if (!quiet)
@@ -291,6 +443,8 @@ int renderOnRank(const RenderOptions& o, tracer::MpiSession* mpi, int rank, int 
   } catch (const scene::DataError& e) {
     std::fprintf(stderr, "glyphtrace: error: %s\n", e.what());
   } catch (const tracer::CheckpointError& e) {
+    std::fprintf(stderr, "glyphtrace: error: %s\n", e.what());
+  } catch (const tracer::VideoError& e) {
     std::fprintf(stderr, "glyphtrace: error: %s\n", e.what());
   } catch (const tracer::OutputError& e) {
     std::fprintf(stderr, "glyphtrace: error: %s\n", e.what());
