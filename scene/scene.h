@@ -36,7 +36,9 @@ inline constexpr double kPointsPerInch = 72.0;  // the PostScript (desktop publi
 struct VideoSettings {
   std::string codec = "auto";  // an FFmpeg encoder name; "auto": libx264, or libvpx-vp9 for .webm
   int crf = 18;                // constant rate factor: 0 lossless (x264), 18 visually lossless
-  std::optional<double> fps;   // frames per second of the file; unset: animation.fps
+  // "yuv420p" (chroma at half resolution: what every player takes) or "yuv444p" (full).
+  std::string pixelFormat = "yuv420p";
+  std::optional<double> fps;  // frames per second of the file; unset: animation.fps
 
   bool operator==(const VideoSettings&) const = default;
 };

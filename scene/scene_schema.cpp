@@ -263,6 +263,15 @@ const Section<VideoSettings>& videoSchema() {
                .integers = kCrfRange,
                .allowed = "at most 51 for `libx264` and `libx265`",
                .doc = "Constant rate factor: lower is better; 18 is visually lossless for H.264."}),
+          field<&VideoSettings::pixelFormat>(
+              {.name = "pixel_format",
+               .stringChoices =
+                   +[] {
+                     return std::vector<std::string>{"yuv420p", "yuv444p"};
+                   },
+               .doc = "`\"yuv420p\"`: chroma at half resolution, what every player plays; "
+                      "`\"yuv444p\"`: full-resolution colour, for fine coloured glyphs (fewer "
+                      "players)."}),
           field<&VideoSettings::fps>({.name = "fps",
                                       .range = kFpsRange,
                                       .unsetMeans = "`animation.fps`",

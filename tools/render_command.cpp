@@ -138,6 +138,10 @@ int renderMovie(const RenderOptions& o, const scene::Scene& scene, const FrameRa
   // The folder's frames belong to this scene, build and frame range, or are not used.
   const std::string identity =
       tracer::sha256Hex(tracer::binaryIdentity() + "\n" + o.frames + "\n" + scene::toToml(scene));
+  removeStaleTemporaries(movie);
+  const double fps = scene.output.video.fps.value_or(scene.animation.fps);
+  // Opened before the first frame: a bad codec, CRF or size fails before any rendering.
+  tracer::VideoWriter writer(movie, width, height, scene.output.video, fps);
   std::error_code ec;
   if (o.resume) {
     if (!fs::exists(idFile))
@@ -156,10 +160,6 @@ int renderMovie(const RenderOptions& o, const scene::Scene& scene, const FrameRa
     fs::create_directories(kept);
     scene::writeTextFile(idFile, identity);
   }
-  removeStaleTemporaries(movie);
-  const double fps = scene.output.video.fps.value_or(scene.animation.fps);
-  // Opened before the first frame: a bad codec, CRF or size fails before any rendering.
-  tracer::VideoWriter writer(movie, width, height, scene.output.video, fps);
   frame::FrameSequence sequence(scene);
   const std::size_t count = frames.count();
   for (std::size_t index = 0; index < count; ++index) {

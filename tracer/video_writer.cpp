@@ -60,6 +60,7 @@ struct VideoWriter::State {
   fs::path path, temporary;
   int width = 0, height = 0;
   std::string codecName;
+  AVPixelFormat pixelFormat = AV_PIX_FMT_YUV420P;
   std::size_t bufferFrames = 0;
   AVFormatContext* format = nullptr;
   AVCodecContext* codec = nullptr;
@@ -123,9 +124,14 @@ VideoWriter::VideoWriter(const fs::path& path, int width, int height,
   s.height = height;
   s.bufferFrames = bufferFrames;
   s.codecName = resolveVideoCodec(path, settings.codec);
+  const bool half = settings.pixelFormat == "yuv420p";
+  if (!half && settings.pixelFormat != "yuv444p")
+    throw VideoError("output.video.pixel_format = \"" + settings.pixelFormat +
+                     "\"; allowed: \"yuv420p\", \"yuv444p\"");
+  s.pixelFormat = half ? AV_PIX_FMT_YUV420P : AV_PIX_FMT_YUV444P;
   // Refused rather than padded: a padded frame would no longer be the still of its camera, and
   // the odd row or column the encoder would invent is the user's choice to make.
-  if (width % 2 != 0 || height % 2 != 0)
+  if (half && (width % 2 != 0 || height % 2 != 0))
     throw VideoError(
         "output.width = " + std::to_string(width) + ", output.height = " + std::to_string(height) +
         ": a movie's 4:2:0 chroma halves both sides, so both must be even; allowed: "
@@ -156,7 +162,7 @@ VideoWriter::VideoWriter(const fs::path& path, int width, int height,
   s.codec = avcodec_alloc_context3(encoder);
   s.codec->width = width;
   s.codec->height = height;
-  s.codec->pix_fmt = AV_PIX_FMT_YUV420P;
+  s.codec->pix_fmt = s.pixelFormat;
   // Frame k at pts k: the time base is the frame period, as an exact rational where it can be.
   const AVRational rate = av_d2q(fps, 1 << 20);
   s.codec->time_base = av_inv_q(rate);
@@ -190,14 +196,14 @@ VideoWriter::VideoWriter(const fs::path& path, int width, int height,
   if (rc < 0) throw VideoError(path.string() + ": cannot write the header: " + averror(rc));
 
   s.scaler =
-      sws_getContext(width, height, AV_PIX_FMT_RGB24, width, height, AV_PIX_FMT_YUV420P,
+      sws_getContext(width, height, AV_PIX_FMT_RGB24, width, height, s.pixelFormat,
                      SWS_BICUBIC | SWS_ACCURATE_RND | SWS_BITEXACT, nullptr, nullptr, nullptr);
-  if (s.scaler == nullptr) throw VideoError("cannot convert RGB to YUV 4:2:0");
+  if (s.scaler == nullptr) throw VideoError("cannot convert RGB to " + settings.pixelFormat);
   const int* bt709 = sws_getCoefficients(SWS_CS_ITU709);
   sws_setColorspaceDetails(s.scaler, bt709, /*srcRange=*/1, bt709, /*dstRange=*/0, 0, 1 << 16,
                            1 << 16);
   s.frame = av_frame_alloc();
-  s.frame->format = AV_PIX_FMT_YUV420P;
+  s.frame->format = s.pixelFormat;
   s.frame->width = width;
   s.frame->height = height;
   if (av_frame_get_buffer(s.frame, 0) < 0) throw VideoError("cannot allocate a video frame");
