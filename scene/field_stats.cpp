@@ -101,7 +101,9 @@ std::optional<float> selectQuantile(std::size_t n, double q, const Keep& keep) {
   std::size_t count = 0;
   for (const std::uint64_t c : high) count += c;
   if (count == 0) return std::nullopt;
-  const auto [bucket, rest] = find(high, rankOf(count));
+  const auto [highDigit, rest] = find(high, rankOf(count));
+  // A plain copy: clang 14 cannot capture a structured binding (C++20's P1091).
+  const std::uint32_t bucket = highDigit;
   const Histogram low =
       histogram([bucket](std::uint32_t key) { return key >> kDigitBits == bucket; },
                 [](std::uint32_t key) { return key & kLowMask; });
