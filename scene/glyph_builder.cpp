@@ -14,17 +14,11 @@
 #include "scene/depth_cue.h"
 #include "scene/field_stats.h"
 #include "scene/glyph_subset.h"
+#include "scene/point_hash.h"
 #include "scene/visibility_functions.h"
 
 namespace gt::scene {
 namespace {
-
-std::uint64_t splitmix(std::uint64_t z) {
-  z += 0x9e3779b97f4a7c15ULL;
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
-}
 
 double unitFromBits(std::uint64_t bits) {
   return static_cast<double>(bits >> 11) * 0x1p-53;  // 53 random bits in [0, 1)

@@ -16,17 +16,11 @@
 #include "scene/field_reader.h"
 #include "scene/field_stats.h"
 #include "scene/glyph_set.h"
+#include "scene/point_hash.h"
 #include "scene/scene_schema.h"
 
 namespace gt::scene {
 namespace {
-
-std::uint64_t splitmix(std::uint64_t z) {
-  z += 0x9e3779b97f4a7c15ULL;
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
-}
 
 constexpr std::uint64_t kNoKey = std::numeric_limits<std::uint64_t>::max();
 constexpr std::uint64_t kIndexBits = 0xffffffffULL;

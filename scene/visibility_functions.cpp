@@ -8,6 +8,8 @@
 #include <numbers>
 #include <sstream>
 
+#include "scene/point_hash.h"
+
 namespace gt::scene {
 namespace {
 
@@ -43,13 +45,6 @@ CurvePoint evaluate(const std::vector<glm::dvec2>& points, double t) {
 }
 
 // ---- hashing ----
-
-std::uint64_t splitmix(std::uint64_t z) {
-  z += 0x9e3779b97f4a7c15ULL;
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
-}
 
 // Separates colour jitter's stream from jitterOffset's splitmix(seed ^ splitmix(index)), which
 // would otherwise make a glyph's brightness a function of its x offset.
