@@ -3,6 +3,7 @@ add_library(gt_scene STATIC
   output_file.cpp
   tick_format.cpp
   scene_parser.cpp
+  toml_text.cpp
   scene_schema.cpp
   scene_file_edit.cpp
   data_source.cpp

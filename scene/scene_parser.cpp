@@ -34,6 +34,7 @@
 #include "scene/scene_schema.h"
 #include "scene/tick_format.h"
 #include "scene/toml_format.h"
+#include "scene/toml_text.h"
 #include "scene/vtk_xml_reader.h"
 
 namespace gt::scene {
@@ -1677,12 +1678,15 @@ constexpr std::string_view kOverrideValueKey = "v";
 // The value as TOML, or, when it is not one TOML value, as the bare string. It stays in its
 // one-key table (toml::node is abstract) until applyOverride() moves it into the scene.
 toml::table parseOverrideValue(const Override& o) {
-  try {
-    toml::table parsed =
-        toml::parse(std::string(kOverrideValueKey) + " = " + o.value, std::string_view("--set"));
-    if (parsed.size() == 1 && parsed.contains(kOverrideValueKey)) return parsed;
-  } catch (const toml::parse_error&) {
-    // Not TOML: a bare word such as sphere.
+  // What toml++ must not see (scene/toml_text.h) is not TOML either: a bare word too.
+  if (!nonAsciiOutsideStrings(o.value)) {
+    try {
+      toml::table parsed =
+          toml::parse(std::string(kOverrideValueKey) + " = " + o.value, std::string_view("--set"));
+      if (parsed.size() == 1 && parsed.contains(kOverrideValueKey)) return parsed;
+    } catch (const toml::parse_error&) {
+      // Not TOML: a bare word such as sphere.
+    }
   }
   toml::table fallback;
   fallback.insert_or_assign(kOverrideValueKey, std::string(trim(o.value)));
@@ -1829,6 +1833,12 @@ Scene loadScene(const fs::path& file, const std::vector<Override>& overrides) {
 
 Scene parseScene(const std::string& text, const std::string& name,
                  const std::vector<Override>& overrides, const fs::path& baseDir) {
+  if (const std::optional<TomlTextProblem> p = nonAsciiOutsideStrings(text))
+    fail(Where{name + ":" + std::to_string(p->line) + ":" + std::to_string(p->column), name,
+               p->line, p->column},
+         "", "TOML syntax error: the character " + p->character + " is outside a quoted string",
+         allowed("characters beyond ASCII only in quoted strings and comments (a key that needs "
+                 "one is quoted: \"vélocité\" = 1)"));
   toml::table root;
   try {
     root = toml::parse(std::string_view(text), std::string_view(name));

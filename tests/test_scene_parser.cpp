@@ -560,6 +560,36 @@ TEST(SceneErrors, SyntaxErrorsCarryTomlPlusPlusPosition) {
   EXPECT_TRUE(contains(errorOf("[output]\nfile = \"a.png\n"), "t.toml:2:14: TOML syntax error: "));
 }
 
+// TOML allows characters beyond ASCII only in strings and comments; elsewhere toml++ 3.3.0
+// reaches __builtin_unreachable (scene/toml_text.h), so the parser refuses them first.
+TEST(SceneErrors, NonAsciiOutsideStringsIsRefusedWithItsPlace) {
+  EXPECT_EQ(errorOf("[colorbar]\ntitle = \"a\"\nvélocité = 1\n"),
+            "t.toml:3:2: TOML syntax error: the character U+00E9 'é' is outside a quoted string; "
+            "allowed: characters beyond ASCII only in quoted strings and comments (a key that "
+            "needs one is quoted: \"vélocité\" = 1)");
+  EXPECT_TRUE(contains(errorOf("# é\nseed = ü1\n"), "t.toml:2:8: "));
+  EXPECT_TRUE(contains(errorOf("# é\né = 1 ü\n"), "t.toml:2:1: "));
+  EXPECT_TRUE(contains(errorOf("seed = 1\n\xe9\n"),
+                       "t.toml:2:1: TOML syntax error: the character byte 0xE9 is outside"));
+  // Where TOML allows them, they are read: every kind of string, escapes, comments.
+  const char* const titles[] = {
+      R"("vélocité")",    R"('vélocité')", "\"\"\"vé\nlo\\\ncité\"\"\"",
+      "'''vé\nlocité'''", R"("\"é\\")",    "\"\"\"é\"\"\"\"\"",
+  };
+  for (const char* title : titles) {
+    const std::string text = std::string("# ü ø\n[colorbar] # ü\ntitle = ") + title + " # é\n";
+    EXPECT_EQ(errorOf(text), "") << text;
+  }
+  // After a string closes, the check resumes; columns count characters (the é is one), not bytes.
+  EXPECT_TRUE(contains(errorOf("[colorbar]\ntitle = \"é\" ø\n"), "t.toml:2:13: "));
+  EXPECT_TRUE(contains(errorOf("[colorbar]\ntitle = '''é''' ø\n"), "t.toml:2:17: "));
+  // A quote inside a bare token opens no string, for toml++ as for the check.
+  EXPECT_TRUE(contains(errorOf("seed = 12\"é\"\n"), "t.toml:1:11: "));
+  // An override value with such a character is a bare word, as any value that is not TOML is.
+  const Scene s = parseScene("", kName, {parseOverride("colorbar.title=été")});
+  EXPECT_EQ(s.colorbar.title, "été");
+}
+
 // ------------------------------------------------------------------------------ cross checks
 
 TEST(SceneErrors, SSpeedMustBeBelowPSpeed) {
