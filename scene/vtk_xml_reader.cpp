@@ -767,9 +767,10 @@ Extent extentAttr(const XmlFile& x, const pugi::xml_node& node, const char* attr
   Extent ext;
   std::uint64_t points = 1;
   for (std::size_t i = 0; i < kExtentValues; ++i) {
-    ext.e[i] = static_cast<std::int64_t>(v[i]);
-    if (static_cast<double>(ext.e[i]) != v[i] || std::abs(v[i]) > double(kMaxPoints))
+    // In range before the conversion, which is undefined outside it (fuzz_vtk_xml found 1e112).
+    if (!(std::abs(v[i]) <= double(kMaxPoints)) || std::trunc(v[i]) != v[i])
       x.fail(node, std::string(attr) + ": " + std::to_string(v[i]) + " is not an index");
+    ext.e[i] = static_cast<std::int64_t>(v[i]);
   }
   for (int axis = 0; axis < kAxes; ++axis) {
     const std::int64_t n = ext.e[2 * axis + 1] - ext.e[2 * axis] + 1;
