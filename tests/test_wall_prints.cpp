@@ -9,6 +9,7 @@
 #include <atomic>
 #include <chrono>
 #include <filesystem>
+#include <fstream>
 #include <random>
 #include <set>
 #include <thread>
@@ -320,6 +321,41 @@ TEST(Checkpoint, StoresLoadsAndDropsATornTail) {
   EXPECT_EQ(cp->storedTiles(), 6u);
   EXPECT_EQ(cp->load(4), bytesOf(rects[4]));
   EXPECT_EQ(cp->load(6), bytesOf(rects[6]));
+}
+
+// A record's raw size is outside its CRC: one that claims more than a tile can hold (a flipped
+// bit, a hostile file) ends the valid part there, as a torn record does, instead of making
+// load() allocate what it claims.
+TEST(Checkpoint, ARecordClaimingMoreThanATileIsDropped) {
+  TempDir dir("gt-wall");
+  const fs::path path = dir / "x.gtcheckpoint";
+  const tracer::CheckpointIdentity id{"abc", 100, 70, 16};
+  const std::vector<tracer::TileRect> rects = tracer::makeTiles(100, 70, 16);
+  const std::vector<unsigned char> bytes(16 * 16 * 4, 7);
+  std::uintmax_t secondRecord = 0;
+  {
+    auto cp = tracer::Checkpoint::create(path, id);
+    cp->store(rects[0], bytes);
+    secondRecord = fs::file_size(path);
+    cp->store(rects[1], bytes);
+    cp->store(rects[2], bytes);
+  }
+  ASSERT_EQ(tracer::Checkpoint::resume(path, id)->storedTiles(), 3u);
+  // The record head: magic, compressed size, tile (u64), CRC, raw size (tracer/checkpoint.h).
+  for (const std::uint32_t claimed : {std::uint32_t{16 * 16 * 64 + 1}, std::uint32_t{0xfffffff0}}) {
+    {
+      std::fstream f(path, std::ios::in | std::ios::out | std::ios::binary);
+      f.seekp(static_cast<std::streamoff>(secondRecord + 20));
+      f.write(reinterpret_cast<const char*>(&claimed), sizeof claimed);
+    }
+    auto cp = tracer::Checkpoint::resume(path, id);
+    EXPECT_EQ(cp->storedTiles(), 1u) << claimed;
+    EXPECT_EQ(cp->load(0), bytes);
+    EXPECT_FALSE(cp->has(1));
+    EXPECT_EQ(fs::file_size(path), secondRecord);  // the rest dropped; new tiles follow tile 0
+    cp->store(rects[1], bytes);
+    cp->store(rects[2], bytes);
+  }
 }
 
 TEST(Checkpoint, AnotherSceneSizeOrFileIsRefused) {

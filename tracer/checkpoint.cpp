@@ -16,6 +16,10 @@ constexpr std::array<char, 14> kMagic = {'G', 'T', 'C', 'H', 'E', 'C', 'K',
                                          'P', 'O', 'I', 'N', 'T', '1', '\n'};
 constexpr std::uint32_t kRecordMagic = 0x454c4954u;  // "TILE" little-endian
 constexpr std::size_t kDigestBytes = 64;             // SHA-256 as hex
+// More than any file's pixel takes (pixelLayoutFor: OpenEXR's R G B A Z N.x N.y N.z AO id is
+// 40 bytes at float). A record that claims more raw bytes for its tile is corrupt: its size
+// field is outside the CRC, and load() would allocate what it claims (up to 4 GiB).
+constexpr std::size_t kMaxPixelBytes = 64;
 // Speed over ratio: the checkpoint is written during the render and read at most once.
 constexpr int kCompressionLevel = 1;
 
@@ -153,10 +157,13 @@ std::unique_ptr<Checkpoint> Checkpoint::resume(const fs::path& path,
   // Scan the records; the first one that is cut short or corrupt ends the valid part.
   const off_t size = ::lseek(fd, 0, SEEK_END);
   std::int64_t at = sizeof h;
+  const std::size_t maxRawBytes = static_cast<std::size_t>(identity.tileSize) *
+                                  static_cast<std::size_t>(identity.tileSize) * kMaxPixelBytes;
   std::vector<unsigned char> payload;
   while (at + static_cast<std::int64_t>(sizeof(RecordHead)) <= size) {
     RecordHead r{};
-    if (!readAll(fd, &r, sizeof r, at) || r.magic != kRecordMagic || r.tile >= cp->offsets_.size())
+    if (!readAll(fd, &r, sizeof r, at) || r.magic != kRecordMagic ||
+        r.tile >= cp->offsets_.size() || r.rawBytes > maxRawBytes)
       break;
     const std::int64_t payloadAt = at + static_cast<std::int64_t>(sizeof r);
     if (payloadAt + r.bytes > size) break;
