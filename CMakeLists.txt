@@ -25,6 +25,19 @@ if(GLYPHTRACE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+# The libFuzzer build (fuzz/, docs/reliability.md): every library instrumented for coverage and
+# sanitized as the fuzz targets are, so a finding anywhere below a target's entry point stops it.
+option(GLYPHTRACE_FUZZ "Build the libFuzzer targets (needs clang-14 and libfuzzer-14-dev)" OFF)
+if(GLYPHTRACE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "GLYPHTRACE_FUZZ needs clang (CXX=clang++-14); the compiler is "
+                        "${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fsanitize-ignorelist=${PROJECT_SOURCE_DIR}/fuzz/ubsan-ignorelist.txt
+                      -fno-omit-frame-pointer -gline-tables-only)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(embree 3.13 REQUIRED)
 find_package(OpenImageIO REQUIRED)

@@ -28,7 +28,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     scene::Scene again = scene::parseScene(scene::toToml(parsed), "written.toml");
     again.sourceText = parsed.sourceText;
     if (!(again == parsed)) std::abort();  // toToml lost or changed a value
-  } catch (const scene::SceneError&) {
+  } catch (const scene::SceneError& e) {
+    fuzz::refused(e);
   }
   return 0;
 }

@@ -72,19 +72,23 @@ class TemporaryFile {
   std::filesystem::path path_;
 };
 
-// Opens a reader and reads its first few timesteps; a refusal must be a DataError.
+// A refusal, with its message: GT_FUZZ_VERBOSE=1 shows them (is a seed accepted at all?).
+inline void refused(const std::exception& e) {
+  if (std::getenv("GT_FUZZ_VERBOSE") != nullptr) std::fprintf(stderr, "refused: %s\n", e.what());
+}
+
+// Opens a reader and reads its first few timesteps; a refusal must be a DataError or
+// SceneError, anything else escapes to libFuzzer as a finding.
 template <class Open>
 void readSome(Open&& open) {
   try {
     const std::unique_ptr<scene::FieldReader> reader = open();
     const std::size_t count = reader->timestepCount();
     for (std::size_t k = 0; k < count && k < 3; ++k) reader->read(k);
-  } catch (const std::runtime_error& e) {
-    // Refusals are DataError or SceneError; GT_FUZZ_VERBOSE shows them (is a seed read at all?).
-    if (dynamic_cast<const scene::DataError*>(&e) == nullptr &&
-        dynamic_cast<const scene::SceneError*>(&e) == nullptr)
-      throw;
-    if (std::getenv("GT_FUZZ_VERBOSE") != nullptr) std::fprintf(stderr, "refused: %s\n", e.what());
+  } catch (const scene::DataError& e) {
+    refused(e);
+  } catch (const scene::SceneError& e) {
+    refused(e);
   }
 }
 

@@ -2,8 +2,9 @@
 # The README's two commands on a machine that has never seen glyphtrace: a fresh Debian 12
 # (bookworm) root made with debootstrap, the commit copied in with `git archive HEAD`, then
 #   1. the README's second command (install, Release build and tests, ASan + UBSan build and
-#      tests), unchanged, and
-#   2. the README's first command, unchanged, and a check that quake.png is a 1920 x 1080 image
+#      tests), unchanged,
+#   2. the fuzz step: scripts/fuzz.sh --seconds 30 (every libFuzzer target of fuzz/, 30 s each),
+#   3. the README's first command, unchanged, and a check that quake.png is a 1920 x 1080 image
 #      that is not one flat colour.
 # Each stage's time is printed. .ci/run is this script.
 #
@@ -148,6 +149,11 @@ EOF
 
   run_readme_command "$second" "dependencies" "release configure" "release build" \
     "release tests" "asan configure" "asan build" "asan tests"
+  # The fuzz step (issue 17, docs/reliability.md): every libFuzzer target 30 s on its corpus;
+  # a finding fails CI, and scripts/fuzz.sh prints its reproducer.
+  stage "fuzz (30 s a target)"
+  in_root "./scripts/fuzz.sh --seconds 30"
+  stage_done
   run_readme_command "$first" "first: dependencies" "first: configure" "first: build" \
     "first: render"
 

@@ -5,6 +5,10 @@
 # --no-install-recommends, so every package that the README's commands need is named here:
 # scripts/fresh-root-check.sh (CI) proves it, and a test that needs a tool from this list fails
 # rather than skips when the tool is missing.
+#
+#   scripts/install-deps.sh [--fuzz]
+#
+# --fuzz  also the libFuzzer build's compiler (scripts/fuzz.sh runs it so; CI's fuzz step)
 set -euo pipefail
 
 packages=(
@@ -35,6 +39,12 @@ packages=(
   jupyter-nbconvert python3-nbconvert python3-ipykernel # the test that executes examples/notebook.ipynb
   python3-xarray                                        # examples/xarray_field.py and its test
 )
+if [ "${1:-}" = "--fuzz" ]; then
+  packages+=(clang-14 libfuzzer-14-dev)  # fuzz/: clang's -fsanitize=fuzzer and its runtime
+elif [ $# -gt 0 ]; then
+  echo "install-deps: unknown argument '$1' (the one option is --fuzz)" >&2
+  exit 2
+fi
 
 missing=()
 for p in "${packages[@]}"; do
