@@ -11,11 +11,13 @@
 #include <cairo.h>
 #include <glib.h>
 
+#include "annotate/drawing.h"
 #include "annotate/text.h"
 
 namespace gt::annotate {
 namespace {
 
+using detail::drawnLabel;
 using detail::TextInk;
 using detail::TextSetter;
 
@@ -42,8 +44,6 @@ constexpr int kGradientStops = 256;
 // Cairo's image surfaces are at most 32767 pixels a side; a legend may be longer (a 65536-pixel
 // print), so the raster is drawn in tiles, which also bounds the 8-bit buffer on a poster.
 constexpr int kDrawTile = 4096;
-
-const char* const kMinusSign = "\xE2\x88\x92";  // U+2212
 
 bool isVertical(const ColorbarSpec& s) {
   return s.orientation == scene::BarOrientation::Vertical;
@@ -95,19 +95,6 @@ void checkFiniteRange(double lo, double hi) {
     throw ColorbarError("colorbar: the colour range [" + std::to_string(lo) + ", " +
                         std::to_string(hi) + "] is not finite");
   }
-}
-
-// A label as drawn: every '-' is arithmetic, so it becomes the minus sign.
-std::string drawnLabel(const std::string& label) {
-  std::string out;
-  for (char c : label) {
-    if (c == '-') {
-      out += kMinusSign;
-    } else {
-      out += c;
-    }
-  }
-  return out;
 }
 
 // ---- Layout
@@ -367,30 +354,9 @@ void drawLegend(cairo_t* cr, const Legend& legend, const ColorbarSpec& spec,
   for (const PlacedText& t : g.texts) text.draw(cr, t.text, t.x, t.baseline);
 }
 
-// linearPremultiplied[a][c]: the linear, premultiplied value of an 8-bit premultiplied sRGB
-// channel c under alpha a (c <= a), for converting Cairo's pixels.
-const std::vector<float>& linearPremultiplied() {
-  static const std::vector<float> table = [] {
-    std::vector<float> t(256 * 256, 0.0f);
-    for (int a = 1; a < 256; ++a) {
-      const float alpha = static_cast<float>(a) / 255.0f;
-      for (int c = 0; c <= a; ++c)
-        t[a * 256 + c] =
-            materials::srgbToLinear(static_cast<float>(c) / static_cast<float>(a)) * alpha;
-    }
-    return t;
-  }();
-  return table;
-}
-
 void check(cairo_status_t status, const char* what) {
   if (status != CAIRO_STATUS_SUCCESS)
     throw ColorbarError(std::string("colorbar: ") + what + ": " + cairo_status_to_string(status));
-}
-
-cairo_status_t appendTo(void* closure, const unsigned char* data, unsigned int length) {
-  static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
-  return CAIRO_STATUS_SUCCESS;
 }
 
 std::string escaped(const std::string& text) {
@@ -464,7 +430,7 @@ ColorbarRaster rasterizeColorbar(const ColorbarSpec& spec, const materials::Colo
   if (rect.area() <= 0) return raster;
   raster.rgba.assign(static_cast<std::size_t>(rect.area()), glm::vec4(0.0f));
 
-  const std::vector<float>& toLinear = linearPremultiplied();
+  const std::vector<float>& toLinear = detail::linearPremultiplied();
   const PixelRect& bar = g.layout.bar;
   const bool vertical = isVertical(spec);
   const int len = vertical ? bar.height() : bar.width();
@@ -531,7 +497,7 @@ std::string colorbarSvg(const ColorbarSpec& spec, const materials::Colormap& col
   const PixelRect& box = layout.box;
   std::string svg;
   cairo_surface_t* surface =
-      cairo_svg_surface_create_for_stream(appendTo, &svg, box.width(), box.height());
+      cairo_svg_surface_create_for_stream(detail::appendToString, &svg, box.width(), box.height());
   cairo_svg_surface_restrict_to_version(surface, CAIRO_SVG_VERSION_1_1);
   cairo_svg_surface_set_document_unit(surface, CAIRO_SVG_UNIT_PX);
   cairo_t* cr = cairo_create(surface);
@@ -568,3 +534,14 @@ std::string colorbarSvg(const ColorbarSpec& spec, const materials::Colormap& col
 }
 
 }  // namespace gt::annotate
+
+namespace gt::annotate::detail {
+
+DrawnLegend drawColorbar(cairo_t* cr, const ColorbarSpec& spec, const materials::Colormap& colormap,
+                         double lo, double hi, int width, int height) {
+  Legend legend(spec, lo, hi, width, height);
+  drawLegend(cr, legend, spec, colormap, legend.text);
+  return {legend.geometry.layout, legend.warnings()};
+}
+
+}  // namespace gt::annotate::detail
