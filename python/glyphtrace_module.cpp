@@ -747,7 +747,7 @@ PyImage previewImage(const PyScene& pyScene, int supersample) {
 
 // `glyphtrace compare`: (metrics as toJson writes them, parsed by Python's json; the report).
 // The tracer's half is interruptible and reports progress, as render() is.
-py::tuple compareScene(const PyScene& pyScene, int supersample, int bins,
+py::tuple compareScene(const PyScene& pyScene, int supersample, int bins, bool times,
                        std::optional<int> threads, const py::object& progress) {
   checkSupersample(supersample);
   if (bins < 1 || bins > tools::kMaxDepthBins)
@@ -770,7 +770,7 @@ py::tuple compareScene(const PyScene& pyScene, int supersample, int bins,
     if (c.cancel) return;  // the traced half is incomplete; the caller raises
     tools::OcclusionMetrics metrics = tools::compareOcclusion(renders, bins);
     metrics.scene = pyScene.name();
-    figure = tools::comparisonFigure(renders, metrics);
+    figure = tools::comparisonFigure(renders, metrics, times);
     json = tools::toJson(metrics);
     renderer = tools::reportRenderer(gl);
     frameScene = std::move(frame.resolved);
@@ -916,6 +916,7 @@ PYBIND11_MODULE(_glyphtrace, m) {
         py::arg("supersample") = tools::PreviewOptions{}.supersample);
   m.def("_compare", &compareScene, py::arg("scene"),
         py::arg("supersample") = tools::CompareOptions{}.supersample,
-        py::arg("bins") = tools::CompareOptions{}.bins, py::arg("threads") = py::none(),
+        py::arg("bins") = tools::CompareOptions{}.bins,
+        py::arg("times") = tools::CompareOptions{}.times, py::arg("threads") = py::none(),
         py::arg("progress") = py::none());
 }

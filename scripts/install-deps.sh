@@ -24,6 +24,7 @@ packages=(
   openmpi-bin libopenmpi-dev                            # distributed rendering (tracer/distributed.cpp)
   imagemagick                                           # `identify` reads back the DPI in tests
   python3                                               # the SVG legend test parses with Python's XML parser
+  poppler-utils                                         # pdfinfo, pdftotext: the compare report PDF test (tests/test_compare.cpp)
   bsdutils                                              # script(1): the progress-bar test's terminal
   libpugixml-dev liblz4-dev liblzma-dev                 # XML VTK: its XML, LZ4 and LZMA data (scene/vtk_xml_reader.cpp)
   python3-vtk9                                          # VTK's own writers make the XML VTK test files

@@ -14,14 +14,18 @@
 #include <limits>
 #include <memory>
 #include <numbers>
+#include <optional>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <glm/geometric.hpp>
 #include <nlohmann/json.hpp>
 
+#include "annotate/report_page.h"
 #include "cli_support.h"
+#include "materials/colormap.h"
 #include "preview/gl_context.h"
 #include "preview/preview_renderer.h"
 #include "tools/occlusion_compare.h"
@@ -162,11 +166,22 @@ TEST(CompareOcclusion, MetricsHaveEveryFieldAndBinTheErrorByDepth) {
   EXPECT_DOUBLE_EQ(m.bins.front().nearDepth, m.nearDepth);
   EXPECT_NEAR(m.bins.back().farDepth, m.farDepth, 1e-9 * m.farDepth);
 
-  // The figure: five panels and a colorbar strip beside them, a label row above.
+  // The figure: the report page of 80 x 64 panels, the panels at their cells unchanged.
   const ComparisonFigure figure = comparisonFigure(r, m);
   ASSERT_TRUE(figure.film);
-  EXPECT_GT(figure.film->width(), 5 * 80);
-  EXPECT_GT(figure.film->height(), 64);
+  const annotate::ReportLayout layout = annotate::reportLayout(80, 64);
+  EXPECT_EQ(figure.film->width(), layout.width);
+  EXPECT_EQ(figure.film->height(), layout.height);
+  const annotate::PixelRect& ssaoCell = layout.panels[3];
+  for (int y = 0; y < 64; y += 7)
+    for (int x = 0; x < 80; x += 5)
+      EXPECT_EQ(figure.film->at(ssaoCell.x0 + x, ssaoCell.y0 + y).rgba,
+                figure.page.panels[3].rgba[static_cast<std::size_t>(y) * 80 + x]);
+  ASSERT_EQ(figure.page.plot.series.size(), 2u);
+  for (std::size_t b = 0; b < m.bins.size(); ++b) {
+    EXPECT_EQ(figure.page.plot.series[0].x[b], binCentre(m.bins[b]));
+    EXPECT_EQ(figure.page.plot.series[1].x[b], binCentre(m.bins[b]));
+  }
   // The JSON holds the metrics exactly (doubles round-trip), in the order of the struct.
   const nlohmann::ordered_json json = nlohmann::ordered_json::parse(toJson(m));
   EXPECT_EQ(json.begin().key(), "scene");
@@ -368,6 +383,381 @@ TEST(CompareCli, ErrorsAreNamedAndExitOne) {
   r = glyphtrace("compare " + scene + out + " --json " + quote((dir / "no/such/m.json").string()));
   EXPECT_EQ(r.code, 1) << r.err;
   EXPECT_FALSE(fs::exists(dir / "r.png")) << "nothing written before the checks pass";
+}
+
+// ------------------------------------------------------------------------------ the report page
+
+// The page's size as annotate/report_page.h and docs/preview.md give it, spelled out again here.
+TEST(ReportPage, LayoutIsTheDocumentedGrid) {
+  EXPECT_EQ(annotate::reportLayout(640, 360).width, 2118);
+  EXPECT_EQ(annotate::reportLayout(640, 360).height, 936);
+  EXPECT_EQ(annotate::reportLayout(96, 64).width, 600);
+  EXPECT_EQ(annotate::reportLayout(96, 64).height, 400);
+  for (const auto& [w, h] :
+       {std::pair{1, 1}, {96, 64}, {480, 270}, {640, 360}, {1920, 1080}, {300, 900}, {2000, 50}}) {
+    const annotate::ReportLayout L = annotate::reportLayout(w, h);
+    const int u = std::max(12, static_cast<int>(std::lround(h / 20.0)));
+    EXPECT_EQ(L.unit, u) << w << " x " << h;
+    EXPECT_EQ(L.width, 2 * u + 2 * w + std::max(w + 7 * u, 30 * u) + 2 * u) << w << " x " << h;
+    EXPECT_EQ(L.height, 2 * u + 5 * u + (2 * u + h) + u + (2 * u + std::max(h, 16 * u)))
+        << w << " x " << h;
+    // A 2 x 3 grid: rows share their tops, columns their lefts; nothing overlaps.
+    for (int p = 0; p < 5; ++p) {
+      EXPECT_EQ(L.panels[p].width(), w);
+      EXPECT_EQ(L.panels[p].height(), h);
+      EXPECT_EQ(L.panels[p].y0, L.panels[p < 3 ? 0 : 3].y0);
+    }
+    EXPECT_EQ(L.panels[3].x0, L.panels[0].x0);
+    EXPECT_EQ(L.panels[4].x0, L.panels[1].x0);
+    EXPECT_EQ(L.plot.x0, L.panels[2].x0);
+    EXPECT_EQ(L.plot.y0, L.panels[3].y0);
+    EXPECT_GT(L.panels[1].x0, L.panels[0].x1);
+    EXPECT_GT(L.panels[2].x0, L.panels[1].x1);
+    EXPECT_GT(L.panels[3].y0, L.panels[0].y1 + 2 * u - 1) << "a caption band between rows";
+    EXPECT_EQ(L.gutter.x0, L.panels[2].x1);
+    EXPECT_LE(L.plot.x1, L.width - u);
+    EXPECT_LE(L.plot.y1, L.height - u);
+  }
+  EXPECT_THROW(annotate::reportLayout(0, 10), std::invalid_argument);
+}
+
+annotate::ReportPage smallPage() {
+  annotate::ReportPage page;
+  page.panelWidth = 40;
+  page.panelHeight = 30;
+  page.title = "a page";
+  page.headline = {"RMSE 0.1", "time"};
+  for (int p = 0; p < 5; ++p) {
+    page.panels[p].caption = "panel " + std::to_string(p);
+    for (int i = 0; i < 40 * 30; ++i)  // values no 8-bit sRGB code gives exactly
+      page.panels[p].rgba.push_back({0.0123f * p + i * 1e-5f, 0.5f, 0.25f, 1.0f});
+  }
+  page.colormap = &materials::Colormap::byName("coolwarm");
+  page.colorLo = -0.2;
+  page.colorHi = 0.2;
+  page.plot.series = {{"a", kSignedErrorColor, {1, 2, 3}, {0.1, -0.05, 0.02}},
+                      {"b", kRmseColor, {1, 2, 3}, {0.2, std::nan(""), 0.1}}};
+  return page;
+}
+
+TEST(ReportPage, PanelsKeepTheirPrecisionAndVectorPagesRepeatInOneProcess) {
+  const annotate::ReportPage page = smallPage();
+  const annotate::ReportRaster raster = annotate::rasterizeReport(page);
+  ASSERT_EQ(raster.rgba.size(),
+            static_cast<std::size_t>(raster.layout.width) * raster.layout.height);
+  for (int p = 0; p < 5; ++p) {
+    const annotate::PixelRect& r = raster.layout.panels[p];
+    for (int y = 0; y < 30; ++y)
+      for (int x = 0; x < 40; ++x)
+        ASSERT_EQ(raster.rgba[static_cast<std::size_t>(r.y0 + y) * raster.layout.width + r.x0 + x],
+                  page.panels[p].rgba[static_cast<std::size_t>(y) * 40 + x])
+            << "panel " << p << " at " << x << ", " << y;
+  }
+  // Ink outside the panels: the captions and the plot are drawn.
+  int dark = 0;
+  for (const glm::vec4& c : raster.rgba) dark += c.g < 0.2f ? 1 : 0;
+  EXPECT_GT(dark, 200);
+  // Cairo's process-wide ids are renumbered; the PDF's date is fixed.
+  EXPECT_EQ(annotate::reportSvg(page), annotate::reportSvg(page));
+  EXPECT_EQ(annotate::reportPdf(page), annotate::reportPdf(page));
+  EXPECT_EQ(annotate::reportPdf(page).rfind("%PDF-", 0), 0u);
+
+  annotate::ReportPage bad = page;
+  bad.panels[1].rgba.pop_back();
+  EXPECT_THROW(annotate::rasterizeReport(bad), std::invalid_argument);
+  bad = page;
+  bad.plot.series[0].y.pop_back();
+  EXPECT_THROW(annotate::reportSvg(bad), std::invalid_argument);
+  bad = page;
+  bad.headline.push_back("three");
+  EXPECT_THROW(annotate::reportPdf(bad), std::invalid_argument);
+}
+
+// What the report's SVG draws and the PDF's text says, read by Python: every <path> (its stroke
+// and fill as 8-bit sRGB, its subpaths' points; whether a transform applies), and every word
+// pdftotext -bbox finds (its box in PDF points).
+const char* const kReadReport = R"py(
+import json, re, sys, xml.etree.ElementTree as ET
+svg = '{http://www.w3.org/2000/svg}'
+root = ET.parse(sys.argv[1]).getroot()
+def rgb(style, key):
+    m = re.search(key + r':rgb\(([-\d.]+)%,([-\d.]+)%,([-\d.]+)%\)', style or '')
+    return None if m is None else [round(float(v) * 2.55) for v in m.groups()]
+paths = []
+def walk(e, transformed):
+    transformed = transformed or e.get('transform') is not None
+    if e.tag == svg + 'path':
+        subs = []
+        for cmd, args in re.findall(r'([MLCZ])([^MLCZ]*)', e.get('d')):
+            nums = [float(v) for v in args.split()]
+            if cmd == 'M':
+                subs.append([nums])
+            elif cmd == 'L':
+                subs[-1].append(nums)
+            elif cmd == 'C':
+                subs[-1].append(nums[4:6])
+        paths.append({'stroke': rgb(e.get('style'), 'stroke'), 'fill': rgb(e.get('style'), 'fill'),
+                      'transformed': transformed, 'subpaths': subs})
+    for c in e:
+        walk(c, transformed)
+walk(root, False)
+words = []
+for m in re.finditer(r'<word xMin="([-\d.]+)" yMin="([-\d.]+)" xMax="([-\d.]+)" yMax="([-\d.]+)">([^<]*)</word>',
+                     open(sys.argv[2], encoding='utf-8').read()):
+    words.append({'box': [float(v) for v in m.groups()[:4]], 'text': m.group(5)})
+print(json.dumps({'paths': paths, 'words': words}))
+)py";
+
+struct Point {
+  double x = 0.0, y = 0.0;
+};
+
+// One axis read back: tick positions (SVG px) and their labels' values, and the linear map
+// between them, fitted by least squares.
+struct ReadAxis {
+  std::vector<double> positions, values;
+  double slope = 0.0, offset = 0.0, residual = 0.0;  // value = offset + slope * position
+  double at(double position) const { return offset + slope * position; }
+};
+
+ReadAxis fit(std::vector<double> positions, std::vector<double> values) {
+  ReadAxis a;
+  a.positions = positions;
+  a.values = values;
+  const auto n = static_cast<double>(positions.size());
+  double sp = 0, sv = 0, spp = 0, spv = 0;
+  for (std::size_t i = 0; i < positions.size(); ++i) {
+    sp += positions[i];
+    sv += values[i];
+    spp += positions[i] * positions[i];
+    spv += positions[i] * values[i];
+  }
+  a.slope = (n * spv - sp * sv) / (n * spp - sp * sp);
+  a.offset = (sv - a.slope * sp) / n;
+  for (std::size_t i = 0; i < positions.size(); ++i)
+    a.residual = std::max(a.residual, std::abs(a.at(positions[i]) - values[i]));
+  return a;
+}
+
+// A tick label's value: pdftotext gives U+2212 for the minus sign.
+std::optional<double> labelValue(const std::string& word) {
+  std::string text;
+  for (std::size_t i = 0; i < word.size(); ++i) {
+    if (word.compare(i, 3, "\xE2\x88\x92") == 0) {
+      text += '-';
+      i += 2;
+    } else {
+      text += word[i];
+    }
+  }
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0') return std::nullopt;
+  return v;
+}
+
+std::array<int, 3> srgb8(const glm::vec3& c) {
+  return {static_cast<int>(std::lround(c.r * 255)), static_cast<int>(std::lround(c.g * 255)),
+          static_cast<int>(std::lround(c.b * 255))};
+}
+
+// The plot's points sit at the JSON's values: each series' polyline, mapped back through the
+// axes that the SVG's tick marks and the PDF's tick labels define, is the depth bins' centres
+// and errors, to within a pixel's worth of each axis. Also the page's size in each format, the
+// headline numbers as text in the PDF, and the same bytes from two runs.
+TEST(CompareCli, TheReportPageInEveryFormat) {
+  TempDir dir;
+  const std::string scene = quote(std::string(GT_EXAMPLES_DIR) + "/quake.toml");
+  const std::string args = " --width 160 --height 96 --set output.samples=4 --quiet";
+  const auto files = [&](const std::string& stem) {
+    std::string o;
+    for (const char* ext : {".png", ".pdf", ".svg"})
+      o += " -o " + quote((dir / (stem + ext)).string());
+    return o;
+  };
+  RunResult r = glyphtrace("compare " + scene + files("report") + " --json " +
+                           quote((dir / "m.json").string()) + " --no-times" + args);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json json = nlohmann::json::parse(gt::test::readFile(dir / "m.json"));
+  const annotate::ReportLayout layout = annotate::reportLayout(160, 96);
+
+  // The PNG: the documented grid's size.
+  const gt::test::RunResult identify =
+      gt::test::run("identify -format '%w %h' " + quote((dir / "report.png").string()));
+  ASSERT_EQ(identify.code, 0) << identify.err;
+  EXPECT_EQ(identify.err, std::to_string(layout.width) + " " + std::to_string(layout.height));
+
+  // The PDF: valid (pdfinfo parses it), the page 0.75 pt per pixel, the headline as text.
+  RunResult info = gt::test::run("pdfinfo " + quote((dir / "report.pdf").string()));
+  ASSERT_EQ(info.code, 0) << info.err;
+  // pdfinfo aligns its values with spaces: one space is enough to compare.
+  for (std::size_t i; (i = info.err.find("  ")) != std::string::npos;) info.err.erase(i, 1);
+  char size[128];
+  std::snprintf(size, sizeof size, "Page size: %g x %g pts", 0.75 * layout.width,
+                0.75 * layout.height);
+  EXPECT_NE(info.err.find(size), std::string::npos) << size << "\n" << info.err;
+  EXPECT_NE(info.err.find("Pages: 1\n"), std::string::npos) << info.err;
+  const RunResult text = gt::test::run("pdftotext " + quote((dir / "report.pdf").string()) + " -");
+  ASSERT_EQ(text.code, 0) << text.err;
+  char headline[256];
+  std::snprintf(headline, sizeof headline, "RMSE %.4f", json.at("rmse").get<double>());
+  EXPECT_NE(text.err.find(headline), std::string::npos) << headline << "\n" << text.err;
+  std::snprintf(headline, sizeof headline, "SSIM %.4f", json.at("ssim").get<double>());
+  EXPECT_NE(text.err.find(headline), std::string::npos) << headline << "\n" << text.err;
+  std::snprintf(headline, sizeof headline, "correlation %.4f",
+                json.at("correlation").get<double>());
+  EXPECT_NE(text.err.find(headline), std::string::npos) << headline << "\n" << text.err;
+  for (const char* label : {"preview (SSAO: hemisphere)", "tracer (true AO)", "SSAO visibility",
+                            "true AO visibility", "depth along the view axis", "visibility error"})
+    EXPECT_NE(text.err.find(label), std::string::npos) << label << "\n" << text.err;
+  EXPECT_EQ(text.err.find("time:"), std::string::npos) << "--no-times leaves the seconds out";
+
+  // The SVG's drawing and the PDF's words.
+  const RunResult bbox = gt::test::run("pdftotext -bbox " + quote((dir / "report.pdf").string()) +
+                                       " " + quote((dir / "words.html").string()));
+  ASSERT_EQ(bbox.code, 0) << bbox.err;
+  gt::test::writeFile(dir / "read_report.py", kReadReport);
+  const RunResult read = gt::test::run(
+      "/usr/bin/python3 " + quote((dir / "read_report.py").string()) + " " +
+      quote((dir / "report.svg").string()) + " " + quote((dir / "words.html").string()));
+  ASSERT_EQ(read.code, 0) << read.err;
+  const nlohmann::json drawn = nlohmann::json::parse(read.err);
+
+  // Tick marks: a path of two-point segments, all horizontal (y) or all vertical (x).
+  std::vector<double> yTicks, xTicks;
+  double yTickLeft = 0.0, xTickBottom = 0.0;
+  for (const nlohmann::json& path : drawn.at("paths")) {
+    const nlohmann::json& subs = path.at("subpaths");
+    if (subs.size() < 2 || path.at("stroke").is_null()) continue;
+    bool horizontal = true, vertical = true;
+    for (const nlohmann::json& sp : subs) {
+      if (sp.size() != 2)
+        horizontal = vertical = false;
+      else {
+        horizontal &= sp[0][1] == sp[1][1];
+        vertical &= sp[0][0] == sp[1][0];
+      }
+    }
+    if (horizontal == vertical) continue;
+    ASSERT_FALSE(path.at("transformed").get<bool>());
+    for (const nlohmann::json& sp : subs) {
+      if (horizontal) {
+        yTicks.push_back(sp[0][1].get<double>());
+        yTickLeft = std::min(sp[0][0].get<double>(), sp[1][0].get<double>());
+      } else {
+        xTicks.push_back(sp[0][0].get<double>());
+        xTickBottom = std::max(sp[0][1].get<double>(), sp[1][1].get<double>());
+      }
+    }
+  }
+  ASSERT_GE(yTicks.size(), 3u);
+  ASSERT_GE(xTicks.size(), 3u);
+
+  // Each tick's label: the number the PDF shows nearest to the tick's outer end (the label's
+  // right edge beside a y tick, its top under an x tick), within half the ticks' spacing.
+  const auto labelsOf = [&](const std::vector<double>& ticks, bool yAxis) {
+    std::vector<double> values;
+    const double spacing = std::abs(ticks[1] - ticks[0]);
+    for (const double t : ticks) {
+      double best = spacing / 2;
+      std::optional<double> value;
+      for (const nlohmann::json& word : drawn.at("words")) {
+        const std::optional<double> v = labelValue(word.at("text").get<std::string>());
+        if (!v) continue;
+        const auto b = word.at("box").get<std::vector<double>>();  // points
+        const double x0 = b[0] / 0.75, y0 = b[1] / 0.75, x1 = b[2] / 0.75, y1 = b[3] / 0.75;
+        const double d = yAxis ? std::hypot(x1 - yTickLeft, 0.5 * (y0 + y1) - t)
+                               : std::hypot(0.5 * (x0 + x1) - t, y0 - xTickBottom);
+        if (d < best) {
+          best = d;
+          value = v;
+        }
+      }
+      EXPECT_TRUE(value.has_value()) << (yAxis ? "y" : "x") << " tick at " << t << " has no label";
+      values.push_back(value.value_or(std::nan("")));
+    }
+    return values;
+  };
+  const ReadAxis yAxis = fit(yTicks, labelsOf(yTicks, true));
+  const ReadAxis xAxis = fit(xTicks, labelsOf(xTicks, false));
+  // The labels are evenly spaced values at evenly spaced ticks: the map is linear (to Cairo's
+  // SVG precision, 1/256 px).
+  EXPECT_LT(yAxis.residual, 0.01 * std::abs(yAxis.slope)) << "y labels off their ticks";
+  EXPECT_LT(xAxis.residual, 0.01 * std::abs(xAxis.slope)) << "x labels off their ticks";
+  EXPECT_LT(yAxis.slope, 0.0) << "y grows upward";
+  EXPECT_GT(xAxis.slope, 0.0);
+
+  // Each series: the longest path in its colour with no fill (the legend's sample is 2 points).
+  const auto seriesPoints = [&](const glm::vec3& color) {
+    std::vector<Point> best;
+    for (const nlohmann::json& path : drawn.at("paths")) {
+      if (path.at("stroke").is_null() || !path.at("fill").is_null()) continue;
+      if (path.at("stroke").get<std::array<int, 3>>() != srgb8(color)) continue;
+      std::vector<Point> points;
+      for (const nlohmann::json& sp : path.at("subpaths"))
+        for (const nlohmann::json& p : sp)
+          points.push_back({p[0].get<double>(), p[1].get<double>()});
+      if (points.size() > best.size()) {
+        EXPECT_FALSE(path.at("transformed").get<bool>());
+        best = points;
+      }
+    }
+    return best;
+  };
+  const nlohmann::json& bins = json.at("depth_bins");
+  for (const auto& [key, color] :
+       {std::pair{"mean_signed_error", kSignedErrorColor}, std::pair{"rmse", kRmseColor}}) {
+    std::vector<Point> expected;
+    for (const nlohmann::json& bin : bins)
+      if (!bin.at(key).is_null())
+        expected.push_back({0.5 * (bin.at("near").get<double>() + bin.at("far").get<double>()),
+                            bin.at(key).get<double>()});
+    ASSERT_GE(expected.size(), 4u) << "the scene must fill most bins for the test to mean much";
+    const std::vector<Point> points = seriesPoints(color);
+    ASSERT_EQ(points.size(), expected.size()) << key;
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      EXPECT_NEAR(xAxis.at(points[i].x), expected[i].x, std::abs(xAxis.slope)) << key << " " << i;
+      EXPECT_NEAR(yAxis.at(points[i].y), expected[i].y, std::abs(yAxis.slope)) << key << " " << i;
+    }
+  }
+
+  // Two runs, the same files (to the same paths: the PNG's metadata holds its own path).
+  for (const char* ext : {".png", ".pdf", ".svg"})
+    fs::rename(dir / (std::string("report") + ext), dir / (std::string("first") + ext));
+  r = glyphtrace("compare " + scene + files("report") + " --no-times" + args);
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* ext : {".png", ".pdf", ".svg"})
+    EXPECT_EQ(gt::test::readFile(dir / (std::string("report") + ext)),
+              gt::test::readFile(dir / (std::string("first") + ext)))
+        << ext;
+
+  // Without --no-times the seconds are on the page, as the JSON has them.
+  r = glyphtrace("compare " + scene + " -o " + quote((dir / "timed.pdf").string()) + " --json " +
+                 quote((dir / "timed.json").string()) + args);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json timed = nlohmann::json::parse(gt::test::readFile(dir / "timed.json"));
+  const RunResult timedText =
+      gt::test::run("pdftotext " + quote((dir / "timed.pdf").string()) + " -");
+  std::snprintf(headline, sizeof headline, "preview (SSAO) %.3g s",
+                timed.at("preview_seconds").get<double>());
+  EXPECT_NE(timedText.err.find(headline), std::string::npos) << headline << "\n" << timedText.err;
+  std::snprintf(headline, sizeof headline, "tracer (true AO) %.3g s",
+                timed.at("trace_seconds").get<double>());
+  EXPECT_NE(timedText.err.find(headline), std::string::npos) << headline << "\n" << timedText.err;
+  EXPECT_FALSE(fs::exists(dir / "timed.png"));
+}
+
+TEST(CompareCli, ReportPathsAreCheckedBeforeRendering) {
+  TempDir dir;
+  const std::string scene = quote(std::string(GT_EXAMPLES_DIR) + "/quake.toml");
+  RunResult r = glyphtrace("compare " + scene + " -o " + quote((dir / "r.png").string()) + " -o " +
+                           quote((dir / "no/such/r.pdf").string()));
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("no/such/r.pdf"), std::string::npos) << r.err;
+  r = glyphtrace("compare " + scene + " -o " + quote((dir / "r.eps").string()));
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find(".pdf, .svg"), std::string::npos) << r.err;
+  EXPECT_EQ(dir.fileCount(), 0u) << "nothing written before the checks pass";
 }
 
 }  // namespace

@@ -94,8 +94,9 @@ void addCompareCommand(CLI::App& app, CompareOptions& o) {
       "compare", "Compare the preview's SSAO with the tracer's true AO: one figure and metrics");
   compare->add_option("scene", o.scene, "Scene file (TOML)")->required()->check(CLI::ExistingFile);
   compare
-      ->add_option("-o,--output", o.output,
-                   "The figure: preview | traced | SSAO | true AO | SSAO - true (.png, .tif, .exr)")
+      ->add_option("-o,--output", o.outputs,
+                   "The report page, by extension: .png, .tif, .exr (images), .pdf, .svg "
+                   "(vector); repeat -o for several files of one run")
       ->required();
   compare->add_option("--json", o.json, "Also write the metrics to this JSON file");
   compare->add_option("--width", o.width, "Shorthand for --set output.width=W")
@@ -112,6 +113,9 @@ void addCompareCommand(CLI::App& app, CompareOptions& o) {
       ->check(CLI::NonNegativeNumber);
   compare->add_option("--set", o.sets,
                       "Override a scene key: --set preview.ssao.method=thesis (repeatable)");
+  compare->add_flag("!--no-times", o.times,
+                    "Leave the renderers' seconds off the page, so that the same scene gives the "
+                    "same files (the JSON keeps them)");
   compare->add_flag("--quiet", o.quiet, "No metrics on stdout, no summary on stderr");
 }
 

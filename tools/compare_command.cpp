@@ -7,7 +7,6 @@
 #include "preview/gl_context.h"
 #include "scene/scene_parser.h"
 #include "tools/occlusion_compare.h"
-#include "tracer/image_output.h"
 #include "tracer/pipeline.h"
 
 namespace gt::tools {
@@ -21,11 +20,13 @@ int runCompare(const CompareOptions& o) {
     if (o.height) overrides.push_back({"output.height", std::to_string(*o.height)});
     scene::Scene scene = scene::loadScene(o.scene, overrides);
     checkTrueAo(scene);
-    const fs::path figurePath = fs::absolute(o.output);
-    tracer::checkOutputWritable(figurePath);
-    const tracer::OutputOptions output = reportOutputOptions(figurePath);
+    std::vector<fs::path> reports;
+    for (const std::string& path : o.outputs) {
+      reports.push_back(fs::absolute(path));
+      checkReportWritable(reports.back());
+    }
     if (!o.json.empty()) scene::checkFileWritable(fs::absolute(o.json));
-    scene.output.file = figurePath;
+    scene.output.file = reports.front();
 
     const frame::PreparedFrame frame = frame::prepareFrame(scene);
     const preview::HeadlessContext gl;
@@ -34,17 +35,18 @@ int runCompare(const CompareOptions& o) {
     const OcclusionRenders renders = renderOcclusionPair(frame, o.supersample, control);
     OcclusionMetrics metrics = compareOcclusion(renders, o.bins);
     metrics.scene = o.scene;
-    const ComparisonFigure figure = comparisonFigure(renders, metrics);
+    const ComparisonFigure figure = comparisonFigure(renders, metrics, o.times);
 
     tracer::ImageMetadata metadata = tracer::metadataFor(frame);
     metadata.extra.emplace_back("renderer", reportRenderer(gl));
-    tracer::writeImage(figurePath, *figure.film, output, metadata);
+    for (const fs::path& path : reports) writeReport(path, figure, metadata);
     if (!o.json.empty()) scene::writeTextFile(fs::absolute(o.json), toJson(metrics));
     if (!o.quiet) {
       std::fputs(summaryText(metrics).c_str(), stdout);
       for (const std::string& w : figure.warnings)
         std::fprintf(stderr, "glyphtrace: warning: %s\n", w.c_str());
-      std::fprintf(stderr, "glyphtrace: wrote %s\n", figurePath.c_str());
+      for (const fs::path& path : reports)
+        std::fprintf(stderr, "glyphtrace: wrote %s\n", path.c_str());
       if (!o.json.empty()) std::fprintf(stderr, "glyphtrace: wrote %s\n", o.json.c_str());
     }
     return 0;

@@ -1,6 +1,7 @@
 #include "tools/occlusion_compare.h"
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -9,16 +10,14 @@
 #include <span>
 #include <stdexcept>
 
-#include <OpenImageIO/imagebuf.h>
-#include <OpenImageIO/imagebufalgo.h>
 #include <nlohmann/json.hpp>
 
 #include "annotate/colorbar.h"
+#include "annotate/report_page.h"
 #include "materials/colormap.h"
 #include "preview/image_metrics.h"
 #include "preview/preview_renderer.h"
 #include "preview/ssao_pass.h"
-#include "tracer/colorbar.h"
 
 namespace gt::tools {
 // The preview's renderer, SSAO and image metrics, compared here against the tracer.
@@ -33,9 +32,27 @@ constexpr double kHeatmapStep = 0.05;
 constexpr double kHeatmapMax = 1.0;
 // Pixels outside the covered ones, on the heatmap: a light grey (sRGB).
 constexpr float kUncoveredGrey = 0.9f;
-constexpr float kLabelGrey = 0.1f;  // sRGB
-constexpr const char* kFontPath = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
-constexpr const char* kFontName = "DejaVuSans";
+const char* const kMinus = "\xE2\x88\x92";  // U+2212, as the page's tick labels
+// The page's cells (annotate/report_page.h): preview and SSAO in the first column, the tracer
+// and its AO in the second, the difference above its plot against depth in the third.
+constexpr std::size_t kPreviewPanel = 0, kTracedPanel = 1, kDifferencePanel = 2, kSsaoPanel = 3,
+                      kTrueAoPanel = 4;
+
+// printf of one number; "-" for a missing one (NaN), U+2212 for a negative sign.
+std::string decimal(double v, const char* format) {
+  if (!std::isfinite(v)) return "-";
+  char text[64];
+  std::snprintf(text, sizeof text, format, v);
+  std::string out;
+  for (const char* c = text; *c != '\0'; ++c) {
+    if (*c == '-') {
+      out += kMinus;
+    } else {
+      out += *c;
+    }
+  }
+  return out;
+}
 
 std::string methodName(const scene::Scene& resolved, const PreviewView& view) {
   if (!ssaoParametersFor(resolved, view).enabled) return "off";
@@ -243,19 +260,12 @@ std::string summaryText(const OcclusionMetrics& m) {
   return out;
 }
 
-ComparisonFigure comparisonFigure(const OcclusionRenders& r, const OcclusionMetrics& m) {
+ComparisonFigure comparisonFigure(const OcclusionRenders& r, const OcclusionMetrics& m,
+                                  bool times) {
   const int w = r.width, h = r.height;
   const auto n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
   if (r.ssao.size() != n || r.previewRgba.size() != n || r.tracedRgba.size() != n)
     throw std::invalid_argument("comparisonFigure: the renders differ in size");
-  constexpr int kPanels = 5;
-  const int labelHeight = std::max(18, h / 14);
-  const int barWidth = std::max(90, w / 3);
-  const int width = kPanels * w + barWidth, height = labelHeight + h;
-  std::vector<glm::vec4> canvas(static_cast<std::size_t>(width) * height, grey(1.0f));
-  const auto put = [&](int panel, int x, int y, const glm::vec4& c) {
-    canvas[static_cast<std::size_t>(labelHeight + y) * width + panel * w + x] = c;
-  };
 
   // The heatmap's symmetric range.
   double largest = 0.0;
@@ -266,80 +276,114 @@ ComparisonFigure comparisonFigure(const OcclusionRenders& r, const OcclusionMetr
                                   kHeatmapStep, kHeatmapMax);
   const materials::Colormap& diverging = materials::Colormap::byName("coolwarm");
 
-  for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) {
-      const std::size_t i = static_cast<std::size_t>(y) * w + x;
-      // Shaded images may be transparent: show them over white, as a viewer would.
-      put(0, x, y, opaqueOver(r.previewRgba[i], grey(1.0f)));
-      put(1, x, y, opaqueOver(r.tracedRgba[i], grey(1.0f)));
-      put(2, x, y, grey(r.ssao[i]));
-      put(3, x, y, grey(r.trueAo[i]));
-      const bool covered = std::isfinite(r.previewDepth[i]) && std::isfinite(r.tracedDepth[i]);
-      const double e = static_cast<double>(r.ssao[i]) - r.trueAo[i];
-      put(4, x, y,
-          covered ? glm::vec4(diverging(static_cast<float>(0.5 + 0.5 * e / range)), 1.0f)
-                  : grey(kUncoveredGrey));
-    }
-  }
-
   ComparisonFigure figure;
-  // The colorbar, laid out for a strip of barWidth × h to the right of the heatmap.
-  annotate::ColorbarSpec spec;
-  spec.enabled = true;
-  spec.title = "SSAO - true";
-  spec.corner = scene::Corner::TopLeft;
-  spec.orientation = scene::BarOrientation::Vertical;
-  spec.length = 0.8;
-  spec.thickness = 0.15;
-  spec.fontSize = 0.12;
-  spec.margin = 0.08;
-  spec.tickCount = 5;
-  spec.background = false;
-  try {
-    const annotate::ColorbarRaster bar =
-        annotate::rasterizeColorbar(spec, diverging, -range, range, barWidth, h);
-    figure.warnings = bar.warnings;
-    tracer::TileBuffer strip;
-    strip.rect = {0, 0, barWidth, h};
-    strip.pixels.assign(static_cast<std::size_t>(barWidth) * h,
-                        {grey(1.0f), 0.0f, glm::vec3(0.0f), 1.0f, tracer::kBackgroundId});
-    tracer::compositeColorbar(bar, strip);
-    for (int y = 0; y < h; ++y)
-      for (int x = 0; x < barWidth; ++x)
-        canvas[static_cast<std::size_t>(labelHeight + y) * width + kPanels * w + x] =
-            strip.at(x, y).rgba;
-  } catch (const annotate::ColorbarError& e) {
-    figure.warnings.push_back(std::string("the heatmap's colorbar is left out: ") + e.what());
+  annotate::ReportPage& page = figure.page;
+  page.panelWidth = w;
+  page.panelHeight = h;
+  for (annotate::ReportPanel& p : page.panels) p.rgba.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    // Shaded images may be transparent: show them over white, as a viewer would.
+    page.panels[kPreviewPanel].rgba[i] = opaqueOver(r.previewRgba[i], grey(1.0f));
+    page.panels[kTracedPanel].rgba[i] = opaqueOver(r.tracedRgba[i], grey(1.0f));
+    page.panels[kSsaoPanel].rgba[i] = grey(r.ssao[i]);
+    page.panels[kTrueAoPanel].rgba[i] = grey(r.trueAo[i]);
+    const bool covered = std::isfinite(r.previewDepth[i]) && std::isfinite(r.tracedDepth[i]);
+    const double e = static_cast<double>(r.ssao[i]) - r.trueAo[i];
+    page.panels[kDifferencePanel].rgba[i] =
+        covered ? glm::vec4(diverging(static_cast<float>(0.5 + 0.5 * e / range)), 1.0f)
+                : grey(kUncoveredGrey);
+  }
+  page.panels[kPreviewPanel].caption = "preview (SSAO: " + r.method + ")";
+  page.panels[kTracedPanel].caption = "tracer (true AO)";
+  page.panels[kSsaoPanel].caption = "SSAO visibility";
+  page.panels[kTrueAoPanel].caption = "true AO visibility";
+  page.panels[kDifferencePanel].caption =
+      std::string("SSAO ") + kMinus + " true (RMSE " + decimal(m.rmse, "%.3f") + ")";
+  page.colormap = &diverging;
+  page.colorLo = -range;
+  page.colorHi = range;
+
+  char line[256];
+  std::snprintf(line, sizeof line,
+                "SSAO (%s) against true AO: %s, %d \xC3\x97 %d, %zu pixels covered",
+                m.method.c_str(), std::filesystem::path(m.scene).filename().string().c_str(),
+                m.width, m.height, m.pixels);
+  page.title = line;
+  page.headline.push_back("RMSE " + decimal(m.rmse, "%.4f") + "   mean SSAO " + kMinus + " true " +
+                          decimal(m.meanSignedError, "%+.4f") + "   SSIM " +
+                          decimal(m.ssim, "%.4f") + "   correlation " +
+                          decimal(m.correlation, "%.4f"));
+  if (times)
+    page.headline.push_back("time: preview (SSAO) " + decimal(m.previewSeconds, "%.3g") +
+                            " s   tracer (true AO) " + decimal(m.traceSeconds, "%.3g") + " s");
+
+  annotate::LinePlot& plot = page.plot;
+  plot.xTitle = "depth along the view axis";
+  plot.yTitle = "visibility error";
+  plot.xlo = m.nearDepth;
+  plot.xhi = m.farDepth;
+  plot.series = {{std::string("mean SSAO ") + kMinus + " true", kSignedErrorColor, {}, {}},
+                 {"RMSE", kRmseColor, {}, {}}};
+  for (const DepthBin& bin : m.bins) {
+    const double x = binCentre(bin);
+    plot.series[0].x.push_back(x);
+    plot.series[0].y.push_back(bin.meanSignedError);
+    plot.series[1].x.push_back(x);
+    plot.series[1].y.push_back(bin.rmse);
   }
 
-  // Labels above the panels, through OpenImageIO's text (DejaVu Sans, as the legends).
-  OIIO::ImageBuf buffer(OIIO::ImageSpec(width, height, 4, OIIO::TypeDesc::FLOAT), canvas.data());
-  const std::string font =
-      std::filesystem::exists(kFontPath) ? std::string(kFontPath) : std::string(kFontName);
-  const int fontPixels = std::max(10, labelHeight * 2 / 3);
-  char error[64];
-  std::snprintf(error, sizeof error, "SSAO - true (rmse %.3f)", m.rmse);
-  const std::string labels[kPanels] = {"preview (SSAO: " + r.method + ")", "tracer (true AO)",
-                                       "SSAO visibility", "true AO visibility", error};
-  const float ink = materials::srgbToLinear(kLabelGrey);
-  const float inkColor[] = {ink, ink, ink, 1.0f};
-  bool textFailed = false;
-  for (int p = 0; p < kPanels; ++p) {
-    if (!OIIO::ImageBufAlgo::render_text(buffer, p * w + 4, labelHeight - labelHeight / 4,
-                                         labels[p], fontPixels, font, inkColor))
-      textFailed = true;
-  }
-  if (textFailed)
-    figure.warnings.push_back("the panel labels could not be drawn (font " + font + ")");
-
+  annotate::ReportRaster raster = annotate::rasterizeReport(page);
+  figure.warnings = std::move(raster.warnings);
+  const int width = raster.layout.width, height = raster.layout.height;
   figure.film = std::make_unique<tracer::ImageFilm>(width, height);
   tracer::TileBuffer tile;
   tile.rect = {0, 0, width, height};
-  tile.pixels.resize(canvas.size());
-  for (std::size_t i = 0; i < canvas.size(); ++i)
-    tile.pixels[i] = {canvas[i], 0.0f, glm::vec3(0.0f), 1.0f, tracer::kBackgroundId};
+  tile.pixels.resize(raster.rgba.size());
+  for (std::size_t i = 0; i < raster.rgba.size(); ++i)
+    tile.pixels[i] = {raster.rgba[i], 0.0f, glm::vec3(0.0f), 1.0f, tracer::kBackgroundId};
   figure.film->consume(tile);
   return figure;
+}
+
+double binCentre(const DepthBin& bin) {
+  return 0.5 * (bin.nearDepth + bin.farDepth);
+}
+
+ReportFormat reportFormatForPath(const std::filesystem::path& path) {
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (ext == ".pdf") return ReportFormat::Pdf;
+  if (ext == ".svg") return ReportFormat::Svg;
+  try {
+    tracer::formatForPath(path);
+  } catch (const tracer::OutputError& e) {
+    throw tracer::OutputError(std::string(e.what()) + "; or, for the report, .pdf, .svg");
+  }
+  return ReportFormat::Image;
+}
+
+void checkReportWritable(const std::filesystem::path& path) {
+  if (reportFormatForPath(path) == ReportFormat::Image) {
+    tracer::checkOutputWritable(path);
+  } else {
+    scene::checkFileWritable(path);
+  }
+}
+
+void writeReport(const std::filesystem::path& path, const ComparisonFigure& figure,
+                 const tracer::ImageMetadata& metadata) {
+  switch (reportFormatForPath(path)) {
+    case ReportFormat::Image:
+      tracer::writeImage(path, *figure.film, reportOutputOptions(path), metadata);
+      break;
+    case ReportFormat::Pdf:
+      scene::writeTextFile(path, annotate::reportPdf(figure.page));
+      break;
+    case ReportFormat::Svg:
+      scene::writeTextFile(path, annotate::reportSvg(figure.page));
+      break;
+  }
 }
 
 }  // namespace gt::tools

@@ -23,7 +23,7 @@
 //   const preview::HeadlessContext gl;
 //   const tools::OcclusionRenders r = tools::renderOcclusionPair(frame, 2, control);
 //   const tools::OcclusionMetrics m = tools::compareOcclusion(r);
-//   tracer::writeImage("report.png", *tools::comparisonFigure(r, m).film, {}, metadata);
+//   tools::writeReport("report.pdf", tools::comparisonFigure(r, m), metadata);
 //   scene::writeTextFile("metrics.json", tools::toJson(m));
 #pragma once
 
@@ -33,8 +33,10 @@
 #include <string>
 #include <vector>
 
+#include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
 
+#include "annotate/report_page.h"
 #include "preview/gl_context.h"
 #include "scene/scene_parser.h"
 #include "tracer/film.h"
@@ -99,14 +101,38 @@ std::string toJson(const OcclusionMetrics& metrics);
 std::string summaryText(const OcclusionMetrics& metrics);
 
 struct ComparisonFigure {
-  std::unique_ptr<tracer::ImageFilm> film;
-  std::vector<std::string> warnings;  // e.g. labels the font could not draw
+  annotate::ReportPage page;                // what the PDF and SVG draw
+  std::unique_ptr<tracer::ImageFilm> film;  // the page's raster
+  std::vector<std::string> warnings;        // e.g. labels the font could not draw
 };
 
-// One image, left to right: preview shaded | traced shaded | SSAO term | true AO term | signed
-// difference SSAO − true as a diverging heatmap (coolwarm; red: SSAO more open) over the covered
-// pixels, with its colorbar; a row of labels above. The AO terms are grey, sRGB value =
-// visibility.
-ComparisonFigure comparisonFigure(const OcclusionRenders& renders, const OcclusionMetrics& metrics);
+// The plot's series colours (sRGB; matplotlib's first two, tab:blue and tab:orange).
+inline const glm::vec3 kSignedErrorColor{31 / 255.0f, 119 / 255.0f, 180 / 255.0f};
+inline const glm::vec3 kRmseColor{255 / 255.0f, 127 / 255.0f, 14 / 255.0f};
+
+// The report: one page (annotate/report_page.h) in a 2 × 3 grid of panel-sized cells:
+//   preview shaded (SSAO)  | tracer shaded (true AO) | SSAO − true, with its colorbar
+//   SSAO visibility        | true AO visibility      | the error against depth
+// under a title (method, scene, size, pixels covered) and the headline numbers (RMSE, mean
+// signed error, SSIM, correlation; with `times`, the seconds each renderer took). The AO terms
+// are grey, sRGB value = visibility; the difference is a diverging heatmap (coolwarm; red: SSAO
+// more open) over the covered pixels, light grey elsewhere, symmetric about 0 (± the largest
+// |difference| rounded up to 0.05). The plot: each depth bin's mean SSAO − true and RMSE at the
+// bin's centre (binCentre), an empty bin a gap, over the covered depth range.
+ComparisonFigure comparisonFigure(const OcclusionRenders& renders, const OcclusionMetrics& metrics,
+                                  bool times = true);
+// Where the plot puts a bin: the middle of its depth range.
+double binCentre(const DepthBin& bin);
+
+// The report's file by extension (any case): .png, .tif, .tiff, .exr are images (as `render`
+// writes them: tracer/image_output.h, with metadata); .pdf and .svg the vector page. Throws
+// OutputError naming the path and the extensions.
+enum class ReportFormat { Image, Pdf, Svg };
+ReportFormat reportFormatForPath(const std::filesystem::path& path);
+// Throws OutputError unless the report could be written to `path` (before any rendering).
+void checkReportWritable(const std::filesystem::path& path);
+// Writes the report atomically (a temporary, then a rename); `metadata` goes into images only.
+void writeReport(const std::filesystem::path& path, const ComparisonFigure& figure,
+                 const tracer::ImageMetadata& metadata);
 
 }  // namespace gt::tools

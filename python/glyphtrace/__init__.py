@@ -304,14 +304,16 @@ def preview(scene, supersample=None):
     return _core._preview(scene._core, **kwargs)
 
 
-def compare(scene, supersample=None, bins=None, threads=None, progress=True):
+def compare(scene, supersample=None, bins=None, threads=None, progress=True, times=True):
     """The preview's SSAO against the tracer's true AO, as `glyphtrace compare` computes them:
     returns (metrics, report). metrics is the dict of the JSON `compare --json` writes (rmse,
-    ssim, depth_bins, ...); report is the figure as an Image (save() writes the file `compare -o`
-    writes). supersample (the preview's K x K) and bins (depth bins) default to the CLI's;
-    threads and progress are render()'s, for the tracer's half (Ctrl-C stops it)."""
+    ssim, depth_bins, ...); report is the report page as an Image (save() writes the PNG, TIFF
+    or EXR `compare -o` writes). supersample (the preview's K x K) and bins (depth bins) default
+    to the CLI's; times=False leaves the renderers' seconds off the page (`--no-times`); threads
+    and progress are render()'s, for the tracer's half (Ctrl-C stops it)."""
     _check_scene("compare", scene)
     kwargs = {k: v for k, v in (("supersample", supersample), ("bins", bins)) if v is not None}
+    kwargs["times"] = bool(times)
     callback = _progress_callback(progress)
     try:
         return _core._compare(scene._core, threads=threads, progress=callback, **kwargs)

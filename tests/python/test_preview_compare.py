@@ -75,15 +75,16 @@ def test_compare_is_the_clis_metrics_and_report(tmp_path):
     report = tmp_path / "report.png"
     metrics_file = tmp_path / "metrics.json"
     scene_file = str(EXAMPLES / "quake.toml")
+    # --no-times / times=False: the seconds on the page would differ between the two runs.
     code, err = cli("compare", scene_file, "-o", report, "--json", metrics_file, "--quiet",
-                    *sets(SMALL_QUAKE))
+                    "--no-times", *sets(SMALL_QUAKE))
     assert code == 0, err
     expected_report = report.read_bytes()
     report.unlink()
     expected = json.loads(metrics_file.read_text())
 
     metrics, figure = glyphtrace.compare(glyphtrace.Scene.load(scene_file, SMALL_QUAKE),
-                                         progress=False)
+                                         progress=False, times=False)
     assert {k: v for k, v in metrics.items() if k not in TIMING} == \
         {k: v for k, v in expected.items() if k not in TIMING}
     assert set(metrics) == set(expected) and set(metrics) >= TIMING
@@ -91,7 +92,10 @@ def test_compare_is_the_clis_metrics_and_report(tmp_path):
     assert len(metrics["depth_bins"]) == 8  # the CLI's default
     figure.save(report)
     assert report.read_bytes() == expected_report
-    assert figure.height > 36 and figure.width > 5 * 64  # five panels, a label row, a colorbar
+    # The report page of 64 x 36 panels (annotate/report_page.h: u = 12 px).
+    assert (figure.width, figure.height) == (
+        12 + 64 + 12 + 64 + 12 + max(64 + 7 * 12, 30 * 12) + 12,
+        12 + 5 * 12 + (2 * 12 + 36) + 12 + (2 * 12 + max(36, 16 * 12)) + 12)
 
 
 def test_compare_takes_the_clis_options_and_the_users_keys_win(tmp_path):
