@@ -37,9 +37,15 @@ int runCompare(const CompareOptions& o) {
     metrics.scene = o.scene;
     const ComparisonFigure figure = comparisonFigure(renders, metrics, o.times);
 
-    tracer::ImageMetadata metadata = tracer::metadataFor(frame);
-    metadata.extra.emplace_back("renderer", reportRenderer(gl));
-    for (const fs::path& path : reports) writeReport(path, figure, metadata);
+    for (const fs::path& path : reports) {
+      // An image's resolved scene names the file it is in, as render's do (one -o or several).
+      frame::PreparedFrame named;
+      named.resolved = frame.resolved;
+      named.resolved.output.file = path;
+      tracer::ImageMetadata metadata = tracer::metadataFor(named);
+      metadata.extra.emplace_back("renderer", reportRenderer(gl));
+      writeReport(path, figure, metadata);
+    }
     if (!o.json.empty()) scene::writeTextFile(fs::absolute(o.json), toJson(metrics));
     if (!o.quiet) {
       std::fputs(summaryText(metrics).c_str(), stdout);
