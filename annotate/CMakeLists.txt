@@ -5,6 +5,6 @@ find_package(PkgConfig REQUIRED)
 # pangoft2 and fontconfig: the legend's private fontconfig configuration (annotate/text.h).
 pkg_check_modules(GT_TEXT REQUIRED IMPORTED_TARGET pango pangocairo pangoft2 cairo cairo-svg fontconfig)
 
-add_library(gt_annotate STATIC ticks.cpp colorbar.cpp text.cpp)
+add_library(gt_annotate STATIC ticks.cpp colorbar.cpp text.cpp axis_labels.cpp)
 target_include_directories(gt_annotate PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gt_annotate PUBLIC gt_scene gt_materials glm::glm PRIVATE PkgConfig::GT_TEXT)

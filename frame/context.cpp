@@ -9,6 +9,7 @@
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
 
+#include "frame/axes.h"
 #include "geometry/isosurface.h"
 #include "scene/data_source.h"
 #include "scene/field_reader.h"
@@ -133,25 +134,16 @@ ContextObject lattice(const scene::LatticeSettings& s, const std::string& label,
 }
 
 ContextObject box(const scene::BoxSettings& s, const scene::VectorField& data, double glyphSize) {
-  glm::vec3 lo(std::numeric_limits<float>::infinity());
-  glm::vec3 hi(-std::numeric_limits<float>::infinity());
-  if (data.grid) {
-    lo = glm::min(glm::vec3(data.grid->origin), gridUpper(*data.grid));
-    hi = glm::max(glm::vec3(data.grid->origin), gridUpper(*data.grid));
-  } else {
-    for (const glm::vec3& p : data.positions) {
-      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) continue;
-      lo = glm::min(lo, p);
-      hi = glm::max(hi, p);
-    }
-  }
+  const std::optional<std::array<glm::dvec3, 2>> bounds = dataBounds(data);
   ContextObject o;
   o.kind = ContextObject::Kind::Tubes;
   o.label = "context.box";
   o.color = linear(s.color);
   o.lit = s.texture == scene::ContextTexture::Diffuse;
   o.radius = static_cast<float>(s.radius * glyphSize);
-  if (!(lo.x <= hi.x)) return o;
+  if (!bounds) return o;
+  const glm::vec3 lo((*bounds)[0]);
+  const glm::vec3 hi((*bounds)[1]);
   const auto corner = [&](int c) {
     return glm::vec3(c & 1 ? hi.x : lo.x, c & 2 ? hi.y : lo.y, c & 4 ? hi.z : lo.z);
   };
@@ -382,6 +374,8 @@ std::vector<ContextObject> buildContext(const scene::Scene& resolved,
     out.push_back(lattice(c.lattices[i], "context.lattice[" + std::to_string(i) + "]", data, glyphs,
                           glyphSize));
   if (c.box.enabled) out.push_back(box(c.box, data, glyphSize));
+  if (const std::optional<AxesLayout> axes = axesLayoutFor(resolved, data))
+    for (ContextObject& o : axesObjects(*axes, c.axes, glyphSize)) out.push_back(std::move(o));
   for (std::size_t i = 0; i < c.slices.size(); ++i)
     out.push_back(slice(c.slices[i], "context.slice[" + std::to_string(i) + "]", data, glyphs));
   for (std::size_t i = 0; i < c.planes.size(); ++i)

@@ -35,4 +35,18 @@ std::optional<double> unitsPerInch(HaloUnits units) {
   return std::nullopt;
 }
 
+std::optional<double> unitsPerInch(TextUnits units) {
+  switch (units) {
+    case TextUnits::Millimetres:
+      return kMillimetresPerInch;
+    case TextUnits::Points:
+      return kPointsPerInch;
+    case TextUnits::Inches:
+      return 1.0;
+    case TextUnits::Pixels:
+      break;
+  }
+  return std::nullopt;
+}
+
 }  // namespace gt::scene

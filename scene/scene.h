@@ -535,12 +535,43 @@ struct BoxSettings {
   bool operator==(const BoxSettings&) const = default;
 };
 
+// [context.axes]: tick marks on the box edges that face the viewer, chosen for each frame's
+// camera, with labels drawn over the render (frame/axes.h gives the rule).
+// A text size: pixels of the image, or a length on the print (needs output.dpi).
+enum class TextUnits { Pixels, Millimetres, Points, Inches };
+// Units per inch of a physical text unit; nullopt for Pixels.
+std::optional<double> unitsPerInch(TextUnits units);
+struct AxesSettings {
+  bool enabled = false;
+  std::string xTitle = "x";
+  std::string yTitle = "y";
+  std::string zTitle = "z";
+  std::string xUnits;
+  std::string yUnits;
+  std::string zUnits;
+  double scale = 1.0;        // labels show world coordinates × scale
+  int tickCount = 5;         // ticks wanted per axis (niceTicks' target)
+  double tickLength = 0.02;  // a fraction of the box diagonal
+  double radius = 0.05;      // a fraction of the glyph size, as the box's
+  glm::dvec3 color{0.1, 0.1, 0.1};
+  ContextTexture texture = ContextTexture::Diffuse;
+  bool grid = false;
+  double gridRadius = 0.025;  // a fraction of the glyph size
+  glm::dvec3 gridColor{0.6, 0.6, 0.6};
+  double fontSize = 20.0;  // in fontUnits
+  TextUnits fontUnits = TextUnits::Pixels;
+  glm::dvec3 labelColor{0.1, 0.1, 0.1};  // sRGB
+
+  bool operator==(const AxesSettings&) const = default;
+};
+
 struct ContextSettings {
   std::vector<IsosurfaceSettings> isosurfaces;
   std::vector<LatticeSettings> lattices;
   std::vector<SliceSettings> slices;
   std::vector<PlaneSettings> planes;
   BoxSettings box;
+  AxesSettings axes;
 
   bool operator==(const ContextSettings&) const = default;
 };

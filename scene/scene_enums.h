@@ -122,6 +122,12 @@ inline constexpr std::array kAutoRangeNames{
     EnumName<AutoRange>{"frame", AutoRange::Frame},
     EnumName<AutoRange>{"series", AutoRange::Series},
 };
+inline constexpr std::array kTextUnitNames{
+    EnumName<TextUnits>{"pixels", TextUnits::Pixels},
+    EnumName<TextUnits>{"mm", TextUnits::Millimetres},
+    EnumName<TextUnits>{"pt", TextUnits::Points},
+    EnumName<TextUnits>{"in", TextUnits::Inches},
+};
 inline constexpr std::array kContextTextureNames{
     EnumName<ContextTexture>{"diffuse", ContextTexture::Diffuse},
     EnumName<ContextTexture>{"flat", ContextTexture::Flat},
@@ -193,6 +199,7 @@ static_assert(inEnumOrder(kScaleNames));
 static_assert(inEnumOrder(kOrientationNames));
 static_assert(inEnumOrder(kAutoRangeNames));
 static_assert(inEnumOrder(kContextTextureNames));
+static_assert(inEnumOrder(kTextUnitNames));
 static_assert(inEnumOrder(kLatticeKindNames));
 static_assert(inEnumOrder(kPlaneKindNames));
 static_assert(inEnumOrder(kCornerNames));
@@ -241,6 +248,9 @@ constexpr const auto& enumNames(HaloStyle) {
 }
 constexpr const auto& enumNames(HaloUnits) {
   return kHaloUnitNames;
+}
+constexpr const auto& enumNames(TextUnits) {
+  return kTextUnitNames;
 }
 constexpr const auto& enumNames(ArrowBase) {
   return kArrowBaseNames;

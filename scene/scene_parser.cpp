@@ -1553,6 +1553,9 @@ void readContext(TableReader r, ContextSettings& c, const fs::path& baseDir) {
   TableReader box = r.table(leafOf(boxSchema()));
   readRows(box, boxSchema(), c.box, baseDir);
   box.finish();
+  TableReader axes = r.table(leafOf(axesSchema()));
+  readRows(axes, axesSchema(), c.axes, baseDir);
+  axes.finish();
   r.finish();
 }
 
@@ -1630,6 +1633,13 @@ Scene readScene(TableReader r, const fs::path& baseDir) {
               allowed("units \"size\" or \"pixels\"; or give output.dpi or output.print"));
   }
   readContext(r.table("context"), s.context, baseDir);
+  if (unitsPerInch(s.context.axes.fontUnits) && !s.output.dpi) {
+    TableReader axes = r.table("context").table("axes");
+    axes.fail(axes.node("font_units"), axes.fullKey("font_units"),
+              quote(nameOf(kTextUnitNames, s.context.axes.fontUnits)) +
+                  " is a length on the print, and the print has no resolution",
+              allowed("font_units \"pixels\"; or give output.dpi or output.print"));
+  }
   readColorbar(r.table("colorbar"), s.colorbar, baseDir);
   if (s.glyphs.autoRange == AutoRange::Series && s.data.source == DataSourceKind::Quake) {
     TableReader g = r.table("glyphs");
@@ -1781,6 +1791,7 @@ toml::table writeContext(const ContextSettings& c) {
         if (pl.kind == PlaneKind::Fault) t.insert_or_assign("data", writeData(pl.data));
       });
   out.insert_or_assign(leafOf(boxSchema()), rowsOf(boxSchema(), c.box));
+  out.insert_or_assign(leafOf(axesSchema()), rowsOf(axesSchema(), c.axes));
   return out;
 }
 

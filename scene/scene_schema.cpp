@@ -1182,6 +1182,77 @@ const Section<BoxSettings>& boxSchema() {
   return s;
 }
 
+const Section<AxesSettings>& axesSchema() {
+  static const Section<AxesSettings> s{
+      .id = "context.axes",
+      .path = "context.axes",
+      .fields = {
+          field<&AxesSettings::enabled>({.name = "enabled",
+                                         .enabledWhenPresent = true,
+                                         .doc = "Whether the axes are drawn."}),
+          field<&AxesSettings::xTitle>(
+              {.name = "x_title", .allowed = "any text", .doc = "The x axis's title."}),
+          field<&AxesSettings::yTitle>(
+              {.name = "y_title", .allowed = "any text", .doc = "The y axis's title."}),
+          field<&AxesSettings::zTitle>(
+              {.name = "z_title", .allowed = "any text", .doc = "The z axis's title."}),
+          field<&AxesSettings::xUnits>({.name = "x_units",
+                                        .allowed = "any text, e.g. \"km\"",
+                                        .doc = "Shown in parentheses after the x title."}),
+          field<&AxesSettings::yUnits>({.name = "y_units",
+                                        .allowed = "any text",
+                                        .doc = "Shown in parentheses after the y title."}),
+          field<&AxesSettings::zUnits>({.name = "z_units",
+                                        .allowed = "any text",
+                                        .doc = "Shown in parentheses after the z title."}),
+          field<&AxesSettings::scale>(
+              {.name = "scale",
+               .range = kPositive,
+               .doc = "Labels show world coordinates × scale (0.001: metres labelled in km); "
+                      "ticks are 1-2-5 steps of the scaled values."}),
+          field<&AxesSettings::tickCount>({.name = "tick_count",
+                                           .integers = {2, 20},
+                                           .doc = "Ticks wanted per axis; the nearest count of "
+                                                  "1-2-5 steps inside the box is drawn."}),
+          field<&AxesSettings::tickLength>(
+              {.name = "tick_length",
+               .range = openClosed(0.0, 1.0),
+               .doc = "Tick length, as a fraction of the box diagonal."}),
+          field<&AxesSettings::radius>({.name = "radius",
+                                        .range = kPositive,
+                                        .doc = "Tick radius, as a fraction of `glyphs.size`."}),
+          field<&AxesSettings::color>({.name = "color",
+                                       .range = kUnitInterval,
+                                       .look = KeyLook::Color,
+                                       .doc = "Tick colour."}),
+          field<&AxesSettings::texture>(contextTextureKey()),
+          field<&AxesSettings::grid>(
+              {.name = "grid",
+               .doc = "Grid lines at the ticks on the three box faces that face away from the "
+                      "camera."}),
+          field<&AxesSettings::gridRadius>(
+              {.name = "grid_radius",
+               .range = kPositive,
+               .doc = "Grid line radius, as a fraction of `glyphs.size`."}),
+          field<&AxesSettings::gridColor>({.name = "grid_color",
+                                           .range = kUnitInterval,
+                                           .look = KeyLook::Color,
+                                           .doc = "Grid line colour."}),
+          field<&AxesSettings::fontSize>({.name = "font_size",
+                                          .range = openClosed(0.0, 1000.0),
+                                          .doc = "Label text size (em), in `font_units`."}),
+          field<&AxesSettings::fontUnits>(
+              {.name = "font_units",
+               .allowed = "`mm`, `pt` and `in` need `output.dpi` or `output.print`",
+               .doc = "Pixels of the image, or a length on the print (`pt` = 1/72 in)."}),
+          field<&AxesSettings::labelColor>({.name = "label_color",
+                                            .range = kUnitInterval,
+                                            .look = KeyLook::Color,
+                                            .doc = "Label and title colour, sRGB."}),
+      }};
+  return s;
+}
+
 const Section<ColorbarSettings>& colorbarSchema() {
   static const Section<ColorbarSettings> s{
       .id = "colorbar",
@@ -1638,6 +1709,7 @@ const std::vector<SectionDoc>& schemaDocs() {
     v.push_back(docOf(sliceSchema()));
     v.push_back(docOf(planeSchema()));
     v.push_back(docOf(boxSchema()));
+    v.push_back(docOf(axesSchema()));
     v.push_back(docOf(colorbarSchema()));
     v.push_back(docOf(lightingSchema()));
     v.push_back(docOf(aoSchema()));

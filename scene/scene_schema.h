@@ -271,6 +271,7 @@ const Section<LatticeSettings>& latticeSchema();
 const Section<SliceSettings>& sliceSchema();
 const Section<PlaneSettings>& planeSchema();
 const Section<BoxSettings>& boxSchema();
+const Section<AxesSettings>& axesSchema();
 const Section<ColorbarSettings>& colorbarSchema();
 const Section<LightingSettings>& lightingSchema();
 const Section<AmbientOcclusionSettings>& aoSchema();

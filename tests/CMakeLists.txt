@@ -46,6 +46,10 @@ gt_add_test(test_isosurface SOURCES test_isosurface.cpp LIBS gt_geometry)
 gt_add_test(test_lattice SOURCES test_lattice.cpp LIBS gt_geometry)
 gt_add_test(test_colorbar SOURCES test_colorbar.cpp LIBS gt_tracer OpenImageIO::OpenImageIO)
 gt_add_test(test_context SOURCES test_context.cpp LIBS gt_tracer)
+# Links Cairo itself: the label test reads the alpha of a label drawn alone.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(GT_TEST_CAIRO REQUIRED IMPORTED_TARGET cairo)
+gt_add_test(test_axes SOURCES test_axes.cpp LIBS gt_tracer PkgConfig::GT_TEST_CAIRO)
 gt_add_test(test_transparency SOURCES test_transparency.cpp LIBS gt_tracer)
 gt_add_test(test_context_render SOURCES test_context_render.cpp LIBS gt_tracer OpenImageIO::OpenImageIO)
 gt_add_test(test_preview SOURCES test_preview.cpp LIBS gt_preview gt_tracer)
@@ -68,11 +72,12 @@ add_test(NAME Install.RendersFromThePrefix
           -P ${CMAKE_CURRENT_SOURCE_DIR}/install_check.cmake)
 set_tests_properties(Install.RendersFromThePrefix PROPERTIES TIMEOUT 300)
 
-# docs/scene-format.md's and docs/data-sources.md's key tables are generated from the scene
-# schema; this fails when either disagrees with it (tools/scene_docs.cpp says how to update).
+# The key tables of docs/scene-format.md, docs/data-sources.md and docs/figures.md are generated
+# from the scene schema; this fails when one disagrees with it (tools/scene_docs.cpp says how to
+# update).
 add_test(NAME Docs.KeyTablesMatchTheSchema
   COMMAND scene_docs --check ${PROJECT_SOURCE_DIR}/docs/scene-format.md
-          ${PROJECT_SOURCE_DIR}/docs/data-sources.md)
+          ${PROJECT_SOURCE_DIR}/docs/data-sources.md ${PROJECT_SOURCE_DIR}/docs/figures.md)
 
 # The fuzzers' dictionary of scene keys (fuzz/scene.dict) is generated from the same schema.
 add_test(NAME Docs.FuzzDictionaryMatchesTheSchema

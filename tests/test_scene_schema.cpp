@@ -144,6 +144,7 @@ std::vector<std::pair<std::string, std::string>> needs(const std::string& fullKe
       {"glyphs.arrow.shaft_ratio", {{"glyphs.arrow", "head_radius_ratio = 1.0"}}},
       {"glyphs.arrow.head_radius_ratio", {{"glyphs.arrow", "shaft_ratio = 0.001"}}},
       {"glyphs.halo.units", {{"output", "dpi = 300"}}},
+      {"context.axes.font_units", {{"output", "dpi = 300"}}},
       {"glyphs.subsample.method=\"random\"", {{"glyphs.subsample", "count = 10"}}},
       {"glyphs.subsample.method=\"uniform\"", {{"glyphs.subsample", "fraction = 0.5"}}},
       {"glyphs.auto_range", {{"data", "source = \"npy\""}, {"data", "file = \"v.npy\""}}},
@@ -329,6 +330,8 @@ TEST(SceneSchema, EveryRowAndEnumValueRoundTrips) {
        std::function([](Scene& s) -> PlaneSettings& { return s.context.planes.at(0); }));
   walk(boxSchema(), Place{"context.box"},
        std::function([](Scene& s) -> BoxSettings& { return s.context.box; }));
+  walk(axesSchema(), Place{"context.axes"},
+       std::function([](Scene& s) -> AxesSettings& { return s.context.axes; }));
   walk(colorbarSchema(), Place{"colorbar"},
        std::function([](Scene& s) -> ColorbarSettings& { return s.colorbar; }));
   walk(lightingSchema(), Place{"lighting"},
@@ -386,6 +389,7 @@ TEST(SceneSchema, EachSectionTakesExactlyItsRows) {
   EXPECT_EQ(listedKeys(Place{"context.slice", true}), rowNames(sliceSchema()));
   EXPECT_EQ(listedKeys(Place{"context.plane", true}), rowNames(planeSchema()));
   EXPECT_EQ(listedKeys(Place{"context.box"}), rowNames(boxSchema()));
+  EXPECT_EQ(listedKeys(Place{"context.axes"}), rowNames(axesSchema()));
   EXPECT_EQ(listedKeys(Place{"colorbar"}), rowNames(colorbarSchema()));
   EXPECT_EQ(listedKeys(Place{"lighting"}), rowNames(lightingSchema()));
   EXPECT_EQ(listedKeys(Place{"lighting.ao"}), rowNames(aoSchema()));

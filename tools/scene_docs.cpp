@@ -1,7 +1,7 @@
 // scene_docs: writes, or checks, the key tables of the markdown docs from the scene schema
 // (scene/scene_schema.h), so each key's type, default, range and meaning is written once.
-//   scene_docs --write docs/scene-format.md docs/data-sources.md
-//   scene_docs --check docs/scene-format.md docs/data-sources.md   (the ctest)
+//   scene_docs --write docs/scene-format.md docs/data-sources.md docs/figures.md
+//   scene_docs --check docs/scene-format.md docs/data-sources.md docs/figures.md   (the ctest)
 // --check exits 1 when a table differs from the schema, a marker names no section, or a section
 // appears in none of the files, and prints what to run.
 //   scene_docs --write-dict fuzz/scene.dict | --check-dict fuzz/scene.dict
@@ -110,7 +110,8 @@ int main(int argc, char** argv) {
         stale = true;
       }
     if (stale && mode == "--check")
-      std::cerr << "run: build/bin/scene_docs --write docs/scene-format.md docs/data-sources.md\n";
+      std::cerr << "run: build/bin/scene_docs --write docs/scene-format.md docs/data-sources.md "
+                   "docs/figures.md\n";
     return stale && mode == "--check" ? 1 : 0;
   } catch (const std::exception& e) {
     std::cerr << "scene_docs: " << e.what() << "\n";

@@ -16,6 +16,7 @@
 #include "scene/data_files.h"
 #include "scene/data_source.h"
 #include "scene/scene_parser.h"
+#include "tracer/axis_labels.h"
 #include "tracer/camera.h"
 #include "tracer/embree_scene.h"
 #include "tracer/pixel_filter.h"
@@ -63,6 +64,7 @@ std::string colorbarSvgFor(const frame::PreparedFrame& frame) {
 struct FrameRenderer::Parts {
   Parts(const frame::PreparedFrame& frame, const RenderControl& control)
       : legend(legendFor(frame.resolved)),
+        axisLabels(axisLabelRaster(frame)),
         embree(frame.glyphs, frame::geometryParamsFor(frame.resolved), control.threads,
                frame.context),
         camera(frame.resolved.camera, frame.resolved.output.width, frame.resolved.output.height),
@@ -93,6 +95,7 @@ struct FrameRenderer::Parts {
 
   // Legend first: a bad font fails before the BVH is built, not after.
   std::optional<annotate::ColorbarRaster> legend;
+  std::optional<annotate::ColorbarRaster> axisLabels;  // [context.axes], over the legend's sink
   EmbreeScene embree;
   Camera camera;
   Sampler sampler;
@@ -100,12 +103,18 @@ struct FrameRenderer::Parts {
   PixelFilter filter;
   Renderer renderer;
   std::unique_ptr<ColorbarSink> legendSink;
+  std::unique_ptr<ColorbarSink> axisLabelSink;
+  std::vector<std::string> warnings;
   int tileSize = 0;
 };
 
 FrameRenderer::FrameRenderer(const frame::PreparedFrame& frame, const RenderControl& control)
     : parts_(std::make_unique<Parts>(frame, control)) {
   parts_->tileSize = control.tileSize.value_or(frame.resolved.output.tileSize);
+  for (const auto* raster : {&parts_->legend, &parts_->axisLabels})
+    if (*raster)
+      parts_->warnings.insert(parts_->warnings.end(), (*raster)->warnings.begin(),
+                              (*raster)->warnings.end());
 }
 FrameRenderer::~FrameRenderer() = default;
 const Renderer& FrameRenderer::renderer() const {
@@ -118,13 +127,19 @@ int FrameRenderer::tileSize() const {
   return parts_->tileSize;
 }
 const std::vector<std::string>& FrameRenderer::warnings() const {
-  static const std::vector<std::string> none;
-  return parts_->legend ? parts_->legend->warnings : none;
+  return parts_->warnings;
 }
 TileSink& FrameRenderer::sinkFor(TileSink& next) {
-  if (!parts_->legend) return next;
-  parts_->legendSink = std::make_unique<ColorbarSink>(next, *parts_->legend);
-  return *parts_->legendSink;
+  TileSink* sink = &next;
+  if (parts_->legend) {
+    parts_->legendSink = std::make_unique<ColorbarSink>(*sink, *parts_->legend);
+    sink = parts_->legendSink.get();
+  }
+  if (parts_->axisLabels) {
+    parts_->axisLabelSink = std::make_unique<ColorbarSink>(*sink, *parts_->axisLabels);
+    sink = parts_->axisLabelSink.get();
+  }
+  return *sink;
 }
 
 OutputOptions outputOptionsFor(const scene::Scene& resolved, int tileSize) {
