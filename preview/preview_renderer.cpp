@@ -12,6 +12,7 @@
 #include <glm/gtc/type_ptr.hpp>
 #include <glm/trigonometric.hpp>
 
+#include "frame/axes.h"
 #include "geometry/arrow.h"
 #include "geometry/triglyph.h"
 #include "materials/colormap.h"
@@ -179,6 +180,31 @@ float boundingRadius(const frame::GlyphGeometryParams& p, float size, float magn
       break;
   }
   return size;
+}
+
+std::vector<annotate::AxisLabel> previewAxisLabels(const frame::PreparedFrame& frame,
+                                                   const scene::Scene& displayed, int width,
+                                                   int height, double* fontPixels) {
+  if (!frame.data || width < 1 || height < 1) return {};
+  const std::optional<frame::AxesLayout> layout = frame::axesLayoutFor(displayed, *frame.data);
+  if (!layout) return {};
+  const PreviewView v =
+      viewFor(displayed, width, height, glm::vec3(layout->lo), glm::vec3(layout->hi));
+  const double aspect = static_cast<double>(width) / static_cast<double>(height);
+  // tracer::Camera::project's arithmetic in the preview's camera frame.
+  const frame::Projector project = [&](const glm::dvec3& p) -> std::optional<glm::dvec2> {
+    const glm::dvec3 d = p - glm::dvec3(v.eye);
+    const double z = glm::dot(d, glm::dvec3(v.forward));
+    if (!v.orthographic && !(z > 0.0)) return std::nullopt;
+    const double scale = v.halfHeight * (v.orthographic ? 1.0 : z);
+    const double x = glm::dot(d, glm::dvec3(v.right)) / (scale * aspect);
+    const double y = glm::dot(d, glm::dvec3(v.up)) / scale;
+    return glm::dvec2((x + 1.0) * 0.5 * width, (1.0 - y) * 0.5 * height);
+  };
+  const double font = frame::axisFontPixels(displayed) * static_cast<double>(height) /
+                      static_cast<double>(displayed.output.height);
+  if (fontPixels != nullptr) *fontPixels = font;
+  return frame::axisLabels(*layout, project, font);
 }
 
 PreviewView viewFor(const scene::Scene& resolved, int width, int height, const glm::vec3& lower,

@@ -25,6 +25,7 @@
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
 
+#include "annotate/axis_labels.h"
 #include "frame/glyph_geometry.h"
 #include "frame/prepared_frame.h"
 #include "frame/shading.h"
@@ -64,6 +65,13 @@ void setDepthCueUniforms(const GlProgram& program, const scene::DepthCueSettings
 // precision), never cutting into them.
 PreviewView viewFor(const scene::Scene& resolved, int width, int height, const glm::vec3& lower,
                     const glm::vec3& upper);
+
+// The labels of [context.axes] on a width × height view of `frame` seen with `displayed`'s
+// camera (the tracer's projection, through viewFor's camera frame), their font scaled from the
+// output's height to the view's. The window draws them with ImGui; empty when the axes are off.
+std::vector<annotate::AxisLabel> previewAxisLabels(const frame::PreparedFrame& frame,
+                                                   const scene::Scene& displayed, int width,
+                                                   int height, double* fontPixels = nullptr);
 
 struct PreviewImage {
   int width = 0, height = 0;

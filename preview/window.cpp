@@ -11,6 +11,7 @@
 #include <imgui.h>
 
 #include <algorithm>
+#include <cfloat>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -18,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include <glm/common.hpp>
 #include <glm/vec3.hpp>
 
 #include "materials/colormap.h"
@@ -417,7 +419,40 @@ void Window::drawOverlays() {
   std::string preview = "preview";
   if (preparer_->busy()) preview += " (preparing ...)";
   label(previewRect_, preview);
+  drawAxisLabels();
   if (!renderRect_.empty()) label(renderRect_, renderSummary_ + " (tracer)");
+}
+
+void Window::drawAxisLabels() {
+  // Over the GL preview, in ImGui's own font (ASCII: the minus sign is drawn as '-').
+  double fontPixels = 0.0;
+  const std::vector<annotate::AxisLabel> labels =
+      previewAxisLabels(*frame_, displayed_, previewRect_.w, previewRect_.h, &fontPixels);
+  if (labels.empty()) return;
+  ImDrawList* list = ImGui::GetForegroundDrawList();
+  ImFont* font = ImGui::GetFont();
+  const float size = std::max(6.0f, static_cast<float>(fontPixels / pixelScaleY_));
+  const glm::vec3 c = glm::clamp(glm::vec3(displayed_.context.axes.labelColor), 0.0f, 1.0f);
+  const ImU32 colour =
+      IM_COL32(static_cast<int>(c.r * 255.0f + 0.5f), static_cast<int>(c.g * 255.0f + 0.5f),
+               static_cast<int>(c.b * 255.0f + 0.5f), 255);
+  for (annotate::AxisLabel l : labels) {
+    std::string text;
+    for (std::size_t i = 0; i < l.text.size(); ++i) {
+      if (l.text.compare(i, 3, "\xE2\x88\x92") == 0) {
+        text += '-';
+        i += 2;
+      } else {
+        text += l.text[i];
+      }
+    }
+    l.pixel = {(previewRect_.x + l.pixel.x) / pixelScaleX_,
+               (previewRect_.y + l.pixel.y) / pixelScaleY_};
+    const ImVec2 extent = font->CalcTextSizeA(size, FLT_MAX, 0.0f, text.c_str());
+    const glm::dvec2 pen = annotate::labelPen(l, 0.0, 0.0, extent.x, extent.y);
+    list->AddText(font, size, ImVec2(static_cast<float>(pen.x), static_cast<float>(pen.y)), colour,
+                  text.c_str());
+  }
 }
 
 void Window::run() {

@@ -133,6 +133,7 @@ class Window {
   // Each frame.
   void runAction(Action action);
   void layout();
+  void drawAxisLabels();  // [context.axes] labels over the preview (ImGui)
   void drawPanels();
   void drawHelp();
   void drawOverlays();

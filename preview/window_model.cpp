@@ -64,9 +64,11 @@ bool explicitFor(const scene::CameraSettings& c) {
 
 // A camera edit the prepared frame cannot follow by a redraw: a default appearing or going
 // (framed on the data again), fog (each glyph's opacity depends on its distance to the eye), or
-// attenuation whose range is fitted to the eye.
+// attenuation whose range is fitted to the eye, or axes (their edges are chosen for the camera,
+// frame/axes.h, when the frame's context objects are built).
 bool cameraNeedsPrepare(const scene::Scene& before, const scene::Scene& after) {
   if (before.camera == after.camera) return false;
+  if (after.context.axes.enabled) return true;
   const scene::CameraSettings &a = before.camera, &b = after.camera;
   if (a.position.has_value() != b.position.has_value() ||
       a.lookAt.has_value() != b.lookAt.has_value() || !explicitFor(b))

@@ -414,6 +414,10 @@ void Window::contextPanel(scene::Scene& s) {
                      ? std::initializer_list<std::string_view>{}
                      : std::initializer_list<std::string_view>{"radius", "color", "texture"});
   ImGui::PopID();
+  ImGui::TextUnformatted("axes");
+  ImGui::PushID("axes");
+  sectionWidgets(scene::axesSchema(), c.axes, displayed_.context.axes);
+  ImGui::PopID();
   if (c.isosurfaces.empty() && c.lattices.empty() && c.slices.empty() && c.planes.empty())
     ImGui::TextDisabled("the scene has no [[context.*]] objects");
   if (visibilityChanged) requestPrepare();

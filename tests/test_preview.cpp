@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iterator>
 #include <limits>
 #include <memory>
@@ -34,6 +35,8 @@
 #include "preview/image_metrics.h"
 #include "preview/preview_renderer.h"
 #include "scene/depth_cue.h"
+#include "scene/scene_parser.h"
+#include "tracer/axis_labels.h"
 #include "tracer/camera.h"
 #include "tracer/embree_scene.h"
 #include "tracer/pipeline.h"
@@ -241,6 +244,32 @@ bool nearJump(materials::TextureKind kind, const materials::TextureParams& tp, c
       if (near(x, tp.rings.intervals[i].lo) || near(x, tp.rings.intervals[i].hi)) return true;
   }
   return false;
+}
+
+// The preview's axis labels are the tracer's at the same size, and scale with the view.
+TEST(Preview, AxisLabelsMatchTheTracers) {
+  scene::Scene s = scene::loadScene(std::filesystem::path(GT_EXAMPLES_DIR) / "basin.toml");
+  s.output.width = 480;
+  s.output.height = 270;
+  s.context.axes.enabled = true;
+  s.context.axes.xUnits = "m";
+  const frame::PreparedFrame frame = frame::prepareFrame(s);
+  const std::vector<annotate::AxisLabel> traced = tracer::axisLabelsFor(frame);
+  ASSERT_GE(traced.size(), 9u);  // three axes, at least two ticks and a title each
+  const std::vector<annotate::AxisLabel> same = previewAxisLabels(frame, frame.resolved, 480, 270);
+  const std::vector<annotate::AxisLabel> half = previewAxisLabels(frame, frame.resolved, 240, 135);
+  ASSERT_EQ(same.size(), traced.size());
+  ASSERT_EQ(half.size(), traced.size());
+  for (std::size_t i = 0; i < traced.size(); ++i) {
+    EXPECT_EQ(same[i].text, traced[i].text);
+    EXPECT_EQ(same[i].title, traced[i].title);
+    EXPECT_NEAR(same[i].pixel.x, traced[i].pixel.x, 0.05) << traced[i].text;
+    EXPECT_NEAR(same[i].pixel.y, traced[i].pixel.y, 0.05) << traced[i].text;
+    EXPECT_NEAR(glm::dot(same[i].anchorDirection, traced[i].anchorDirection), 1.0, 1e-6);
+    // Half the view, half the offsets (the font scales with it).
+    EXPECT_NEAR(half[i].pixel.x, 0.5 * traced[i].pixel.x, 0.05) << traced[i].text;
+    EXPECT_NEAR(half[i].pixel.y, 0.5 * traced[i].pixel.y, 0.05) << traced[i].text;
+  }
 }
 
 TEST(Preview, TexturesMatchTheirCppTwins) {

@@ -169,6 +169,11 @@ TEST(WindowEdits, CameraAndLightingRedrawOthersPrepare) {
   scene::Scene fogged = b;
   orbit(fogged.camera, 10.0, 0.0);  // fog fades by distance to the eye
   EXPECT_EQ(classifyEdit(b, fogged), EditKind::Prepare);
+  b = a;
+  b.context.axes.enabled = true;
+  scene::Scene turned = b;
+  orbit(turned.camera, 10.0, 0.0);  // the axes' edges are chosen for the camera
+  EXPECT_EQ(classifyEdit(b, turned), EditKind::Prepare);
   scene::Scene framed;  // camera framed on the data: making it explicit resolves nothing new,
   b = framed;           // but going back to the default does
   b.camera = explicitPerspective();
