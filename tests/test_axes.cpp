@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <random>
 #include <string>
@@ -527,6 +528,29 @@ TEST(AxesRender, TicksChangeOnlyPixelsNearTheBoxEdgesAndLabelsInkNearTheirAnchor
     EXPECT_GT(glm::dot(sum / double(count), l.anchorDirection), 0.0) << l.text;
   }
   EXPECT_GE(checked, 4);
+}
+
+// Ticks, grid and labels keep the brief's promise: the same bits for any thread count or tile.
+TEST(AxesRender, TheImageIsTheSameForAnyThreadCountAndTileSize) {
+  scene::Scene s = smallBasin(true);
+  s.context.axes.grid = true;
+  const frame::PreparedFrame frame = frame::prepareFrame(s);
+  std::vector<glm::vec4> first;
+  for (const auto& [threads, tile] : {std::pair{1, 16}, std::pair{2, 7}}) {
+    tracer::RenderControl control;
+    control.threads = threads;
+    control.tileSize = tile;
+    const tracer::RenderResult r = tracer::renderFrame(frame, control);
+    std::vector<glm::vec4> rgba;
+    for (int y = 0; y < 180; ++y)
+      for (int x = 0; x < 320; ++x) rgba.push_back(r.film->at(x, y).rgba);
+    if (first.empty()) {
+      first = rgba;
+      continue;
+    }
+    for (std::size_t p = 0; p < rgba.size(); ++p)
+      ASSERT_EQ(std::memcmp(&rgba[p], &first[p], sizeof(glm::vec4)), 0) << "pixel " << p;
+  }
 }
 
 TEST(AxesScene, PhysicalFontUnitsNeedADpiAndTheKeysRoundTrip) {
