@@ -39,10 +39,10 @@ glm::dvec2 roundedPen(TextSetter& text, const AxisLabel& label, TextInk* inkOut 
 
 }  // namespace
 
-void drawAxisLabels(cairo_t* cr, const std::vector<AxisLabel>& labels,
-                    const AxisLabelStyle& style) {
-  if (labels.empty()) return;
-  TextSetter text(style.font, style.fontPixels);
+namespace {
+
+void drawWith(TextSetter& text, cairo_t* cr, const std::vector<AxisLabel>& labels,
+              const AxisLabelStyle& style) {
   cairo_set_source_rgb(cr, style.color.r, style.color.g, style.color.b);
   for (const AxisLabel& label : labels) {
     const glm::dvec2 pen = roundedPen(text, label);
@@ -50,44 +50,25 @@ void drawAxisLabels(cairo_t* cr, const std::vector<AxisLabel>& labels,
   }
 }
 
-ColorbarRaster rasterizeAxisLabels(const std::vector<AxisLabel>& labels,
-                                   const AxisLabelStyle& style, int width, int height) {
+// One label over its own ink box (one pixel wider for antialiasing), clipped to the image.
+ColorbarRaster rasterizeOne(TextSetter& text, const AxisLabel& label, const AxisLabelStyle& style,
+                            int width, int height) {
   ColorbarRaster raster;
-  if (labels.empty()) return raster;
-  // The union of the ink boxes, one pixel wider for antialiasing, clipped to the image.
-  TextSetter text(style.font, style.fontPixels);
-  double x0 = width, y0 = height, x1 = 0.0, y1 = 0.0;
-  for (const AxisLabel& label : labels) {
-    TextInk ink;
-    const glm::dvec2 pen = roundedPen(text, label, &ink);
-    if (ink.empty()) continue;
-    x0 = std::min(x0, pen.x + ink.x0 - 1.0);
-    y0 = std::min(y0, pen.y + ink.y0 - 1.0);
-    x1 = std::max(x1, pen.x + ink.x1 + 1.0);
-    y1 = std::max(y1, pen.y + ink.y1 + 1.0);
-  }
-  if (text.missingGlyphs())
-    raster.warnings.push_back("context.axes: the font " + text.family() +
-                              " lacks some characters of the labels; they are drawn as boxes");
-  const PixelRect rect{std::max(0, static_cast<int>(std::floor(x0))),
-                       std::max(0, static_cast<int>(std::floor(y0))),
-                       std::min(width, static_cast<int>(std::ceil(x1))),
-                       std::min(height, static_cast<int>(std::ceil(y1)))};
+  TextInk ink;
+  const glm::dvec2 pen = roundedPen(text, label, &ink);
+  if (ink.empty()) return raster;
+  const PixelRect rect{std::max(0, static_cast<int>(std::floor(pen.x + ink.x0 - 1.0))),
+                       std::max(0, static_cast<int>(std::floor(pen.y + ink.y0 - 1.0))),
+                       std::min(width, static_cast<int>(std::ceil(pen.x + ink.x1 + 1.0))),
+                       std::min(height, static_cast<int>(std::ceil(pen.y + ink.y1 + 1.0)))};
   if (rect.width() <= 0 || rect.height() <= 0) return raster;
   raster.rect = rect;
   raster.rgba.assign(static_cast<std::size_t>(rect.area()), glm::vec4(0.0f));
-
   cairo_surface_t* surface =
       cairo_image_surface_create(CAIRO_FORMAT_ARGB32, rect.width(), rect.height());
   cairo_t* cr = cairo_create(surface);
   cairo_translate(cr, -rect.x0, -rect.y0);
-  try {
-    drawAxisLabels(cr, labels, style);
-  } catch (...) {
-    cairo_destroy(cr);
-    cairo_surface_destroy(surface);
-    throw;
-  }
+  drawWith(text, cr, {label}, style);
   const cairo_status_t status = cairo_status(cr);
   cairo_destroy(cr);
   cairo_surface_flush(surface);
@@ -117,6 +98,30 @@ ColorbarRaster rasterizeAxisLabels(const std::vector<AxisLabel>& labels,
   }
   cairo_surface_destroy(surface);
   return raster;
+}
+
+}  // namespace
+
+void drawAxisLabels(cairo_t* cr, const std::vector<AxisLabel>& labels,
+                    const AxisLabelStyle& style) {
+  if (labels.empty()) return;
+  TextSetter text(style.font, style.fontPixels);
+  drawWith(text, cr, labels, style);
+}
+
+AxisLabelRasters rasterizeAxisLabels(const std::vector<AxisLabel>& labels,
+                                     const AxisLabelStyle& style, int width, int height) {
+  AxisLabelRasters out;
+  if (labels.empty()) return out;
+  TextSetter text(style.font, style.fontPixels);
+  for (const AxisLabel& label : labels) {
+    ColorbarRaster r = rasterizeOne(text, label, style, width, height);
+    if (!r.empty()) out.labels.push_back(std::move(r));
+  }
+  if (text.missingGlyphs())
+    out.warnings.push_back("context.axes: the font " + text.family() +
+                           " lacks some characters of the labels; they are drawn as boxes");
+  return out;
 }
 
 }  // namespace gt::annotate

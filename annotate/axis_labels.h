@@ -14,7 +14,7 @@
 //
 //   cairo_t* cr = ...;                          // any Cairo surface, pixels as user units
 //   drawAxisLabels(cr, labels, style);          // one entry of a future overlay list
-//   ColorbarRaster r = rasterizeAxisLabels(labels, style, width, height);  // for the film
+//   AxisLabelRasters r = rasterizeAxisLabels(labels, style, width, height);  // for the film
 #pragma once
 
 #include <string>
@@ -49,10 +49,13 @@ glm::dvec2 labelPen(const AxisLabel& label, double inkX0, double inkY0, double i
 // a font that cannot be loaded.
 void drawAxisLabels(cairo_t* cr, const std::vector<AxisLabel>& labels, const AxisLabelStyle& style);
 
-// The labels as a linear, premultiplied raster over the part of a width × height image their
-// ink covers (empty when there is none), ready for tracer::ColorbarSink; its warnings name
-// characters the font lacks.
-ColorbarRaster rasterizeAxisLabels(const std::vector<AxisLabel>& labels,
-                                   const AxisLabelStyle& style, int width, int height);
+// The labels as linear, premultiplied rasters, one over each label's ink box (a wall print's
+// labels cost their own pixels, never the whole image's), ready for tracer::AxisLabelSink.
+struct AxisLabelRasters {
+  std::vector<ColorbarRaster> labels;  // those with ink inside the image, in label order
+  std::vector<std::string> warnings;   // characters the font lacks
+};
+AxisLabelRasters rasterizeAxisLabels(const std::vector<AxisLabel>& labels,
+                                     const AxisLabelStyle& style, int width, int height);
 
 }  // namespace gt::annotate

@@ -528,6 +528,11 @@ TEST(AxesRender, TicksChangeOnlyPixelsNearTheBoxEdgesAndLabelsInkNearTheirAnchor
     EXPECT_GT(glm::dot(sum / double(count), l.anchorDirection), 0.0) << l.text;
   }
   EXPECT_GE(checked, 4);
+  // Each label's raster covers its own ink only: a wall print's labels cost what they cover.
+  const std::optional<annotate::AxisLabelRasters> rasters = tracer::axisLabelRasters(on);
+  ASSERT_TRUE(rasters);
+  EXPECT_EQ(rasters->labels.size(), labels.size());  // every label has ink inside the image
+  for (const annotate::ColorbarRaster& r : rasters->labels) EXPECT_LE(r.rect.height(), 2 * font);
 }
 
 // Ticks, grid and labels keep the brief's promise: the same bits for any thread count or tile.

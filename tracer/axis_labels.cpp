@@ -1,8 +1,11 @@
 #include "tracer/axis_labels.h"
 
+#include <algorithm>
+
 #include "frame/axes.h"
 #include "materials/colormap.h"
 #include "tracer/camera.h"
+#include "tracer/colorbar.h"
 
 namespace gt::tracer {
 
@@ -20,17 +23,32 @@ std::vector<annotate::AxisLabel> axisLabelsFor(const frame::PreparedFrame& frame
   return frame::axisLabels(*layout, project, frame::axisFontPixels(s));
 }
 
-std::optional<annotate::ColorbarRaster> axisLabelRaster(const frame::PreparedFrame& frame) {
+std::optional<annotate::AxisLabelRasters> axisLabelRasters(const frame::PreparedFrame& frame) {
   const std::vector<annotate::AxisLabel> labels = axisLabelsFor(frame);
   if (labels.empty()) return std::nullopt;
   const scene::Scene& s = frame.resolved;
   annotate::AxisLabelStyle style;
   style.fontPixels = frame::axisFontPixels(s);
   style.color = glm::vec3(s.context.axes.labelColor);
-  annotate::ColorbarRaster raster =
+  annotate::AxisLabelRasters rasters =
       annotate::rasterizeAxisLabels(labels, style, s.output.width, s.output.height);
-  if (raster.empty() && raster.warnings.empty()) return std::nullopt;
-  return raster;
+  if (rasters.labels.empty() && rasters.warnings.empty()) return std::nullopt;
+  return rasters;
+}
+
+void AxisLabelSink::consume(const TileBuffer& tile) {
+  const auto overlaps = [&](const annotate::PixelRect& r) {
+    return r.x0 < tile.rect.x1 && tile.rect.x0 < r.x1 && r.y0 < tile.rect.y1 && tile.rect.y0 < r.y1;
+  };
+  if (std::none_of(rasters_.labels.begin(), rasters_.labels.end(),
+                   [&](const annotate::ColorbarRaster& r) { return overlaps(r.rect); })) {
+    next_.consume(tile);
+    return;
+  }
+  TileBuffer copy = tile;
+  for (const annotate::ColorbarRaster& r : rasters_.labels)
+    if (overlaps(r.rect)) compositeColorbar(r, copy);
+  next_.consume(copy);
 }
 
 }  // namespace gt::tracer

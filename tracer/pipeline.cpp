@@ -64,7 +64,7 @@ std::string colorbarSvgFor(const frame::PreparedFrame& frame) {
 struct FrameRenderer::Parts {
   Parts(const frame::PreparedFrame& frame, const RenderControl& control)
       : legend(legendFor(frame.resolved)),
-        axisLabels(axisLabelRaster(frame)),
+        axisLabels(axisLabelRasters(frame)),
         embree(frame.glyphs, frame::geometryParamsFor(frame.resolved), control.threads,
                frame.context),
         camera(frame.resolved.camera, frame.resolved.output.width, frame.resolved.output.height),
@@ -95,7 +95,7 @@ struct FrameRenderer::Parts {
 
   // Legend first: a bad font fails before the BVH is built, not after.
   std::optional<annotate::ColorbarRaster> legend;
-  std::optional<annotate::ColorbarRaster> axisLabels;  // [context.axes], over the legend's sink
+  std::optional<annotate::AxisLabelRasters> axisLabels;  // [context.axes], after the legend
   EmbreeScene embree;
   Camera camera;
   Sampler sampler;
@@ -103,7 +103,7 @@ struct FrameRenderer::Parts {
   PixelFilter filter;
   Renderer renderer;
   std::unique_ptr<ColorbarSink> legendSink;
-  std::unique_ptr<ColorbarSink> axisLabelSink;
+  std::unique_ptr<AxisLabelSink> axisLabelSink;
   std::vector<std::string> warnings;
   int tileSize = 0;
 };
@@ -111,10 +111,10 @@ struct FrameRenderer::Parts {
 FrameRenderer::FrameRenderer(const frame::PreparedFrame& frame, const RenderControl& control)
     : parts_(std::make_unique<Parts>(frame, control)) {
   parts_->tileSize = control.tileSize.value_or(frame.resolved.output.tileSize);
-  for (const auto* raster : {&parts_->legend, &parts_->axisLabels})
-    if (*raster)
-      parts_->warnings.insert(parts_->warnings.end(), (*raster)->warnings.begin(),
-                              (*raster)->warnings.end());
+  if (parts_->legend) parts_->warnings = parts_->legend->warnings;
+  if (parts_->axisLabels)
+    parts_->warnings.insert(parts_->warnings.end(), parts_->axisLabels->warnings.begin(),
+                            parts_->axisLabels->warnings.end());
 }
 FrameRenderer::~FrameRenderer() = default;
 const Renderer& FrameRenderer::renderer() const {
@@ -136,7 +136,7 @@ TileSink& FrameRenderer::sinkFor(TileSink& next) {
     sink = parts_->legendSink.get();
   }
   if (parts_->axisLabels) {
-    parts_->axisLabelSink = std::make_unique<ColorbarSink>(*sink, *parts_->axisLabels);
+    parts_->axisLabelSink = std::make_unique<AxisLabelSink>(*sink, *parts_->axisLabels);
     sink = parts_->axisLabelSink.get();
   }
   return *sink;
