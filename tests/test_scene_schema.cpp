@@ -37,9 +37,9 @@ struct Document {
 
 // Where a section lives in a file and what else the file needs for its keys to be valid.
 struct Place {
-  std::string table;                                         // "" for the top level
-  bool array = false;                                        // [[table]]
-  std::vector<std::pair<std::string, std::string>> context;  // (table, line) always present
+  std::string table;                                              // "" for the top level
+  bool array = false;                                             // [[table]]
+  std::vector<std::pair<std::string, std::string>> context = {};  // (table, line) always present
 };
 
 // Numbers inside the row's range, and each closed end.
