@@ -4,6 +4,7 @@ add_library(gt_scene STATIC
   tick_format.cpp
   scene_parser.cpp
   scene_schema.cpp
+  label_text.cpp
   scene_file_edit.cpp
   data_source.cpp
   file_series.cpp
@@ -45,11 +46,11 @@ target_link_libraries(gt_scene PRIVATE pugixml::pugixml ZLIB::ZLIB PkgConfig::GT
 pkg_check_modules(GT_HDF5 REQUIRED IMPORTED_TARGET hdf5-serial)
 target_link_libraries(gt_scene PRIVATE PkgConfig::GT_HDF5)
 
-# toml++ is used header-only in the two files that include it (the parser and the in-place
-# editor of scene files), so that floats are written with std::to_chars (shortest round-trip
+# toml++ is used header-only in the three files that include it (the parser, the in-place
+# editor of scene files and the label templates' scene-key lookup), so that floats are written with std::to_chars (shortest round-trip
 # form: 0.35, not 0.34999999999999998). Debian's compiled libtomlplusplus is built without
 # TOML_FLOAT_CHARCONV, which GCC 12 supports.
 target_include_directories(gt_scene PRIVATE
   $<TARGET_PROPERTY:tomlplusplus::tomlplusplus,INTERFACE_INCLUDE_DIRECTORIES>)
-set_source_files_properties(scene_parser.cpp scene_file_edit.cpp PROPERTIES
+set_source_files_properties(scene_parser.cpp scene_file_edit.cpp label_text.cpp PROPERTIES
   COMPILE_DEFINITIONS "TOML_HEADER_ONLY=1;TOML_FLOAT_CHARCONV=1;TOML_INT_CHARCONV=1")

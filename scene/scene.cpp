@@ -35,4 +35,18 @@ std::optional<double> unitsPerInch(HaloUnits units) {
   return std::nullopt;
 }
 
+std::optional<double> unitsPerInch(LengthUnits units) {
+  switch (units) {
+    case LengthUnits::Millimetres:
+      return kMillimetresPerInch;
+    case LengthUnits::Points:
+      return kPointsPerInch;
+    case LengthUnits::Inches:
+      return 1.0;
+    case LengthUnits::Pixels:
+      break;
+  }
+  return std::nullopt;
+}
+
 }  // namespace gt::scene

@@ -564,6 +564,71 @@ struct ColorbarSettings {
   bool operator==(const ColorbarSettings&) const = default;
 };
 
+// [annotate]: text, scale bars and an orientation mark drawn over the render, after it, like the
+// colorbar (annotate/overlay.h draws them; docs/figures.md documents the keys).
+// Every size of an annotation table is in its `units`: pixels of the image, or a length on the
+// print (mm, pt, in), which needs output.dpi or output.print (the halo's rule; the parser checks).
+enum class LengthUnits { Pixels, Millimetres, Points, Inches };
+// Units per inch of a physical unit; nullopt for Pixels.
+std::optional<double> unitsPerInch(LengthUnits units);
+
+// [[annotate.text]]: a label at an image corner, or at a 3-D point (`at`).
+struct TextLabelSettings {
+  std::string text;  // required; placeholders {time:.2f}, {timestep}, ... (scene/label_text.h)
+  Corner corner = Corner::TopLeft;  // where it sits when `at` is unset
+  std::optional<glm::dvec3> at;     // a world point: the label sits at its projection
+  bool leader = false;              // a line from the label to the projected point (needs at)
+  glm::dvec2 offset{0.0, 0.0};      // label from the projected point: x right, y up, in units
+  double size = 16.0;               // font size (em) in units
+  double margin = 12.0;             // image edge to a corner label, in units
+  glm::dvec3 color{0.1, 0.1, 0.1};  // sRGB of the text and leader
+  bool background = false;          // a translucent white box behind the text
+  LengthUnits units = LengthUnits::Pixels;
+
+  bool operator==(const TextLabelSettings&) const = default;
+};
+
+// [[annotate.scalebar]]: a bar `length` world units long with its label.
+struct ScalebarSettings {
+  double length = 1.0;             // world units
+  std::string label = "{length}";  // placeholders as for text, plus {length}
+  Corner corner = Corner::BottomLeft;
+  std::optional<glm::dvec3> at;  // perspective: the bar is to scale at this point's depth
+  double thickness = 4.0;        // in units
+  double size = 14.0;            // label font size in units
+  double margin = 12.0;          // image edge to the bar, in units
+  glm::dvec3 color{0.1, 0.1, 0.1};
+  bool background = false;
+  LengthUnits units = LengthUnits::Pixels;
+
+  bool operator==(const ScalebarSettings&) const = default;
+};
+
+// [annotate.orientation]: an x/y/z triad or a north arrow in a corner, turning with the camera.
+enum class OrientationStyle { Triad, North };
+struct OrientationSettings {
+  bool enabled = false;
+  OrientationStyle style = OrientationStyle::Triad;
+  Corner corner = Corner::BottomRight;
+  double size = 60.0;               // arrow length in units; labels are kOrientationLabelSize of it
+  glm::dvec3 north{0.0, 1.0, 0.0};  // north arrow: the world direction it shows
+  double margin = 12.0;
+  glm::dvec3 color{0.1, 0.1, 0.1};
+  LengthUnits units = LengthUnits::Pixels;
+
+  bool operator==(const OrientationSettings&) const = default;
+};
+// Font size of the triad's x, y, z and the arrow's N, as a fraction of the arrow length.
+inline constexpr double kOrientationLabelSize = 0.3;
+
+struct AnnotateSettings {
+  std::vector<TextLabelSettings> texts;
+  std::vector<ScalebarSettings> scalebars;
+  OrientationSettings orientation;
+
+  bool operator==(const AnnotateSettings&) const = default;
+};
+
 // Depth cues (§3.5, §3.6): both fall off linearly from `start` to `end` (distances from the
 // camera position, world units; default: the nearest and farthest point of the data's bounding
 // box grown by the glyph size) down to `minimum`. Fog scales each glyph's opacity by the factor
@@ -671,6 +736,7 @@ struct Scene {
   GlyphSettings glyphs;
   ContextSettings context;
   ColorbarSettings colorbar;
+  AnnotateSettings annotate;
   LightingSettings lighting;
   PreviewSettings preview;
   AnimationSettings animation;

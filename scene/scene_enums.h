@@ -146,6 +146,16 @@ inline constexpr std::array kCornerNames{
     EnumName<Corner>{"bottom-left", Corner::BottomLeft},
     EnumName<Corner>{"bottom-right", Corner::BottomRight},
 };
+inline constexpr std::array kLengthUnitNames{
+    EnumName<LengthUnits>{"pixels", LengthUnits::Pixels},
+    EnumName<LengthUnits>{"mm", LengthUnits::Millimetres},
+    EnumName<LengthUnits>{"pt", LengthUnits::Points},
+    EnumName<LengthUnits>{"in", LengthUnits::Inches},
+};
+inline constexpr std::array kOrientationStyleNames{
+    EnumName<OrientationStyle>{"triad", OrientationStyle::Triad},
+    EnumName<OrientationStyle>{"north", OrientationStyle::North},
+};
 inline constexpr std::array kBarOrientationNames{
     EnumName<BarOrientation>{"vertical", BarOrientation::Vertical},
     EnumName<BarOrientation>{"horizontal", BarOrientation::Horizontal},
@@ -197,6 +207,8 @@ static_assert(inEnumOrder(kLatticeKindNames));
 static_assert(inEnumOrder(kPlaneKindNames));
 static_assert(inEnumOrder(kCornerNames));
 static_assert(inEnumOrder(kBarOrientationNames));
+static_assert(inEnumOrder(kLengthUnitNames));
+static_assert(inEnumOrder(kOrientationStyleNames));
 static_assert(inEnumOrder(kAoModeNames));
 static_assert(inEnumOrder(kSsaoMethodNames));
 static_assert(inEnumOrder(kOrientationMetricNames));
@@ -271,6 +283,12 @@ constexpr const auto& enumNames(Corner) {
 }
 constexpr const auto& enumNames(BarOrientation) {
   return kBarOrientationNames;
+}
+constexpr const auto& enumNames(LengthUnits) {
+  return kLengthUnitNames;
+}
+constexpr const auto& enumNames(OrientationStyle) {
+  return kOrientationStyleNames;
 }
 constexpr const auto& enumNames(AoMode) {
   return kAoModeNames;

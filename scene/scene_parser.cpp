@@ -30,6 +30,7 @@
 
 #include "materials/colormap.h"
 #include "scene/filter_chain.h"
+#include "scene/label_text.h"
 #include "scene/scene_enums.h"
 #include "scene/scene_schema.h"
 #include "scene/tick_format.h"
@@ -1614,6 +1615,63 @@ void readPreview(TableReader r, PreviewSettings& p) {
   r.finish();
 }
 
+// A label template's placeholders, checked when the file is read: its position is the
+// string's, the message names the placeholder and the character it starts at.
+void checkLabel(TableReader& t, std::string_view key, const std::string& text,
+                const std::vector<std::string>& extra = {}) {
+  try {
+    parseLabelTemplate(text, extra);
+  } catch (const LabelTemplateError& e) {
+    std::string what = e.what();
+    what += " (at character " + std::to_string(e.offset() + 1) + " of the text)";
+    if (!e.unknownName().empty()) what += suggestion(e.unknownName(), placeholderNames(extra));
+    t.fail(t.node(key), t.fullKey(key), what,
+           allowed(std::string(textLabelSchema().find("text")->key.allowed)));
+  }
+}
+
+// A physical unit needs the print's resolution (the halo's rule).
+void checkAnnotationUnits(TableReader& t, LengthUnits units, const OutputSettings& out) {
+  if (!unitsPerInch(units) || out.dpi) return;
+  t.fail(t.node("units"), t.fullKey("units"),
+         quote(nameOf(kLengthUnitNames, units)) +
+             " is a length on the print, and the print has no resolution",
+         allowed("units \"pixels\"; or give output.dpi or output.print"));
+}
+
+void readAnnotate(TableReader r, AnnotateSettings& a, const Scene& s, const fs::path& baseDir) {
+  for (TableReader& t : contextTables<TextLabelSettings>(r, leafOf(textLabelSchema()))) {
+    TextLabelSettings& label = a.texts.emplace_back();
+    readRows(t, textLabelSchema(), label, baseDir);
+    checkLabel(t, "text", label.text);
+    if (label.leader && !label.at)
+      t.fail(t.node("leader"), t.fullKey("leader"), "a leader line needs a point to lead to",
+             allowed("`at = [x, y, z]`, or leader = false"));
+    checkAnnotationUnits(t, label.units, s.output);
+    t.finish();
+  }
+  for (TableReader& t : contextTables<ScalebarSettings>(r, leafOf(scalebarSchema()))) {
+    ScalebarSettings& bar = a.scalebars.emplace_back();
+    readRows(t, scalebarSchema(), bar, baseDir);
+    checkLabel(t, "label", bar.label, {"length"});
+    if (s.camera.projection == Projection::Perspective && !bar.at)
+      t.fail(t.raw(), t.fullKey("at"),
+             "missing: a perspective view has no one scale; the bar needs the point whose depth "
+             "it is drawn at",
+             allowed("`at = [x, y, z]`, or camera.projection = \"orthographic\""));
+    checkAnnotationUnits(t, bar.units, s.output);
+    t.finish();
+  }
+  TableReader o = r.table(leafOf(orientationSchema()));
+  readRows(o, orientationSchema(), a.orientation, baseDir);
+  if (a.orientation.north == glm::dvec3(0.0))
+    o.fail(o.node("north"), o.fullKey("north"), "the zero vector has no direction",
+           allowed("a non-zero vector"));
+  checkAnnotationUnits(o, a.orientation.units, s.output);
+  o.finish();
+  r.finish();
+}
+
 Scene readScene(TableReader r, const fs::path& baseDir) {
   Scene s;
   readRows(r, topLevelSchema(), s, baseDir);
@@ -1631,6 +1689,7 @@ Scene readScene(TableReader r, const fs::path& baseDir) {
   }
   readContext(r.table("context"), s.context, baseDir);
   readColorbar(r.table("colorbar"), s.colorbar, baseDir);
+  readAnnotate(r.table("annotate"), s.annotate, s, baseDir);
   if (s.glyphs.autoRange == AutoRange::Series && s.data.source == DataSourceKind::Quake) {
     TableReader g = r.table("glyphs");
     g.fail(g.node("auto_range"), g.fullKey("auto_range"),
@@ -1869,6 +1928,12 @@ std::string toToml(const Scene& scene) {
   root.insert_or_assign("glyphs", writeGlyphs(scene.glyphs));
   root.insert_or_assign("context", writeContext(scene.context));
   root.insert_or_assign("colorbar", rowsOf(colorbarSchema(), scene.colorbar));
+  toml::table annotate;
+  writeObjects(textLabelSchema(), scene.annotate.texts, annotate);
+  writeObjects(scalebarSchema(), scene.annotate.scalebars, annotate);
+  annotate.insert_or_assign(leafOf(orientationSchema()),
+                            rowsOf(orientationSchema(), scene.annotate.orientation));
+  root.insert_or_assign("annotate", std::move(annotate));
   root.insert_or_assign("lighting", writeLighting(scene.lighting));
   root.insert_or_assign("preview", toml::table{{"ssao", rowsOf(ssaoSchema(), scene.preview.ssao)}});
   root.insert_or_assign("animation", rowsOf(animationSchema(), scene.animation));

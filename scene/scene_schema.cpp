@@ -1223,6 +1223,129 @@ const Section<ColorbarSettings>& colorbarSchema() {
   return s;
 }
 
+// Annotation sizes (text, bars, margins), in the table's units: ten thousand pixels or points
+// is already past any legible label on any print.
+constexpr double kMaxAnnotationSize = 10000.0;
+
+Key annotationUnitsKey() {
+  return {.name = "units",
+          .doc =
+              "The unit of every size in the table: image pixels, or a length on the print "
+              "(`\"mm\"`, `\"pt\"`, `\"in\"` need `output.dpi` or `output.print`)."};
+}
+Key annotationColorKey(std::string_view doc) {
+  return {.name = "color", .range = kUnitInterval, .look = KeyLook::Color, .doc = doc};
+}
+Key annotationMarginKey() {
+  return {.name = "margin",
+          .range = closed(0.0, kMaxAnnotationSize),
+          .doc = "From the image edge, in `units`."};
+}
+constexpr std::string_view kPlaceholderText =
+    "text with placeholders: `{time}`, `{time:.2f}` (precision `.N` and `f`, `e` or `g`), "
+    "`{timestep}`, `{frame}`, `{magnitude_min}`, `{magnitude_max}`, any scene key "
+    "`{camera.fov}`; `{{` and `}}` for braces";
+
+const Section<TextLabelSettings>& textLabelSchema() {
+  static const Section<TextLabelSettings> s{
+      .id = "annotate.text",
+      .path = "annotate.text",
+      .array = true,
+      .fields = {
+          field<&TextLabelSettings::text>({.name = "text",
+                                           .allowed = kPlaceholderText,
+                                           .required = true,
+                                           .doc = "The label, filled in for each frame."}),
+          field<&TextLabelSettings::corner>(
+              {.name = "corner", .doc = "Where the label sits when `at` is not given."}),
+          field<&TextLabelSettings::at>(
+              {.name = "at",
+               .unsetMeans = "at `corner`",
+               .doc = "A world point: the label is centred on its projection (hidden when the "
+                      "point is behind the camera)."}),
+          field<&TextLabelSettings::leader>(
+              {.name = "leader",
+               .allowed = "`true` needs `at`",
+               .doc = "A line from the label to the projected point."}),
+          field<&TextLabelSettings::offset>(
+              {.name = "offset",
+               .doc = "The label's centre from the projected point, x right and y up, in "
+                      "`units`."}),
+          field<&TextLabelSettings::size>({.name = "size",
+                                           .range = openClosed(0.0, kMaxAnnotationSize),
+                                           .doc = "Font size (em), in `units`."}),
+          field<&TextLabelSettings::margin>(annotationMarginKey()),
+          field<&TextLabelSettings::color>(annotationColorKey("Text and leader colour, sRGB.")),
+          field<&TextLabelSettings::background>(
+              {.name = "background", .doc = "A translucent white box behind the text."}),
+          field<&TextLabelSettings::units>(annotationUnitsKey()),
+      }};
+  return s;
+}
+
+const Section<ScalebarSettings>& scalebarSchema() {
+  static const Section<ScalebarSettings> s{
+      .id = "annotate.scalebar",
+      .path = "annotate.scalebar",
+      .array = true,
+      .fields = {
+          field<&ScalebarSettings::length>({.name = "length",
+                                            .range = kPositive,
+                                            .required = true,
+                                            .doc = "The bar's length in world units."}),
+          field<&ScalebarSettings::label>(
+              {.name = "label",
+               .allowed = "as `annotate.text`'s `text`, plus `{length}`",
+               .doc = "Beside the bar (above it in the bottom corners, below it in the top "
+                      "ones): `\"{length} km\"`."}),
+          field<&ScalebarSettings::corner>({.name = "corner", .doc = "Where the bar sits."}),
+          field<&ScalebarSettings::at>(
+              {.name = "at",
+               .unsetMeans = "required for a perspective camera",
+               .doc = "Perspective: the bar is to scale for lengths at this point's depth "
+                      "(docs/figures.md); orthographic cameras ignore it."}),
+          field<&ScalebarSettings::thickness>({.name = "thickness",
+                                               .range = openClosed(0.0, kMaxAnnotationSize),
+                                               .doc = "The bar's thickness, in `units`."}),
+          field<&ScalebarSettings::size>({.name = "size",
+                                          .range = openClosed(0.0, kMaxAnnotationSize),
+                                          .doc = "The label's font size (em), in `units`."}),
+          field<&ScalebarSettings::margin>(annotationMarginKey()),
+          field<&ScalebarSettings::color>(annotationColorKey("Bar and label colour, sRGB.")),
+          field<&ScalebarSettings::background>(
+              {.name = "background", .doc = "A translucent white box behind bar and label."}),
+          field<&ScalebarSettings::units>(annotationUnitsKey()),
+      }};
+  return s;
+}
+
+const Section<OrientationSettings>& orientationSchema() {
+  static const Section<OrientationSettings> s{
+      .id = "annotate.orientation",
+      .path = "annotate.orientation",
+      .fields = {
+          field<&OrientationSettings::enabled>(
+              {.name = "enabled", .enabledWhenPresent = true, .doc = "Whether the mark is drawn."}),
+          field<&OrientationSettings::style>(
+              {.name = "style",
+               .doc = "The world x, y, z axes as the camera sees them, or one arrow to `north`."}),
+          field<&OrientationSettings::corner>({.name = "corner", .doc = "Where the mark sits."}),
+          field<&OrientationSettings::size>(
+              {.name = "size",
+               .range = openClosed(0.0, kMaxAnnotationSize),
+               .doc = "An axis seen side-on is this long, in `units`; the labels scale with it."}),
+          field<&OrientationSettings::north>({.name = "north",
+                                              .allowed = "not zero",
+                                              .doc = "The world direction the north arrow shows."}),
+          field<&OrientationSettings::margin>(annotationMarginKey()),
+          field<&OrientationSettings::color>(annotationColorKey(
+              "The north arrow's and the labels' colour, sRGB (the triad's x, y, z are red, "
+              "green, blue).")),
+          field<&OrientationSettings::units>(annotationUnitsKey()),
+      }};
+  return s;
+}
+
 const Section<LightingSettings>& lightingSchema() {
   static const Section<LightingSettings> s{
       .id = "lighting",
@@ -1639,6 +1762,9 @@ const std::vector<SectionDoc>& schemaDocs() {
     v.push_back(docOf(planeSchema()));
     v.push_back(docOf(boxSchema()));
     v.push_back(docOf(colorbarSchema()));
+    v.push_back(docOf(textLabelSchema()));
+    v.push_back(docOf(scalebarSchema()));
+    v.push_back(docOf(orientationSchema()));
     v.push_back(docOf(lightingSchema()));
     v.push_back(docOf(aoSchema()));
     v.push_back(docOf(lightSchema()));

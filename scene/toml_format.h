@@ -1,6 +1,7 @@
 // How scene files are written, shared by toToml() (scene/scene_parser.cpp) and the in-place
 // edits of scene/scene_file_edit.cpp, so an edited value is spelled as toToml spells it. Only
-// those two files include toml++ (header-only: scene/CMakeLists.txt says why).
+// those two files (and label_text.cpp, which reads toToml's output) include toml++ (header-only:
+// scene/CMakeLists.txt says why).
 #pragma once
 
 #include <toml++/toml.h>

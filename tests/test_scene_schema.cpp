@@ -144,6 +144,9 @@ std::vector<std::pair<std::string, std::string>> needs(const std::string& fullKe
       {"glyphs.arrow.shaft_ratio", {{"glyphs.arrow", "head_radius_ratio = 1.0"}}},
       {"glyphs.arrow.head_radius_ratio", {{"glyphs.arrow", "shaft_ratio = 0.001"}}},
       {"glyphs.halo.units", {{"output", "dpi = 300"}}},
+      {"annotate.text.units", {{"output", "dpi = 300"}}},
+      {"annotate.scalebar.units", {{"output", "dpi = 300"}}},
+      {"annotate.orientation.units", {{"output", "dpi = 300"}}},
       {"glyphs.subsample.method=\"random\"", {{"glyphs.subsample", "count = 10"}}},
       {"glyphs.subsample.method=\"uniform\"", {{"glyphs.subsample", "fraction = 0.5"}}},
       {"glyphs.auto_range", {{"data", "source = \"npy\""}, {"data", "file = \"v.npy\""}}},
@@ -267,6 +270,14 @@ const Place kKeyframe{"camera.keyframe",
                        {"camera.keyframe", "position = [1, 0, 0]"},
                        {"camera.keyframe", "look_at = [0, 0, 0]"}}};
 const Place kIsosurface{"context.isosurface", true, {{"context.isosurface", "value = 1"}}};
+// A leader needs a point; a scale bar under the default perspective camera needs one too.
+const Place kText{"annotate.text",
+                  true,
+                  {{"annotate.text", "text = \"t\""}, {"annotate.text", "at = [0, 0, 0]"}}};
+const Place kScalebar{
+    "annotate.scalebar",
+    true,
+    {{"annotate.scalebar", "length = 1"}, {"annotate.scalebar", "at = [0, 0, 0]"}}};
 
 TEST(SceneSchema, EveryRowAndEnumValueRoundTrips) {
   walk(topLevelSchema(), kTop, std::function<Scene&(Scene&)>([](Scene& s) -> Scene& { return s; }));
@@ -331,6 +342,12 @@ TEST(SceneSchema, EveryRowAndEnumValueRoundTrips) {
        std::function([](Scene& s) -> BoxSettings& { return s.context.box; }));
   walk(colorbarSchema(), Place{"colorbar"},
        std::function([](Scene& s) -> ColorbarSettings& { return s.colorbar; }));
+  walk(textLabelSchema(), kText,
+       std::function([](Scene& s) -> TextLabelSettings& { return s.annotate.texts.front(); }));
+  walk(scalebarSchema(), kScalebar,
+       std::function([](Scene& s) -> ScalebarSettings& { return s.annotate.scalebars.front(); }));
+  walk(orientationSchema(), Place{"annotate.orientation"},
+       std::function([](Scene& s) -> OrientationSettings& { return s.annotate.orientation; }));
   walk(lightingSchema(), Place{"lighting"},
        std::function([](Scene& s) -> LightingSettings& { return s.lighting; }));
   walk(aoSchema(), Place{"lighting.ao"},
@@ -387,6 +404,9 @@ TEST(SceneSchema, EachSectionTakesExactlyItsRows) {
   EXPECT_EQ(listedKeys(Place{"context.plane", true}), rowNames(planeSchema()));
   EXPECT_EQ(listedKeys(Place{"context.box"}), rowNames(boxSchema()));
   EXPECT_EQ(listedKeys(Place{"colorbar"}), rowNames(colorbarSchema()));
+  EXPECT_EQ(listedKeys(kText), rowNames(textLabelSchema()));
+  EXPECT_EQ(listedKeys(kScalebar), rowNames(scalebarSchema()));
+  EXPECT_EQ(listedKeys(Place{"annotate.orientation"}), rowNames(orientationSchema()));
   EXPECT_EQ(listedKeys(Place{"lighting"}), rowNames(lightingSchema()));
   EXPECT_EQ(listedKeys(Place{"lighting.ao"}), rowNames(aoSchema()));
   EXPECT_EQ(listedKeys(Place{"lighting.light"}), rowNames(lightSchema()));
