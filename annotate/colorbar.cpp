@@ -14,8 +14,29 @@
 #include "annotate/text.h"
 
 namespace gt::annotate {
+
+namespace detail {
+// linearPremultiplied[a][c]: the linear, premultiplied value of an 8-bit premultiplied sRGB
+// channel c under alpha a (c <= a), for converting Cairo's pixels.
+const std::vector<float>& linearPremultiplied() {
+  static const std::vector<float> table = [] {
+    std::vector<float> t(256 * 256, 0.0f);
+    for (int a = 1; a < 256; ++a) {
+      const float alpha = static_cast<float>(a) / 255.0f;
+      for (int c = 0; c <= a; ++c)
+        t[a * 256 + c] =
+            materials::srgbToLinear(static_cast<float>(c) / static_cast<float>(a)) * alpha;
+    }
+    return t;
+  }();
+  return table;
+}
+
+}  // namespace detail
+
 namespace {
 
+using detail::linearPremultiplied;
 using detail::TextInk;
 using detail::TextSetter;
 
@@ -367,22 +388,6 @@ void drawLegend(cairo_t* cr, const Legend& legend, const ColorbarSpec& spec,
   for (const PlacedText& t : g.texts) text.draw(cr, t.text, t.x, t.baseline);
 }
 
-// linearPremultiplied[a][c]: the linear, premultiplied value of an 8-bit premultiplied sRGB
-// channel c under alpha a (c <= a), for converting Cairo's pixels.
-const std::vector<float>& linearPremultiplied() {
-  static const std::vector<float> table = [] {
-    std::vector<float> t(256 * 256, 0.0f);
-    for (int a = 1; a < 256; ++a) {
-      const float alpha = static_cast<float>(a) / 255.0f;
-      for (int c = 0; c <= a; ++c)
-        t[a * 256 + c] =
-            materials::srgbToLinear(static_cast<float>(c) / static_cast<float>(a)) * alpha;
-    }
-    return t;
-  }();
-  return table;
-}
-
 void check(cairo_status_t status, const char* what) {
   if (status != CAIRO_STATUS_SUCCESS)
     throw ColorbarError(std::string("colorbar: ") + what + ": " + cairo_status_to_string(status));
@@ -520,6 +525,38 @@ ColorbarRaster rasterizeColorbar(const ColorbarSpec& spec, const materials::Colo
     }
   }
   return raster;
+}
+
+// ---- Public: overlay
+
+namespace {
+class ColorbarOverlay final : public Overlay {
+ public:
+  ColorbarOverlay(const ColorbarSpec& spec, const materials::Colormap& colormap, double lo,
+                  double hi, int width, int height)
+      : spec_(spec), colormap_(colormap), legend_(spec, lo, hi, width, height) {}
+  PixelRect bounds() const override { return legend_.geometry.layout.box; }
+  void draw(cairo_t* cr) const override { drawLegend(cr, legend_, spec_, colormap_, legend_.text); }
+  std::vector<PlacedString> strings() const override {
+    std::vector<PlacedString> out;
+    for (const PlacedText& t : legend_.geometry.texts)
+      out.push_back({t.text, static_cast<double>(t.x), static_cast<double>(t.baseline),
+                     legend_.text.pixelsPerEm()});
+    return out;
+  }
+  std::vector<std::string> warnings() const override { return legend_.warnings(); }
+
+ private:
+  ColorbarSpec spec_;
+  materials::Colormap colormap_;
+  mutable Legend legend_;  // its TextSetter caches layouts as it draws
+};
+}  // namespace
+
+std::unique_ptr<const Overlay> colorbarOverlay(const ColorbarSpec& spec,
+                                               const materials::Colormap& colormap, double lo,
+                                               double hi, int width, int height) {
+  return std::make_unique<ColorbarOverlay>(spec, colormap, lo, hi, width, height);
 }
 
 // ---- Public: SVG

@@ -30,6 +30,7 @@
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
 
+#include "annotate/overlay.h"
 #include "annotate/ticks.h"
 #include "materials/colormap.h"
 #include "scene/scene.h"
@@ -39,13 +40,6 @@ namespace gt::annotate {
 class ColorbarError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
-};
-
-struct PixelRect {
-  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // half-open, image pixels
-  int width() const { return x1 - x0; }
-  int height() const { return y1 - y0; }
-  int area() const { return width() * height(); }
 };
 
 struct ColorbarSpec {
@@ -121,5 +115,12 @@ ColorbarRaster rasterizeColorbar(const ColorbarSpec& spec, const materials::Colo
 // Ignores spec.enabled (asking for it is the request). Throws as rasterizeColorbar does.
 std::string colorbarSvg(const ColorbarSpec& spec, const materials::Colormap& colormap, double lo,
                         double hi, int width = 1000, int height = 1000);
+
+// The same legend as one entry of an overlay list (annotate/overlay.h), for vector figures: the
+// bar is the 256-stop gradient the SVG has. The raster composited into renders stays
+// rasterizeColorbar's, whose bar is exact at any pixel depth. Throws as rasterizeColorbar does.
+std::unique_ptr<const Overlay> colorbarOverlay(const ColorbarSpec& spec,
+                                               const materials::Colormap& colormap, double lo,
+                                               double hi, int width, int height);
 
 }  // namespace gt::annotate

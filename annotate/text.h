@@ -18,6 +18,7 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <vector>
 
 using cairo_t = struct _cairo;
 using PangoContext = struct _PangoContext;
@@ -33,6 +34,11 @@ struct TextInk {
   double advance = 0.0;
   bool empty() const { return x1 <= x0 || y1 <= y0; }
 };
+
+// linearPremultiplied()[a * 256 + c]: the linear, premultiplied value of an 8-bit premultiplied
+// sRGB channel c under alpha a (c <= a), for converting Cairo's ARGB32 pixels into the film's
+// space (annotate/colorbar.cpp and overlay.cpp).
+const std::vector<float>& linearPremultiplied();
 
 // Valid UTF-8 on one line: invalid bytes become U+FFFD, control characters and line or
 // paragraph separators a space (a newline would start a second line).

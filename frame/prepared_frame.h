@@ -25,6 +25,7 @@ struct PreparedFrame {
   scene::GlyphSet glyphs;
   scene::GlyphBuildReport report;
   std::vector<ContextObject> context;  // the scene's [context] objects at this frame
+  std::int64_t frameNumber = 0;        // the --frames number, for labels' {frame}; 0: a still
 };
 
 // The frames of one scene: one data source and one filter chain, whose caches (recent timesteps,

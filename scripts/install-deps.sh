@@ -15,6 +15,7 @@ packages=(
   libcgal-dev        # isosurface mesh processing (geometry/isosurface.cpp)
   fonts-dejavu-core  # colorbar text (annotate/text.cpp)
   libcairo2-dev libpango1.0-dev  # the colour legend's drawing and text layout (annotate/)
+  poppler-utils                  # PDF figures read back by tests/test_annotate.cpp (pdftotext ...)
   nlohmann-json3-dev             # `glyphtrace compare`'s metrics file (preview/occlusion_compare.cpp)
   tachyon            # the peer renderer that bench/ compares against
   libepoxy-dev libegl-dev libegl-mesa0 libgl1-mesa-dri  # the GL preview, headless on llvmpipe

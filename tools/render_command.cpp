@@ -16,6 +16,7 @@
 #include "scene/file_series.h"
 #include "scene/scene_parser.h"
 #include "tools/progress.h"
+#include "tracer/annotations.h"
 #include "tracer/distributed.h"
 #include "tracer/image_output.h"
 #include "tracer/pipeline.h"
@@ -175,6 +176,7 @@ int renderMovie(const RenderOptions& o, const scene::Scene& scene, const FrameRa
         std::fprintf(stderr, "glyphtrace: frame %zu of %zu: frame %lld\n", index + 1, count,
                      static_cast<long long>(k));
       frame::PreparedFrame frame = sequence.prepare(requestFor(scene, k));
+      frame.frameNumber = k;
       frame.resolved.output.file = png;
       frame.resolved.output.pixelType = scene::PixelType::UInt8;  // what the encoder takes
       tracer::FileRenderOptions fileOptions = base;
@@ -310,7 +312,8 @@ int renderOnRank(const RenderOptions& o, tracer::MpiSession* mpi, int rank, int 
     }
     tracer::checkOutputWritable(outputPath);
     if (scene.colorbar.enabled && scene.colorbar.svg) scene::checkFileWritable(*scene.colorbar.svg);
-    tracer::resolvePixelType(tracer::formatForPath(outputPath), scene.output.pixelType);
+    if (!tracer::isVectorFigurePath(outputPath))
+      tracer::resolvePixelType(tracer::formatForPath(outputPath), scene.output.pixelType);
 
     tracer::RenderControl control;
     control.threads = o.threads;
@@ -370,6 +373,7 @@ int renderOnRank(const RenderOptions& o, tracer::MpiSession* mpi, int rank, int 
         framePath = frameFileName(outputPath.string(), timestep);
         tracer::checkOutputWritable(framePath);
         frame = sequence.prepare(requestFor(scene, timestep));
+        frame.frameNumber = timestep;
         // The frame's own file, so its provenance is exactly that of the still rendered there.
         frame.resolved.output.file = framePath;
         if (!quiet)
@@ -429,7 +433,7 @@ int renderOnRank(const RenderOptions& o, tracer::MpiSession* mpi, int rank, int 
       }
       reporter.finish(result.stats);
       for (const std::string& w : result.warnings)
-        std::fprintf(stderr, "glyphtrace: warning: colorbar: %s\n", w.c_str());
+        std::fprintf(stderr, "glyphtrace: warning: %s\n", w.c_str());  // each names its overlay
       if (frame.resolved.colorbar.svg) {
         scene::writeTextFile(*frame.resolved.colorbar.svg, tracer::colorbarSvgFor(frame));
         if (!quiet)

@@ -35,6 +35,8 @@ class Camera {
   float depth(const glm::vec3& world) const;
 
   const glm::vec3& forward() const { return forward_; }
+  const glm::vec3& right() const { return right_; }  // the image's x axis in the world
+  const glm::vec3& up() const { return up_; }        // the image's up (its -y) in the world
 
  private:
   bool orthographic_;

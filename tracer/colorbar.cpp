@@ -1,6 +1,7 @@
 #include "tracer/colorbar.h"
 
 #include <algorithm>
+#include <vector>
 
 namespace gt::tracer {
 namespace {
@@ -13,15 +14,14 @@ TileRect overlap(const annotate::PixelRect& a, const TileRect& b) {
   return r;
 }
 
-}  // namespace
-
-void compositeColorbar(const annotate::ColorbarRaster& raster, TileBuffer& tile) {
-  const TileRect r = overlap(raster.rect, tile.rect);
+// "Over" rgba (row-major over rect) onto the part of `tile` it covers.
+void composite(const annotate::PixelRect& rect, const std::vector<glm::vec4>& rgba,
+               TileBuffer& tile) {
+  const TileRect r = overlap(rect, tile.rect);
   for (int y = r.y0; y < r.y1; ++y) {
     for (int x = r.x0; x < r.x1; ++x) {
       const glm::vec4& src =
-          raster.rgba[static_cast<std::size_t>(y - raster.rect.y0) * raster.rect.width() +
-                      (x - raster.rect.x0)];
+          rgba[static_cast<std::size_t>(y - rect.y0) * rect.width() + (x - rect.x0)];
       // Untouched legend pixels leave the image bit-identical (not merely equal in value).
       if (src == glm::vec4(0.0f)) continue;
       PixelResult& dst =
@@ -30,6 +30,29 @@ void compositeColorbar(const annotate::ColorbarRaster& raster, TileBuffer& tile)
       dst.rgba = src + dst.rgba * (1.0f - src.a);
     }
   }
+}
+
+}  // namespace
+
+void compositeColorbar(const annotate::ColorbarRaster& raster, TileBuffer& tile) {
+  composite(raster.rect, raster.rgba, tile);
+}
+
+void compositeOverlay(const annotate::OverlayRaster& raster, TileBuffer& tile) {
+  composite(raster.rect, raster.rgba, tile);
+}
+
+void OverlaySink::consume(const TileBuffer& tile) {
+  const bool touched = std::ranges::any_of(rasters_, [&](const annotate::OverlayRaster& r) {
+    return overlap(r.rect, tile.rect).area() > 0;
+  });
+  if (!touched) {
+    next_.consume(tile);
+    return;
+  }
+  TileBuffer copy = tile;
+  for (const annotate::OverlayRaster& r : rasters_) compositeOverlay(r, copy);
+  next_.consume(copy);
 }
 
 std::vector<std::string> drawColorbar(ImageFilm& film, const annotate::ColorbarSpec& spec,

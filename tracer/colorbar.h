@@ -43,4 +43,20 @@ class ColorbarSink final : public TileSink {
   const annotate::ColorbarRaster& raster_;
 };
 
+// "Over" an overlay's raster (annotate/overlay.h) onto the part of `tile` it covers, as
+// compositeColorbar does.
+void compositeOverlay(const annotate::OverlayRaster& raster, TileBuffer& tile);
+
+// Composites each raster, in order, into the tiles on their way to `next`; as ColorbarSink.
+class OverlaySink final : public TileSink {
+ public:
+  OverlaySink(TileSink& next, const std::vector<annotate::OverlayRaster>& rasters)
+      : next_(next), rasters_(rasters) {}
+  void consume(const TileBuffer& tile) override;
+
+ private:
+  TileSink& next_;
+  const std::vector<annotate::OverlayRaster>& rasters_;
+};
+
 }  // namespace gt::tracer

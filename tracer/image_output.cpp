@@ -1,5 +1,7 @@
 #include "tracer/image_output.h"
 
+#include "tracer/annotations.h"
+
 #include <unistd.h>
 
 #include <algorithm>
@@ -256,7 +258,8 @@ void checkOutputWritable(const fs::path& path) {
   if (fs::is_directory(path, ec)) {
     throw OutputError(path.string() + ": cannot write: it is a folder");
   }
-  formatForPath(path);
+  // A figure file (.pdf, .svg: tracer/annotations.h) is written by Cairo, not OIIO.
+  if (!isVectorFigurePath(path)) formatForPath(path);
   scene::checkFileWritable(path);
 }
 

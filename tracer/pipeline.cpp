@@ -16,6 +16,7 @@
 #include "scene/data_files.h"
 #include "scene/data_source.h"
 #include "scene/scene_parser.h"
+#include "tracer/annotations.h"
 #include "tracer/camera.h"
 #include "tracer/embree_scene.h"
 #include "tracer/pixel_filter.h"
@@ -62,7 +63,7 @@ std::string colorbarSvgFor(const frame::PreparedFrame& frame) {
 
 struct FrameRenderer::Parts {
   Parts(const frame::PreparedFrame& frame, const RenderControl& control)
-      : legend(legendFor(frame.resolved)),
+      : legend(control.overlays ? legendFor(frame.resolved) : std::nullopt),
         embree(frame.glyphs, frame::geometryParamsFor(frame.resolved), control.threads,
                frame.context),
         camera(frame.resolved.camera, frame.resolved.output.width, frame.resolved.output.height),
@@ -70,7 +71,14 @@ struct FrameRenderer::Parts {
         integrator(embree, frame::shadingSettingsFor(frame.resolved), sampler),
         filter(frame.resolved.output.filter,
                static_cast<float>(frame.resolved.output.filterRadius)),
-        renderer(camera, integrator, filter, sampler, settingsFor(frame.resolved, control)) {}
+        renderer(camera, integrator, filter, sampler, settingsFor(frame.resolved, control)) {
+    if (!control.overlays) return;
+    const int w = frame.resolved.output.width, h = frame.resolved.output.height;
+    for (const auto& overlay : annotationOverlays(frame, camera)) {
+      overlays.push_back(annotate::rasterizeOverlay(*overlay, w, h));
+      for (const std::string& warning : overlay->warnings()) warnings.push_back(warning);
+    }
+  }
   static std::optional<annotate::ColorbarRaster> legendFor(const scene::Scene& s) {
     const std::optional<annotate::ColorbarSpec> spec = colorbarSpecFor(s);
     if (!spec) return std::nullopt;
@@ -100,11 +108,18 @@ struct FrameRenderer::Parts {
   PixelFilter filter;
   Renderer renderer;
   std::unique_ptr<ColorbarSink> legendSink;
+  std::vector<annotate::OverlayRaster> overlays;  // [annotate], over the legend
+  std::unique_ptr<OverlaySink> overlaySink;
+  std::vector<std::string> warnings;  // the legend's, then the annotations'
+  bool warningsMerged = false;
   int tileSize = 0;
 };
 
 FrameRenderer::FrameRenderer(const frame::PreparedFrame& frame, const RenderControl& control)
     : parts_(std::make_unique<Parts>(frame, control)) {
+  if (parts_->legend)
+    parts_->warnings.insert(parts_->warnings.begin(), parts_->legend->warnings.begin(),
+                            parts_->legend->warnings.end());
   parts_->tileSize = control.tileSize.value_or(frame.resolved.output.tileSize);
 }
 FrameRenderer::~FrameRenderer() = default;
@@ -118,13 +133,20 @@ int FrameRenderer::tileSize() const {
   return parts_->tileSize;
 }
 const std::vector<std::string>& FrameRenderer::warnings() const {
-  static const std::vector<std::string> none;
-  return parts_->legend ? parts_->legend->warnings : none;
+  return parts_->warnings;
 }
 TileSink& FrameRenderer::sinkFor(TileSink& next) {
-  if (!parts_->legend) return next;
-  parts_->legendSink = std::make_unique<ColorbarSink>(next, *parts_->legend);
-  return *parts_->legendSink;
+  // The legend goes on first, the annotations over it: the legend's sink feeds theirs.
+  TileSink* sink = &next;
+  if (!parts_->overlays.empty()) {
+    parts_->overlaySink = std::make_unique<OverlaySink>(*sink, parts_->overlays);
+    sink = parts_->overlaySink.get();
+  }
+  if (parts_->legend) {
+    parts_->legendSink = std::make_unique<ColorbarSink>(*sink, *parts_->legend);
+    sink = parts_->legendSink.get();
+  }
+  return *sink;
 }
 
 OutputOptions outputOptionsFor(const scene::Scene& resolved, int tileSize) {

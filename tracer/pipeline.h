@@ -31,6 +31,9 @@ struct RenderControl {
   std::optional<glm::ivec2> onlyPixel;
   std::optional<int> onlySample;
   bool aovs = true;  // depth, normal and id (RenderSettings::aovs): EXR files only
+  // The legend and the [annotate] overlays composited into the image; off for a figure file,
+  // which draws them as vector content (tracer/annotations.h).
+  bool overlays = true;
   std::function<void(const RenderProgress&)> progress;
   const std::atomic<bool>* cancel = nullptr;
 };

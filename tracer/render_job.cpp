@@ -1,5 +1,7 @@
 #include "tracer/render_job.h"
 
+#include "tracer/annotations.h"
+
 #include <dlfcn.h>
 
 #include <algorithm>
@@ -80,6 +82,7 @@ ImageLayout layoutFor(const frame::PreparedFrame& frame, const RenderControl& co
 FileRenderResult renderToFile(const frame::PreparedFrame& frame, const RenderControl& control,
                               const std::filesystem::path& output, const FileRenderOptions& options,
                               TileServer* server) {
+  if (isVectorFigurePath(output)) return renderVectorFigure(frame, control, output);
   const scene::Scene& s = frame.resolved;
   FileRenderResult result;
   const ImageLayout layout = layoutFor(frame, control, options, output);
