@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <optional>
 
+#include <cairo-pdf.h>
 #include <cairo-svg.h>
 #include <cairo.h>
 #include <glib.h>
@@ -525,6 +526,35 @@ ColorbarRaster rasterizeColorbar(const ColorbarSpec& spec, const materials::Colo
     }
   }
   return raster;
+}
+
+// ---- Public: PDF
+
+std::string colorbarPdf(const ColorbarSpec& spec, const materials::Colormap& colormap, double lo,
+                        double hi, int width, int height, const std::string& date) {
+  Legend legend(spec, lo, hi, width, height);
+  const PixelRect& box = legend.geometry.layout.box;
+  std::string pdf;
+  cairo_surface_t* surface =
+      cairo_pdf_surface_create_for_stream(appendTo, &pdf, box.width(), box.height());
+  cairo_pdf_surface_set_metadata(surface, CAIRO_PDF_METADATA_CREATOR, "glyphtrace");
+  cairo_pdf_surface_set_metadata(surface, CAIRO_PDF_METADATA_TITLE,
+                                 legend.geometry.layout.title.c_str());
+  if (!date.empty()) {
+    cairo_pdf_surface_set_metadata(surface, CAIRO_PDF_METADATA_CREATE_DATE, date.c_str());
+    cairo_pdf_surface_set_metadata(surface, CAIRO_PDF_METADATA_MOD_DATE, date.c_str());
+  }
+  cairo_t* cr = cairo_create(surface);
+  cairo_translate(cr, -box.x0, -box.y0);
+  drawLegend(cr, legend, spec, colormap, legend.text);
+  const cairo_status_t drawn = cairo_status(cr);
+  cairo_destroy(cr);
+  cairo_surface_finish(surface);
+  const cairo_status_t written = cairo_surface_status(surface);
+  cairo_surface_destroy(surface);
+  check(drawn, "cannot draw the PDF legend");
+  check(written, "cannot write the PDF legend");
+  return pdf;
 }
 
 // ---- Public: overlay

@@ -116,6 +116,11 @@ ColorbarRaster rasterizeColorbar(const ColorbarSpec& spec, const materials::Colo
 std::string colorbarSvg(const ColorbarSpec& spec, const materials::Colormap& colormap, double lo,
                         double hi, int width = 1000, int height = 1000);
 
+// The same legend as a standalone PDF page of the legend box (1 pt = 1 pixel), its text as
+// selectable text. `date`: the PDF's creation and modification date (ISO 8601), "" for none.
+std::string colorbarPdf(const ColorbarSpec& spec, const materials::Colormap& colormap, double lo,
+                        double hi, int width, int height, const std::string& date);
+
 // The same legend as one entry of an overlay list (annotate/overlay.h), for vector figures: the
 // bar is the 256-stop gradient the SVG has. The raster composited into renders stays
 // rasterizeColorbar's, whose bar is exact at any pixel depth. Throws as rasterizeColorbar does.

@@ -376,9 +376,8 @@ std::string vectorFigure(VectorFormat format, int width, int height,
       rgba.size() != static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 4)
     throw std::invalid_argument("vectorFigure: the image is not width x height x 4 bytes");
   // The render as Cairo's premultiplied ARGB32 (opaque images as RGB24: no soft mask).
-  const bool opaque = std::all_of(
-      rgba.begin(), rgba.end(),
-      [i = std::size_t{0}](std::uint8_t v) mutable { return (i++ % 4 != 3) || v == 255; });
+  bool opaque = true;
+  for (std::size_t i = 3; i < rgba.size() && opaque; i += 4) opaque = rgba[i] == 255;
   cairo_surface_t* image =
       cairo_image_surface_create(opaque ? CAIRO_FORMAT_RGB24 : CAIRO_FORMAT_ARGB32, width, height);
   check(cairo_surface_status(image), "cannot hold the image");

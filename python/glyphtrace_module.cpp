@@ -507,8 +507,9 @@ struct PyImage {
     const fs::path target = out.output.file;
     py::gil_scoped_release nogil;
     tracer::checkOutputWritable(target);
-    const bool colorbarSvg = kind == ImageKind::Render && out.colorbar.svg;
-    if (out.colorbar.enabled && colorbarSvg) scene::checkFileWritable(*out.colorbar.svg);
+    const bool legendFiles = kind == ImageKind::Render && out.colorbar.enabled;
+    if (legendFiles && out.colorbar.svg) scene::checkFileWritable(*out.colorbar.svg);
+    if (legendFiles && out.colorbar.pdf) scene::checkFileWritable(*out.colorbar.pdf);
     frame::PreparedFrame frame;
     frame.resolved = out;
     tracer::OutputOptions options;
@@ -526,7 +527,7 @@ struct PyImage {
         break;
     }
     tracer::writeImage(target, *film, options, metadataOf(frame));
-    if (colorbarSvg) scene::writeTextFile(*out.colorbar.svg, tracer::colorbarSvgFor(frame));
+    if (legendFiles) tracer::writeColorbarFiles(frame);
   }
 
   py::dict metadata() const {
@@ -550,6 +551,7 @@ struct PyImage {
     copy.resolved.output.pixelType = scene::PixelType::Auto;
     copy.resolved.output.tiled = false;
     copy.resolved.colorbar.svg.reset();
+    copy.resolved.colorbar.pdf.reset();
     static std::atomic<int> counter{0};
     const fs::path tmp =
         fs::temp_directory_path() / ("glyphtrace-repr-" + std::to_string(::getpid()) + "-" +

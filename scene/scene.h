@@ -560,6 +560,7 @@ struct ColorbarSettings {
   std::string format = "auto";  // or a printf format such as "%.2f"
   bool background = true;       // a translucent box behind it
   std::optional<std::filesystem::path> svg;  // also write the legend as SVG here
+  std::optional<std::filesystem::path> pdf;  // ... and as PDF
 
   bool operator==(const ColorbarSettings&) const = default;
 };

@@ -1219,6 +1219,10 @@ const Section<ColorbarSettings>& colorbarSchema() {
           field<&ColorbarSettings::svg>({.name = "svg",
                                          .allowed = "a file name",
                                          .doc = "Also write the legend here as SVG."}),
+          field<&ColorbarSettings::pdf>(
+              {.name = "pdf",
+               .allowed = "a file name",
+               .doc = "Also write the legend here as PDF (its text stays text)."}),
       }};
   return s;
 }

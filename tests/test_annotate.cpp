@@ -422,6 +422,30 @@ TEST_F(Figure, PdfPageShowsTheRasterAtItsSize) {
         EXPECT_NEAR(page.getchannel(x, y, 0, c), want[c], 1.0 / 255.0 + 1e-6) << x << "," << y;
 }
 
+// colorbar.pdf: the legend alone, a page the size of its box, its title and ticks as text.
+TEST_F(Figure, ColorbarPdfTwinHoldsTheLegendAsText) {
+  const fs::path pdf = dir_ / "legend.pdf";
+  const frame::PreparedFrame f =
+      frameOf(sceneText(kFigureCamera, "[colorbar]\ntitle = \"speed\"\nunits = \"m/s\"\npdf = \"" +
+                                           pdf.string() + "\"\n"));
+  ASSERT_EQ(writeColorbarFiles(f), std::vector<fs::path>{pdf});
+  const std::string text = run("pdftotext '" + pdf.string() + "' -");
+  const std::optional<annotate::ColorbarSpec> spec = colorbarSpecFor(f.resolved);
+  ASSERT_TRUE(spec);
+  const glm::dvec2 range = *f.resolved.glyphs.colorRange;
+  const annotate::ColorbarRaster legend = annotate::rasterizeColorbar(
+      *spec, materials::Colormap::byName(f.resolved.glyphs.colormap), range.x, range.y, 200, 160);
+  EXPECT_NE(text.find("speed (m/s)"), std::string::npos) << text;
+  for (const std::string& label : legend.layout.labels)
+    EXPECT_NE(text.find(label), std::string::npos) << "no tick " << label << " in:\n" << text;
+  const std::string info = run("pdfinfo '" + pdf.string() + "'");
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(info, m, std::regex(R"(Page size:\s+([0-9.]+) x ([0-9.]+) pts)")))
+      << info;
+  EXPECT_NEAR(std::stod(m[1]), legend.layout.box.width(), 0.01);
+  EXPECT_NEAR(std::stod(m[2]), legend.layout.box.height(), 0.01);
+}
+
 TEST_F(Figure, SvgTextElementsCarryTheStrings) {
   const frame::PreparedFrame f = frameOf(sceneText(kFigureCamera, kFigureExtra,
                                                    "width = 300\nheight = 240\nsamples = 1\n"

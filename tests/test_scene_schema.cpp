@@ -79,6 +79,7 @@ std::vector<std::string> samplesFor(const std::string& fullKey, const Key& k, co
       {"output.tile_size", {"16", "4096"}},
       {"colorbar.format", {"\"auto\"", "\"%.2f m/s\""}},
       {"colorbar.svg", {"\"legend.svg\""}},
+      {"colorbar.pdf", {"\"legend.pdf\""}},
       {"context.plane.image", {"\"map.png\""}},
       {"glyphs.bezier", {"[[0, 0], [0.4, 0.9], [1, 1]]"}},
       {"glyphs.rings.intervals", {"[[0.1, 0.2], [0.5, inf]]"}},

@@ -312,6 +312,7 @@ int renderOnRank(const RenderOptions& o, tracer::MpiSession* mpi, int rank, int 
     }
     tracer::checkOutputWritable(outputPath);
     if (scene.colorbar.enabled && scene.colorbar.svg) scene::checkFileWritable(*scene.colorbar.svg);
+    if (scene.colorbar.enabled && scene.colorbar.pdf) scene::checkFileWritable(*scene.colorbar.pdf);
     if (!tracer::isVectorFigurePath(outputPath))
       tracer::resolvePixelType(tracer::formatForPath(outputPath), scene.output.pixelType);
 
@@ -434,11 +435,8 @@ int renderOnRank(const RenderOptions& o, tracer::MpiSession* mpi, int rank, int 
       reporter.finish(result.stats);
       for (const std::string& w : result.warnings)
         std::fprintf(stderr, "glyphtrace: warning: %s\n", w.c_str());  // each names its overlay
-      if (frame.resolved.colorbar.svg) {
-        scene::writeTextFile(*frame.resolved.colorbar.svg, tracer::colorbarSvgFor(frame));
-        if (!quiet)
-          std::fprintf(stderr, "glyphtrace: wrote %s\n", frame.resolved.colorbar.svg->c_str());
-      }
+      for (const fs::path& legend : tracer::writeColorbarFiles(frame))
+        if (!quiet) std::fprintf(stderr, "glyphtrace: wrote %s\n", legend.c_str());
       if (!quiet) std::fprintf(stderr, "glyphtrace: wrote %s\n", framePath.c_str());
     }
     return 0;

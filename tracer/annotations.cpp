@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
-#include <ctime>
 
 #include <glm/geometric.hpp>
 
@@ -180,16 +179,10 @@ FileRenderResult renderVectorFigure(const frame::PreparedFrame& frame, const Ren
   for (std::size_t i = 0; i < static_cast<std::size_t>(w) * h; ++i)
     for (int c = 0; c < channels; ++c) rgba[i * 4 + c] = encoded[i * channels + c];
 
-  // The PDF's dates: the inputs' time (tracer::inputTimestamp), so a figure is reproducible.
-  const std::time_t t = static_cast<std::time_t>(inputTimestamp(s, {}));
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char date[32];
-  std::strftime(date, sizeof date, "%Y-%m-%dT%H:%M:%S", &tm);
   const annotate::VectorFormat format =
       lowerExtension(output) == ".svg" ? annotate::VectorFormat::Svg : annotate::VectorFormat::Pdf;
-  scene::writeTextFile(output,
-                       annotate::vectorFigure(format, w, h, rgba, overlays, s.output.dpi, date));
+  scene::writeTextFile(
+      output, annotate::vectorFigure(format, w, h, rgba, overlays, s.output.dpi, pdfDateFor(s)));
   result.tiles = 1;
   return result;
 }

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
 #include <map>
 #include <mutex>
@@ -15,6 +16,7 @@
 #include "materials/colormap.h"
 #include "scene/data_files.h"
 #include "scene/data_source.h"
+#include "scene/output_file.h"
 #include "scene/scene_parser.h"
 #include "tracer/annotations.h"
 #include "tracer/camera.h"
@@ -59,6 +61,35 @@ std::string colorbarSvgFor(const frame::PreparedFrame& frame) {
   const glm::dvec2 range = s.glyphs.colorRange.value_or(glm::dvec2(0.0, 1.0));
   return annotate::colorbarSvg(*spec, materials::Colormap::byName(s.glyphs.colormap), range.x,
                                range.y, s.output.width, s.output.height);
+}
+
+std::string pdfDateFor(const scene::Scene& resolved) {
+  const auto t = static_cast<std::time_t>(inputTimestamp(resolved, scene::dataFilesOf(resolved)));
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char date[32];
+  std::strftime(date, sizeof date, "%Y-%m-%dT%H:%M:%S", &tm);
+  return date;
+}
+
+std::vector<std::filesystem::path> writeColorbarFiles(const frame::PreparedFrame& frame) {
+  const scene::Scene& s = frame.resolved;
+  std::vector<std::filesystem::path> written;
+  if (!s.colorbar.enabled || (!s.colorbar.svg && !s.colorbar.pdf)) return written;
+  if (s.colorbar.svg) {
+    scene::writeTextFile(*s.colorbar.svg, colorbarSvgFor(frame));
+    written.push_back(*s.colorbar.svg);
+  }
+  if (s.colorbar.pdf) {
+    const std::optional<annotate::ColorbarSpec> spec = colorbarSpecFor(s);
+    const glm::dvec2 range = s.glyphs.colorRange.value_or(glm::dvec2(0.0, 1.0));
+    scene::writeTextFile(
+        *s.colorbar.pdf,
+        annotate::colorbarPdf(*spec, materials::Colormap::byName(s.glyphs.colormap), range.x,
+                              range.y, s.output.width, s.output.height, pdfDateFor(s)));
+    written.push_back(*s.colorbar.pdf);
+  }
+  return written;
 }
 
 struct FrameRenderer::Parts {

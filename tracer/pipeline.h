@@ -78,6 +78,14 @@ RenderResult renderFrame(const frame::PreparedFrame& frame, const RenderControl&
 // The legend as SVG, for [colorbar] svg = "...", laid out as for the frame's image size.
 std::string colorbarSvgFor(const frame::PreparedFrame& frame);
 
+// Writes the legend's own files that [colorbar] asks for (svg, pdf; atomically), laid out as for
+// the frame's image size; returns the paths written. Nothing when the legend is off.
+std::vector<std::filesystem::path> writeColorbarFiles(const frame::PreparedFrame& frame);
+
+// A PDF's creation date for the frame: inputTimestamp's, ISO 8601 (UTC), so a PDF is
+// reproducible.
+std::string pdfDateFor(const scene::Scene& resolved);
+
 // The image's DateTime: $SOURCE_DATE_EPOCH when set (the reproducible-builds convention), else
 // the newest modification time of the scene file and `files`; 0 (1970) when there are none.
 std::int64_t inputTimestamp(const scene::Scene& scene,
