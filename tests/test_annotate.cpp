@@ -301,6 +301,18 @@ TEST(Annotate, NoAnnotationsLeavesTheRenderAlone) {
   EXPECT_TRUE(annotationOverlays(f, camera).empty());
 }
 
+// {frame} is not in the resolved scene, so a labelled frame records it for `glyphtrace verify`;
+// an image without labels keeps exactly the metadata it had.
+TEST(Annotate, LabelledFramesRecordTheirFrameNumber) {
+  frame::PreparedFrame labelled =
+      frameOf(sceneText(kOrthoDown, "[[annotate.text]]\ntext = \"frame {frame}\"\n"));
+  labelled.frameNumber = 5;
+  EXPECT_EQ(metadataFor(labelled).extraValue(kFrameKey), "5");
+  frame::PreparedFrame bare = frameOf(sceneText(kOrthoDown, ""));
+  bare.frameNumber = 5;
+  EXPECT_EQ(metadataFor(bare).extraValue(kFrameKey), "");
+}
+
 // ---- Figure files, read back with poppler-utils and OIIO
 
 std::string run(const std::string& command) {

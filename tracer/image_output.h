@@ -75,6 +75,9 @@ struct ImageMetadata {
 // The extra keys other parts of glyphtrace read back.
 inline constexpr const char* kDataFilesKey = "data_files";  // tracer::metadataFor
 inline constexpr const char* kRendererKey = "renderer";  // set by the preview and compare figures
+// The --frames number of a frame whose labels may show it ({frame}: scene/label_text.h), which
+// the resolved scene does not hold; tracer::metadataFor, read back by `glyphtrace verify`.
+inline constexpr const char* kFrameKey = "frame";
 
 // What ImageWriter wrote into a file's header, read back from its spec: the glyphtrace:*
 // attributes, or for TIFF the ImageDescription block. Extra keys come back in the file's order

@@ -259,6 +259,10 @@ ImageMetadata metadataFor(const frame::PreparedFrame& frame) {
     lines.append(lines.empty() ? "" : "\n").append(hex).append("  ").append(file.string());
   }
   if (!lines.empty()) m.extra.emplace_back("data_files", lines);
+  // Only frames with labels: images without them keep the metadata they always had.
+  const scene::AnnotateSettings& a = frame.resolved.annotate;
+  if (!a.texts.empty() || !a.scalebars.empty())
+    m.extra.emplace_back(kFrameKey, std::to_string(frame.frameNumber));
   return m;
 }
 

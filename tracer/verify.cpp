@@ -438,6 +438,8 @@ void ImageCheck::prepare(int threads) {
   st.options = outputOptionsFor(*st.scene, st.tileSize);
   st.order = checkLayout(*st.in, *st.scene, st.options);
   st.frame = std::make_unique<frame::PreparedFrame>(frame::prepareFrame(*st.scene));
+  if (const std::string number = st.metadata.extraValue(kFrameKey); !number.empty())
+    st.frame->frameNumber = std::stoll(number);  // what {frame} showed
   RenderControl control;
   control.threads = threads;
   control.tileSize = st.tileSize;
