@@ -5,11 +5,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <memory>
 
 #include <glm/common.hpp>
 
 #include "annotate/text.h"
-#include "materials/colormap.h"
 
 namespace gt::annotate {
 
@@ -41,87 +41,61 @@ glm::dvec2 roundedPen(TextSetter& text, const AxisLabel& label, TextInk* inkOut 
 
 namespace {
 
-void drawWith(TextSetter& text, cairo_t* cr, const std::vector<AxisLabel>& labels,
-              const AxisLabelStyle& style) {
-  cairo_set_source_rgb(cr, style.color.r, style.color.g, style.color.b);
-  for (const AxisLabel& label : labels) {
-    const glm::dvec2 pen = roundedPen(text, label);
-    text.draw(cr, detail::printableText(label.text), pen.x, pen.y);
+// One label: its pen rounded as roundedPen's, its ink box one pixel wider for antialiasing.
+class AxisLabelOverlay final : public Overlay {
+ public:
+  AxisLabelOverlay(std::shared_ptr<TextSetter> text, const AxisLabel& label,
+                   const AxisLabelStyle& style, bool reportsWarnings)
+      : text_(std::move(text)),
+        color_(style.color),
+        printable_(detail::printableText(label.text)),
+        reportsWarnings_(reportsWarnings) {
+    pen_ = roundedPen(*text_, label, &ink_);
   }
-}
+  PixelRect bounds() const override {
+    if (ink_.empty()) return {};
+    return {static_cast<int>(std::floor(pen_.x + ink_.x0 - 1.0)),
+            static_cast<int>(std::floor(pen_.y + ink_.y0 - 1.0)),
+            static_cast<int>(std::ceil(pen_.x + ink_.x1 + 1.0)),
+            static_cast<int>(std::ceil(pen_.y + ink_.y1 + 1.0))};
+  }
+  void draw(cairo_t* cr) const override {
+    cairo_set_source_rgb(cr, color_.r, color_.g, color_.b);
+    text_->draw(cr, printable_, pen_.x, pen_.y);
+  }
+  std::vector<PlacedString> strings() const override {
+    return {{printable_, pen_.x, pen_.y, text_->pixelsPerEm()}};
+  }
+  std::vector<std::string> warnings() const override {
+    if (!reportsWarnings_ || !text_->missingGlyphs()) return {};
+    return {"context.axes: the font " + text_->family() +
+            " lacks some characters of the labels; they are drawn as boxes"};
+  }
 
-// One label over its own ink box (one pixel wider for antialiasing), clipped to the image.
-ColorbarRaster rasterizeOne(TextSetter& text, const AxisLabel& label, const AxisLabelStyle& style,
-                            int width, int height) {
-  ColorbarRaster raster;
-  TextInk ink;
-  const glm::dvec2 pen = roundedPen(text, label, &ink);
-  if (ink.empty()) return raster;
-  const PixelRect rect{std::max(0, static_cast<int>(std::floor(pen.x + ink.x0 - 1.0))),
-                       std::max(0, static_cast<int>(std::floor(pen.y + ink.y0 - 1.0))),
-                       std::min(width, static_cast<int>(std::ceil(pen.x + ink.x1 + 1.0))),
-                       std::min(height, static_cast<int>(std::ceil(pen.y + ink.y1 + 1.0)))};
-  if (rect.width() <= 0 || rect.height() <= 0) return raster;
-  raster.rect = rect;
-  raster.rgba.assign(static_cast<std::size_t>(rect.area()), glm::vec4(0.0f));
-  cairo_surface_t* surface =
-      cairo_image_surface_create(CAIRO_FORMAT_ARGB32, rect.width(), rect.height());
-  cairo_t* cr = cairo_create(surface);
-  cairo_translate(cr, -rect.x0, -rect.y0);
-  drawWith(text, cr, {label}, style);
-  const cairo_status_t status = cairo_status(cr);
-  cairo_destroy(cr);
-  cairo_surface_flush(surface);
-  if (status != CAIRO_STATUS_SUCCESS) {
-    cairo_surface_destroy(surface);
-    throw ColorbarError(std::string("context.axes: cannot draw the labels: ") +
-                        cairo_status_to_string(status));
-  }
-  const unsigned char* data = cairo_image_surface_get_data(surface);
-  const int stride = cairo_image_surface_get_stride(surface);
-  for (int y = 0; y < rect.height(); ++y) {
-    const auto* row =
-        reinterpret_cast<const std::uint32_t*>(data + static_cast<std::ptrdiff_t>(y) * stride);
-    for (int x = 0; x < rect.width(); ++x) {
-      // ARGB32: premultiplied sRGB, alpha in the top byte; unpremultiply, decode, premultiply.
-      const std::uint32_t p = row[x];
-      const unsigned a = p >> 24;
-      if (a == 0) continue;  // stays transparent black: compositing skips it
-      const float alpha = static_cast<float>(a) / 255.0f;
-      const auto channel = [&](unsigned c) {
-        return materials::srgbToLinear(static_cast<float>(c) / static_cast<float>(a)) * alpha;
-      };
-      raster.rgba[static_cast<std::size_t>(y) * static_cast<std::size_t>(rect.width()) +
-                  static_cast<std::size_t>(x)] = {
-          channel((p >> 16) & 0xFF), channel((p >> 8) & 0xFF), channel(p & 0xFF), alpha};
-    }
-  }
-  cairo_surface_destroy(surface);
-  return raster;
-}
+ private:
+  std::shared_ptr<TextSetter> text_;  // shared by the axes' labels: an overlay list is drawn
+                                      // by one thread at a time
+  glm::vec3 color_;
+  std::string printable_;
+  TextInk ink_;
+  glm::dvec2 pen_{0.0};
+  bool reportsWarnings_ = false;
+};
 
 }  // namespace
 
-void drawAxisLabels(cairo_t* cr, const std::vector<AxisLabel>& labels,
-                    const AxisLabelStyle& style) {
-  if (labels.empty()) return;
-  TextSetter text(style.font, style.fontPixels);
-  drawWith(text, cr, labels, style);
+OverlayList axisLabelOverlays(const std::vector<AxisLabel>& labels, const AxisLabelStyle& style) {
+  OverlayList out;
+  if (labels.empty()) return out;
+  const auto text = std::make_shared<TextSetter>(style.font, style.fontPixels);
+  for (const AxisLabel& label : labels)
+    out.push_back(std::make_unique<AxisLabelOverlay>(text, label, style, out.empty()));
+  return out;
 }
 
-AxisLabelRasters rasterizeAxisLabels(const std::vector<AxisLabel>& labels,
-                                     const AxisLabelStyle& style, int width, int height) {
-  AxisLabelRasters out;
-  if (labels.empty()) return out;
-  TextSetter text(style.font, style.fontPixels);
-  for (const AxisLabel& label : labels) {
-    ColorbarRaster r = rasterizeOne(text, label, style, width, height);
-    if (!r.empty()) out.labels.push_back(std::move(r));
-  }
-  if (text.missingGlyphs())
-    out.warnings.push_back("context.axes: the font " + text.family() +
-                           " lacks some characters of the labels; they are drawn as boxes");
-  return out;
+void drawAxisLabels(cairo_t* cr, const std::vector<AxisLabel>& labels,
+                    const AxisLabelStyle& style) {
+  for (const auto& overlay : axisLabelOverlays(labels, style)) overlay->draw(cr);
 }
 
 }  // namespace gt::annotate

@@ -13,8 +13,8 @@
 // sit on the box.
 //
 //   cairo_t* cr = ...;                          // any Cairo surface, pixels as user units
-//   drawAxisLabels(cr, labels, style);          // one entry of a future overlay list
-//   AxisLabelRasters r = rasterizeAxisLabels(labels, style, width, height);  // for the film
+//   drawAxisLabels(cr, labels, style);
+//   OverlayList list = axisLabelOverlays(labels, style);  // the overlay list (annotate/overlay.h)
 #pragma once
 
 #include <string>
@@ -24,6 +24,7 @@
 #include <glm/vec3.hpp>
 
 #include "annotate/colorbar.h"
+#include "annotate/overlay.h"
 
 using cairo_t = struct _cairo;
 
@@ -49,13 +50,10 @@ glm::dvec2 labelPen(const AxisLabel& label, double inkX0, double inkY0, double i
 // a font that cannot be loaded.
 void drawAxisLabels(cairo_t* cr, const std::vector<AxisLabel>& labels, const AxisLabelStyle& style);
 
-// The labels as linear, premultiplied rasters, one over each label's ink box (a wall print's
-// labels cost their own pixels, never the whole image's), ready for tracer::AxisLabelSink.
-struct AxisLabelRasters {
-  std::vector<ColorbarRaster> labels;  // those with ink inside the image, in label order
-  std::vector<std::string> warnings;   // characters the font lacks
-};
-AxisLabelRasters rasterizeAxisLabels(const std::vector<AxisLabel>& labels,
-                                     const AxisLabelStyle& style, int width, int height);
+// One overlay per label (annotate/overlay.h), drawn as drawAxisLabels draws it: rasterised,
+// each covers its own ink box, so a wall print's labels cost their own pixels, never the whole
+// image's; in a PDF or SVG figure they are text. Throws ColorbarError for a font that cannot be
+// loaded. The first overlay carries the warning when the font lacks characters of the labels.
+OverlayList axisLabelOverlays(const std::vector<AxisLabel>& labels, const AxisLabelStyle& style);
 
 }  // namespace gt::annotate

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <optional>
 
+#include <cairo-pdf.h>
 #include <cairo-svg.h>
 #include <cairo.h>
 #include <glib.h>
@@ -15,9 +16,11 @@
 #include "annotate/text.h"
 
 namespace gt::annotate {
+
 namespace {
 
 using detail::drawnLabel;
+using detail::linearPremultiplied;
 using detail::TextInk;
 using detail::TextSetter;
 
@@ -486,6 +489,67 @@ ColorbarRaster rasterizeColorbar(const ColorbarSpec& spec, const materials::Colo
     }
   }
   return raster;
+}
+
+// ---- Public: PDF
+
+std::string colorbarPdf(const ColorbarSpec& spec, const materials::Colormap& colormap, double lo,
+                        double hi, int width, int height, const std::string& date) {
+  Legend legend(spec, lo, hi, width, height);
+  const PixelRect& box = legend.geometry.layout.box;
+  std::string pdf;
+  cairo_surface_t* surface =
+      cairo_pdf_surface_create_for_stream(detail::appendToString, &pdf, box.width(), box.height());
+  cairo_pdf_surface_set_metadata(surface, CAIRO_PDF_METADATA_CREATOR, "glyphtrace");
+  cairo_pdf_surface_set_metadata(surface, CAIRO_PDF_METADATA_TITLE,
+                                 legend.geometry.layout.title.c_str());
+  if (!date.empty()) {
+    cairo_pdf_surface_set_metadata(surface, CAIRO_PDF_METADATA_CREATE_DATE, date.c_str());
+    cairo_pdf_surface_set_metadata(surface, CAIRO_PDF_METADATA_MOD_DATE, date.c_str());
+  }
+  cairo_t* cr = cairo_create(surface);
+  cairo_translate(cr, -box.x0, -box.y0);
+  drawLegend(cr, legend, spec, colormap, legend.text);
+  const cairo_status_t drawn = cairo_status(cr);
+  cairo_destroy(cr);
+  cairo_surface_finish(surface);
+  const cairo_status_t written = cairo_surface_status(surface);
+  cairo_surface_destroy(surface);
+  check(drawn, "cannot draw the PDF legend");
+  check(written, "cannot write the PDF legend");
+  return pdf;
+}
+
+// ---- Public: overlay
+
+namespace {
+class ColorbarOverlay final : public Overlay {
+ public:
+  ColorbarOverlay(const ColorbarSpec& spec, const materials::Colormap& colormap, double lo,
+                  double hi, int width, int height)
+      : spec_(spec), colormap_(colormap), legend_(spec, lo, hi, width, height) {}
+  PixelRect bounds() const override { return legend_.geometry.layout.box; }
+  void draw(cairo_t* cr) const override { drawLegend(cr, legend_, spec_, colormap_, legend_.text); }
+  std::vector<PlacedString> strings() const override {
+    std::vector<PlacedString> out;
+    for (const PlacedText& t : legend_.geometry.texts)
+      out.push_back({t.text, static_cast<double>(t.x), static_cast<double>(t.baseline),
+                     legend_.text.pixelsPerEm()});
+    return out;
+  }
+  std::vector<std::string> warnings() const override { return legend_.warnings(); }
+
+ private:
+  ColorbarSpec spec_;
+  materials::Colormap colormap_;
+  mutable Legend legend_;  // its TextSetter caches layouts as it draws
+};
+}  // namespace
+
+std::unique_ptr<const Overlay> colorbarOverlay(const ColorbarSpec& spec,
+                                               const materials::Colormap& colormap, double lo,
+                                               double hi, int width, int height) {
+  return std::make_unique<ColorbarOverlay>(spec, colormap, lo, hi, width, height);
 }
 
 // ---- Public: SVG

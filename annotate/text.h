@@ -18,6 +18,7 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <vector>
 
 using cairo_t = struct _cairo;
 using PangoContext = struct _PangoContext;

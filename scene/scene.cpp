@@ -35,15 +35,15 @@ std::optional<double> unitsPerInch(HaloUnits units) {
   return std::nullopt;
 }
 
-std::optional<double> unitsPerInch(TextUnits units) {
+std::optional<double> unitsPerInch(LengthUnits units) {
   switch (units) {
-    case TextUnits::Millimetres:
+    case LengthUnits::Millimetres:
       return kMillimetresPerInch;
-    case TextUnits::Points:
+    case LengthUnits::Points:
       return kPointsPerInch;
-    case TextUnits::Inches:
+    case LengthUnits::Inches:
       return 1.0;
-    case TextUnits::Pixels:
+    case LengthUnits::Pixels:
       break;
   }
   return std::nullopt;

@@ -535,12 +535,15 @@ struct BoxSettings {
   bool operator==(const BoxSettings&) const = default;
 };
 
+// A size of something drawn over the render (axis labels, annotations): pixels of the image, or
+// a length on the print (mm, pt, in), which needs output.dpi or output.print (the halo's rule;
+// the parser checks).
+enum class LengthUnits { Pixels, Millimetres, Points, Inches };
+// Units per inch of a physical unit; nullopt for Pixels.
+std::optional<double> unitsPerInch(LengthUnits units);
+
 // [context.axes]: tick marks on the box edges that face the viewer, chosen for each frame's
 // camera, with labels drawn over the render (frame/axes.h gives the rule).
-// A text size: pixels of the image, or a length on the print (needs output.dpi).
-enum class TextUnits { Pixels, Millimetres, Points, Inches };
-// Units per inch of a physical text unit; nullopt for Pixels.
-std::optional<double> unitsPerInch(TextUnits units);
 struct AxesSettings {
   bool enabled = false;
   std::string xTitle = "x";
@@ -559,7 +562,7 @@ struct AxesSettings {
   double gridRadius = 0.025;  // a fraction of the glyph size
   glm::dvec3 gridColor{0.6, 0.6, 0.6};
   double fontSize = 20.0;  // in fontUnits
-  TextUnits fontUnits = TextUnits::Pixels;
+  LengthUnits fontUnits = LengthUnits::Pixels;
   glm::dvec3 labelColor{0.1, 0.1, 0.1};  // sRGB
 
   bool operator==(const AxesSettings&) const = default;
@@ -591,8 +594,70 @@ struct ColorbarSettings {
   std::string format = "auto";  // or a printf format such as "%.2f"
   bool background = true;       // a translucent box behind it
   std::optional<std::filesystem::path> svg;  // also write the legend as SVG here
+  std::optional<std::filesystem::path> pdf;  // ... and as PDF
 
   bool operator==(const ColorbarSettings&) const = default;
+};
+
+// [annotate]: text, scale bars and an orientation mark drawn over the render, after it, like the
+// colorbar (annotate/overlay.h draws them; docs/figures.md documents the keys).
+// Every size of an annotation table is in its `units` (LengthUnits).
+
+// [[annotate.text]]: a label at an image corner, or at a 3-D point (`at`).
+struct TextLabelSettings {
+  std::string text;  // required; placeholders {time:.2f}, {timestep}, ... (scene/label_text.h)
+  Corner corner = Corner::TopLeft;  // where it sits when `at` is unset
+  std::optional<glm::dvec3> at;     // a world point: the label sits at its projection
+  bool leader = false;              // a line from the label to the projected point (needs at)
+  glm::dvec2 offset{0.0, 0.0};      // label from the projected point: x right, y up, in units
+  double size = 16.0;               // font size (em) in units
+  double margin = 12.0;             // image edge to a corner label, in units
+  glm::dvec3 color{0.1, 0.1, 0.1};  // sRGB of the text and leader
+  bool background = false;          // a translucent white box behind the text
+  LengthUnits units = LengthUnits::Pixels;
+
+  bool operator==(const TextLabelSettings&) const = default;
+};
+
+// [[annotate.scalebar]]: a bar `length` world units long with its label.
+struct ScalebarSettings {
+  double length = 1.0;             // world units
+  std::string label = "{length}";  // placeholders as for text, plus {length}
+  Corner corner = Corner::BottomLeft;
+  std::optional<glm::dvec3> at;  // perspective: the bar is to scale at this point's depth
+  double thickness = 4.0;        // in units
+  double size = 14.0;            // label font size in units
+  double margin = 12.0;          // image edge to the bar, in units
+  glm::dvec3 color{0.1, 0.1, 0.1};
+  bool background = false;
+  LengthUnits units = LengthUnits::Pixels;
+
+  bool operator==(const ScalebarSettings&) const = default;
+};
+
+// [annotate.orientation]: an x/y/z triad or a north arrow in a corner, turning with the camera.
+enum class OrientationStyle { Triad, North };
+struct OrientationSettings {
+  bool enabled = false;
+  OrientationStyle style = OrientationStyle::Triad;
+  Corner corner = Corner::BottomRight;
+  double size = 60.0;               // arrow length in units; labels are kOrientationLabelSize of it
+  glm::dvec3 north{0.0, 1.0, 0.0};  // north arrow: the world direction it shows
+  double margin = 12.0;
+  glm::dvec3 color{0.1, 0.1, 0.1};
+  LengthUnits units = LengthUnits::Pixels;
+
+  bool operator==(const OrientationSettings&) const = default;
+};
+// Font size of the triad's x, y, z and the arrow's N, as a fraction of the arrow length.
+inline constexpr double kOrientationLabelSize = 0.3;
+
+struct AnnotateSettings {
+  std::vector<TextLabelSettings> texts;
+  std::vector<ScalebarSettings> scalebars;
+  OrientationSettings orientation;
+
+  bool operator==(const AnnotateSettings&) const = default;
 };
 
 // Depth cues (§3.5, §3.6): both fall off linearly from `start` to `end` (distances from the
@@ -702,6 +767,7 @@ struct Scene {
   GlyphSettings glyphs;
   ContextSettings context;
   ColorbarSettings colorbar;
+  AnnotateSettings annotate;
   LightingSettings lighting;
   PreviewSettings preview;
   AnimationSettings animation;

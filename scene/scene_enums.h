@@ -122,12 +122,6 @@ inline constexpr std::array kAutoRangeNames{
     EnumName<AutoRange>{"frame", AutoRange::Frame},
     EnumName<AutoRange>{"series", AutoRange::Series},
 };
-inline constexpr std::array kTextUnitNames{
-    EnumName<TextUnits>{"pixels", TextUnits::Pixels},
-    EnumName<TextUnits>{"mm", TextUnits::Millimetres},
-    EnumName<TextUnits>{"pt", TextUnits::Points},
-    EnumName<TextUnits>{"in", TextUnits::Inches},
-};
 inline constexpr std::array kContextTextureNames{
     EnumName<ContextTexture>{"diffuse", ContextTexture::Diffuse},
     EnumName<ContextTexture>{"flat", ContextTexture::Flat},
@@ -151,6 +145,16 @@ inline constexpr std::array kCornerNames{
     EnumName<Corner>{"top-right", Corner::TopRight},
     EnumName<Corner>{"bottom-left", Corner::BottomLeft},
     EnumName<Corner>{"bottom-right", Corner::BottomRight},
+};
+inline constexpr std::array kLengthUnitNames{
+    EnumName<LengthUnits>{"pixels", LengthUnits::Pixels},
+    EnumName<LengthUnits>{"mm", LengthUnits::Millimetres},
+    EnumName<LengthUnits>{"pt", LengthUnits::Points},
+    EnumName<LengthUnits>{"in", LengthUnits::Inches},
+};
+inline constexpr std::array kOrientationStyleNames{
+    EnumName<OrientationStyle>{"triad", OrientationStyle::Triad},
+    EnumName<OrientationStyle>{"north", OrientationStyle::North},
 };
 inline constexpr std::array kBarOrientationNames{
     EnumName<BarOrientation>{"vertical", BarOrientation::Vertical},
@@ -199,11 +203,12 @@ static_assert(inEnumOrder(kScaleNames));
 static_assert(inEnumOrder(kOrientationNames));
 static_assert(inEnumOrder(kAutoRangeNames));
 static_assert(inEnumOrder(kContextTextureNames));
-static_assert(inEnumOrder(kTextUnitNames));
 static_assert(inEnumOrder(kLatticeKindNames));
 static_assert(inEnumOrder(kPlaneKindNames));
 static_assert(inEnumOrder(kCornerNames));
 static_assert(inEnumOrder(kBarOrientationNames));
+static_assert(inEnumOrder(kLengthUnitNames));
+static_assert(inEnumOrder(kOrientationStyleNames));
 static_assert(inEnumOrder(kAoModeNames));
 static_assert(inEnumOrder(kSsaoMethodNames));
 static_assert(inEnumOrder(kOrientationMetricNames));
@@ -249,9 +254,6 @@ constexpr const auto& enumNames(HaloStyle) {
 constexpr const auto& enumNames(HaloUnits) {
   return kHaloUnitNames;
 }
-constexpr const auto& enumNames(TextUnits) {
-  return kTextUnitNames;
-}
 constexpr const auto& enumNames(ArrowBase) {
   return kArrowBaseNames;
 }
@@ -281,6 +283,12 @@ constexpr const auto& enumNames(Corner) {
 }
 constexpr const auto& enumNames(BarOrientation) {
   return kBarOrientationNames;
+}
+constexpr const auto& enumNames(LengthUnits) {
+  return kLengthUnitNames;
+}
+constexpr const auto& enumNames(OrientationStyle) {
+  return kOrientationStyleNames;
 }
 constexpr const auto& enumNames(AoMode) {
   return kAoModeNames;

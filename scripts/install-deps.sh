@@ -19,6 +19,7 @@ packages=(
   libcgal-dev        # isosurface mesh processing (geometry/isosurface.cpp)
   fonts-dejavu-core  # colorbar text (annotate/text.cpp)
   libcairo2-dev libpango1.0-dev  # the colour legend's drawing and text layout (annotate/)
+  poppler-utils                  # pdfinfo, pdftotext, pdfimages: the PDF figures and the compare report read back (tests/test_annotate.cpp, test_compare.cpp)
   nlohmann-json3-dev             # `glyphtrace compare`'s metrics file (preview/occlusion_compare.cpp)
   tachyon            # the peer renderer that bench/ compares against
   libepoxy-dev libegl-dev libegl-mesa0 libgl1-mesa-dri  # the GL preview, headless on llvmpipe
@@ -28,7 +29,6 @@ packages=(
   openmpi-bin libopenmpi-dev                            # distributed rendering (tracer/distributed.cpp)
   imagemagick                                           # `identify` reads back the DPI in tests
   python3                                               # the SVG legend test parses with Python's XML parser
-  poppler-utils                                         # pdfinfo, pdftotext: the compare report PDF test (tests/test_compare.cpp)
   bsdutils                                              # script(1): the progress-bar test's terminal
   libpugixml-dev liblz4-dev liblzma-dev                 # XML VTK: its XML, LZ4 and LZMA data (scene/vtk_xml_reader.cpp)
   python3-vtk9                                          # VTK's own writers make the XML VTK test files

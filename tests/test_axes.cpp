@@ -529,10 +529,13 @@ TEST(AxesRender, TicksChangeOnlyPixelsNearTheBoxEdgesAndLabelsInkNearTheirAnchor
   }
   EXPECT_GE(checked, 4);
   // Each label's raster covers its own ink only: a wall print's labels cost what they cover.
-  const std::optional<annotate::AxisLabelRasters> rasters = tracer::axisLabelRasters(on);
-  ASSERT_TRUE(rasters);
-  EXPECT_EQ(rasters->labels.size(), labels.size());  // every label has ink inside the image
-  for (const annotate::ColorbarRaster& r : rasters->labels) EXPECT_LE(r.rect.height(), 2 * font);
+  const annotate::OverlayList overlays = tracer::axisLabelOverlaysFor(on);
+  EXPECT_EQ(overlays.size(), labels.size());
+  for (const auto& overlay : overlays) {
+    const annotate::OverlayRaster r = annotate::rasterizeOverlay(*overlay, 320, 180);
+    EXPECT_FALSE(r.empty());  // every label has ink inside the image
+    EXPECT_LE(r.rect.height(), 2 * font);
+  }
 }
 
 // Ticks, grid and labels keep the brief's promise: the same bits for any thread count or tile.

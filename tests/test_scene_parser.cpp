@@ -283,15 +283,15 @@ TEST(SceneErrors, UnknownKeysInNestedTables) {
   EXPECT_TRUE(contains(
       errorOf("top = 1\n"),
       "t.toml:1:1: top: unknown key; the top level takes: format, seed, "
-      "[output], [camera], [data], [filters], [glyphs], [context], [colorbar], [lighting], "
-      "[preview]"));
+      "[output], [camera], [data], [filters], [glyphs], [context], [colorbar], [annotate], "
+      "[lighting], [preview]"));
 }
 
 TEST(SceneErrors, UnknownTables) {
   EXPECT_EQ(errorOf("[outptu]\nwidth = 3\n"),
             "t.toml:1:2: outptu: unknown table (did you mean 'output'?); the top level takes: "
             "format, seed, [output], [camera], [data], [filters], [glyphs], [context], [colorbar], "
-            "[lighting], [preview], [animation]");
+            "[annotate], [lighting], [preview], [animation]");
   EXPECT_TRUE(contains(errorOf("[glyphs]\nshape = \"sphere\"\n[glyphs.dipol]\nka = 1\n"),
                        "t.toml:3:9: glyphs.dipol: unknown table (did you mean 'dipole'?); "
                        "[glyphs] takes: shape,"));
@@ -881,13 +881,14 @@ TEST(SceneRoundTrip, DefaultAndFullScenes) {
 
 TEST(SceneRoundTrip, UnsetOptionalsAreOmitted) {
   const std::string text = toToml(Scene{});
-  for (const char* key : {"position", "look_at", "view_height", "source_position",
-                          "\nsize =", "magnitude_max", "color_range", "distance"})
+  for (const char* key : {"position", "look_at", "view_height", "source_position", "magnitude_max",
+                          "color_range", "distance"})
     EXPECT_FALSE(contains(text, key)) << key;
   // glyphs.color (context objects have colours of their own).
   const std::size_t glyphs = text.find("\n[glyphs]\n");
   ASSERT_NE(glyphs, std::string::npos);
   const std::string glyphTable = text.substr(glyphs, text.find("\n\n", glyphs + 1) - glyphs);
+  EXPECT_FALSE(contains(glyphTable, "\nsize =")) << "glyphs.size";
   EXPECT_FALSE(contains(glyphTable, "\ncolor =")) << glyphTable;
 }
 

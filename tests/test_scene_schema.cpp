@@ -79,6 +79,7 @@ std::vector<std::string> samplesFor(const std::string& fullKey, const Key& k, co
       {"output.tile_size", {"16", "4096"}},
       {"colorbar.format", {"\"auto\"", "\"%.2f m/s\""}},
       {"colorbar.svg", {"\"legend.svg\""}},
+      {"colorbar.pdf", {"\"legend.pdf\""}},
       {"context.plane.image", {"\"map.png\""}},
       {"glyphs.bezier", {"[[0, 0], [0.4, 0.9], [1, 1]]"}},
       {"glyphs.rings.intervals", {"[[0.1, 0.2], [0.5, inf]]"}},
@@ -145,6 +146,9 @@ std::vector<std::pair<std::string, std::string>> needs(const std::string& fullKe
       {"glyphs.arrow.head_radius_ratio", {{"glyphs.arrow", "shaft_ratio = 0.001"}}},
       {"glyphs.halo.units", {{"output", "dpi = 300"}}},
       {"context.axes.font_units", {{"output", "dpi = 300"}}},
+      {"annotate.text.units", {{"output", "dpi = 300"}}},
+      {"annotate.scalebar.units", {{"output", "dpi = 300"}}},
+      {"annotate.orientation.units", {{"output", "dpi = 300"}}},
       {"glyphs.subsample.method=\"random\"", {{"glyphs.subsample", "count = 10"}}},
       {"glyphs.subsample.method=\"uniform\"", {{"glyphs.subsample", "fraction = 0.5"}}},
       {"glyphs.auto_range", {{"data", "source = \"npy\""}, {"data", "file = \"v.npy\""}}},
@@ -268,6 +272,14 @@ const Place kKeyframe{"camera.keyframe",
                        {"camera.keyframe", "position = [1, 0, 0]"},
                        {"camera.keyframe", "look_at = [0, 0, 0]"}}};
 const Place kIsosurface{"context.isosurface", true, {{"context.isosurface", "value = 1"}}};
+// A leader needs a point; a scale bar under the default perspective camera needs one too.
+const Place kText{"annotate.text",
+                  true,
+                  {{"annotate.text", "text = \"t\""}, {"annotate.text", "at = [0, 0, 0]"}}};
+const Place kScalebar{
+    "annotate.scalebar",
+    true,
+    {{"annotate.scalebar", "length = 1"}, {"annotate.scalebar", "at = [0, 0, 0]"}}};
 
 TEST(SceneSchema, EveryRowAndEnumValueRoundTrips) {
   walk(topLevelSchema(), kTop, std::function<Scene&(Scene&)>([](Scene& s) -> Scene& { return s; }));
@@ -334,6 +346,12 @@ TEST(SceneSchema, EveryRowAndEnumValueRoundTrips) {
        std::function([](Scene& s) -> AxesSettings& { return s.context.axes; }));
   walk(colorbarSchema(), Place{"colorbar"},
        std::function([](Scene& s) -> ColorbarSettings& { return s.colorbar; }));
+  walk(textLabelSchema(), kText,
+       std::function([](Scene& s) -> TextLabelSettings& { return s.annotate.texts.front(); }));
+  walk(scalebarSchema(), kScalebar,
+       std::function([](Scene& s) -> ScalebarSettings& { return s.annotate.scalebars.front(); }));
+  walk(orientationSchema(), Place{"annotate.orientation"},
+       std::function([](Scene& s) -> OrientationSettings& { return s.annotate.orientation; }));
   walk(lightingSchema(), Place{"lighting"},
        std::function([](Scene& s) -> LightingSettings& { return s.lighting; }));
   walk(aoSchema(), Place{"lighting.ao"},
@@ -391,6 +409,9 @@ TEST(SceneSchema, EachSectionTakesExactlyItsRows) {
   EXPECT_EQ(listedKeys(Place{"context.box"}), rowNames(boxSchema()));
   EXPECT_EQ(listedKeys(Place{"context.axes"}), rowNames(axesSchema()));
   EXPECT_EQ(listedKeys(Place{"colorbar"}), rowNames(colorbarSchema()));
+  EXPECT_EQ(listedKeys(kText), rowNames(textLabelSchema()));
+  EXPECT_EQ(listedKeys(kScalebar), rowNames(scalebarSchema()));
+  EXPECT_EQ(listedKeys(Place{"annotate.orientation"}), rowNames(orientationSchema()));
   EXPECT_EQ(listedKeys(Place{"lighting"}), rowNames(lightingSchema()));
   EXPECT_EQ(listedKeys(Place{"lighting.ao"}), rowNames(aoSchema()));
   EXPECT_EQ(listedKeys(Place{"lighting.light"}), rowNames(lightSchema()));

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
 #include <map>
 #include <mutex>
@@ -15,8 +16,9 @@
 #include "materials/colormap.h"
 #include "scene/data_files.h"
 #include "scene/data_source.h"
+#include "scene/output_file.h"
 #include "scene/scene_parser.h"
-#include "tracer/axis_labels.h"
+#include "tracer/annotations.h"
 #include "tracer/camera.h"
 #include "tracer/embree_scene.h"
 #include "tracer/pixel_filter.h"
@@ -61,10 +63,38 @@ std::string colorbarSvgFor(const frame::PreparedFrame& frame) {
                                range.y, s.output.width, s.output.height);
 }
 
+std::string pdfDateFor(const scene::Scene& resolved) {
+  const auto t = static_cast<std::time_t>(inputTimestamp(resolved, scene::dataFilesOf(resolved)));
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char date[32];
+  std::strftime(date, sizeof date, "%Y-%m-%dT%H:%M:%S", &tm);
+  return date;
+}
+
+std::vector<std::filesystem::path> writeColorbarFiles(const frame::PreparedFrame& frame) {
+  const scene::Scene& s = frame.resolved;
+  std::vector<std::filesystem::path> written;
+  if (!s.colorbar.enabled || (!s.colorbar.svg && !s.colorbar.pdf)) return written;
+  if (s.colorbar.svg) {
+    scene::writeTextFile(*s.colorbar.svg, colorbarSvgFor(frame));
+    written.push_back(*s.colorbar.svg);
+  }
+  if (s.colorbar.pdf) {
+    const std::optional<annotate::ColorbarSpec> spec = colorbarSpecFor(s);
+    const glm::dvec2 range = s.glyphs.colorRange.value_or(glm::dvec2(0.0, 1.0));
+    scene::writeTextFile(
+        *s.colorbar.pdf,
+        annotate::colorbarPdf(*spec, materials::Colormap::byName(s.glyphs.colormap), range.x,
+                              range.y, s.output.width, s.output.height, pdfDateFor(s)));
+    written.push_back(*s.colorbar.pdf);
+  }
+  return written;
+}
+
 struct FrameRenderer::Parts {
   Parts(const frame::PreparedFrame& frame, const RenderControl& control)
-      : legend(legendFor(frame.resolved)),
-        axisLabels(axisLabelRasters(frame)),
+      : legend(control.overlays ? legendFor(frame.resolved) : std::nullopt),
         embree(frame.glyphs, frame::geometryParamsFor(frame.resolved), control.threads,
                frame.context),
         camera(frame.resolved.camera, frame.resolved.output.width, frame.resolved.output.height),
@@ -72,7 +102,14 @@ struct FrameRenderer::Parts {
         integrator(embree, frame::shadingSettingsFor(frame.resolved), sampler),
         filter(frame.resolved.output.filter,
                static_cast<float>(frame.resolved.output.filterRadius)),
-        renderer(camera, integrator, filter, sampler, settingsFor(frame.resolved, control)) {}
+        renderer(camera, integrator, filter, sampler, settingsFor(frame.resolved, control)) {
+    if (!control.overlays) return;
+    const int w = frame.resolved.output.width, h = frame.resolved.output.height;
+    for (const auto& overlay : annotationOverlays(frame, camera)) {
+      overlays.push_back(annotate::rasterizeOverlay(*overlay, w, h));
+      for (const std::string& warning : overlay->warnings()) warnings.push_back(warning);
+    }
+  }
   static std::optional<annotate::ColorbarRaster> legendFor(const scene::Scene& s) {
     const std::optional<annotate::ColorbarSpec> spec = colorbarSpecFor(s);
     if (!spec) return std::nullopt;
@@ -95,7 +132,6 @@ struct FrameRenderer::Parts {
 
   // Legend first: a bad font fails before the BVH is built, not after.
   std::optional<annotate::ColorbarRaster> legend;
-  std::optional<annotate::AxisLabelRasters> axisLabels;  // [context.axes], after the legend
   EmbreeScene embree;
   Camera camera;
   Sampler sampler;
@@ -103,18 +139,18 @@ struct FrameRenderer::Parts {
   PixelFilter filter;
   Renderer renderer;
   std::unique_ptr<ColorbarSink> legendSink;
-  std::unique_ptr<AxisLabelSink> axisLabelSink;
-  std::vector<std::string> warnings;
+  std::vector<annotate::OverlayRaster> overlays;  // axis labels, [annotate]; over the legend
+  std::unique_ptr<OverlaySink> overlaySink;
+  std::vector<std::string> warnings;  // the legend's, then the overlays'
   int tileSize = 0;
 };
 
 FrameRenderer::FrameRenderer(const frame::PreparedFrame& frame, const RenderControl& control)
     : parts_(std::make_unique<Parts>(frame, control)) {
+  if (parts_->legend)
+    parts_->warnings.insert(parts_->warnings.begin(), parts_->legend->warnings.begin(),
+                            parts_->legend->warnings.end());
   parts_->tileSize = control.tileSize.value_or(frame.resolved.output.tileSize);
-  if (parts_->legend) parts_->warnings = parts_->legend->warnings;
-  if (parts_->axisLabels)
-    parts_->warnings.insert(parts_->warnings.end(), parts_->axisLabels->warnings.begin(),
-                            parts_->axisLabels->warnings.end());
 }
 FrameRenderer::~FrameRenderer() = default;
 const Renderer& FrameRenderer::renderer() const {
@@ -130,14 +166,15 @@ const std::vector<std::string>& FrameRenderer::warnings() const {
   return parts_->warnings;
 }
 TileSink& FrameRenderer::sinkFor(TileSink& next) {
+  // The legend goes on first, the annotations over it: the legend's sink feeds theirs.
   TileSink* sink = &next;
+  if (!parts_->overlays.empty()) {
+    parts_->overlaySink = std::make_unique<OverlaySink>(*sink, parts_->overlays);
+    sink = parts_->overlaySink.get();
+  }
   if (parts_->legend) {
     parts_->legendSink = std::make_unique<ColorbarSink>(*sink, *parts_->legend);
     sink = parts_->legendSink.get();
-  }
-  if (parts_->axisLabels) {
-    parts_->axisLabelSink = std::make_unique<AxisLabelSink>(*sink, *parts_->axisLabels);
-    sink = parts_->axisLabelSink.get();
   }
   return *sink;
 }
@@ -221,6 +258,10 @@ ImageMetadata metadataFor(const frame::PreparedFrame& frame) {
     lines.append(lines.empty() ? "" : "\n").append(hex).append("  ").append(file.string());
   }
   if (!lines.empty()) m.extra.emplace_back("data_files", lines);
+  // Only frames with labels: images without them keep the metadata they always had.
+  const scene::AnnotateSettings& a = frame.resolved.annotate;
+  if (!a.texts.empty() || !a.scalebars.empty())
+    m.extra.emplace_back(kFrameKey, std::to_string(frame.frameNumber));
   return m;
 }
 

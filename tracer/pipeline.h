@@ -31,6 +31,9 @@ struct RenderControl {
   std::optional<glm::ivec2> onlyPixel;
   std::optional<int> onlySample;
   bool aovs = true;  // depth, normal and id (RenderSettings::aovs): EXR files only
+  // The legend and the [annotate] overlays composited into the image; off for a figure file,
+  // which draws them as vector content (tracer/annotations.h).
+  bool overlays = true;
   std::function<void(const RenderProgress&)> progress;
   const std::atomic<bool>* cancel = nullptr;
 };
@@ -74,6 +77,14 @@ RenderResult renderFrame(const frame::PreparedFrame& frame, const RenderControl&
 
 // The legend as SVG, for [colorbar] svg = "...", laid out as for the frame's image size.
 std::string colorbarSvgFor(const frame::PreparedFrame& frame);
+
+// Writes the legend's own files that [colorbar] asks for (svg, pdf; atomically), laid out as for
+// the frame's image size; returns the paths written. Nothing when the legend is off.
+std::vector<std::filesystem::path> writeColorbarFiles(const frame::PreparedFrame& frame);
+
+// A PDF's creation date for the frame: inputTimestamp's, ISO 8601 (UTC), so a PDF is
+// reproducible.
+std::string pdfDateFor(const scene::Scene& resolved);
 
 // The image's DateTime: $SOURCE_DATE_EPOCH when set (the reproducible-builds convention), else
 // the newest modification time of the scene file and `files`; 0 (1970) when there are none.
