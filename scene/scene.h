@@ -92,6 +92,11 @@ struct CameraOrbit {
   bool operator==(const CameraOrbit&) const = default;
 };
 
+// Below this sine of the angle, up and the view direction give no usable camera frame (the
+// parser checks a camera it is given whole; scene/scene_defaults.cpp one whose look_at or
+// position is defaulted from the data).
+inline constexpr double kMinUpViewSine = 1e-9;
+
 struct CameraSettings {
   Projection projection = Projection::Perspective;
   // Unset position / lookAt are resolved from the data bounds (scene::resolveCamera).

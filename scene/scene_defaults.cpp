@@ -2,13 +2,49 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
+#include <string>
 
 #include <glm/geometric.hpp>
 #include <glm/trigonometric.hpp>
 
 #include "scene/depth_cue.h"
+#include "scene/scene_parser.h"
 
 namespace gt::scene {
+
+namespace {
+
+std::string vecText(const glm::dvec3& v) {
+  std::ostringstream out;
+  out << "[" << v.x << ", " << v.y << ", " << v.z << "]";
+  return out.str();
+}
+
+// The parser checks a camera given whole; one whose look_at defaults to the data's centre (or
+// whose position is chosen from it) is checked here, once the centre is known: a position at
+// the centre, or an up along the view, leaves no camera frame (NaN rays, found by
+// fuzz_scene_render). The message names what was defaulted.
+void checkResolvedCamera(const Scene& scene, const glm::dvec3& centre) {
+  const CameraSettings& cam = scene.camera;
+  const std::string where = scene.sourcePath.empty() ? "" : scene.sourcePath.string() + ": ";
+  const glm::dvec3 view = *cam.lookAt - *cam.position;
+  if (view == glm::dvec3(0.0))
+    throw SceneError(where + "camera.position " + vecText(*cam.position) +
+                         " is the data's centre, where camera.look_at points when it is not "
+                         "given; allowed: a position away from it, or a camera.look_at",
+                     {scene.sourcePath.string(), 0, 0, "camera.position"});
+  if (glm::length(glm::cross(glm::normalize(cam.up), glm::normalize(view))) < kMinUpViewSine)
+    throw SceneError(where + "camera.up " + vecText(cam.up) +
+                         " is parallel to the view direction from camera.position to the data's "
+                         "centre " +
+                         vecText(centre) +
+                         "; allowed: another camera.up, or a "
+                         "camera.look_at",
+                     {scene.sourcePath.string(), 0, 0, "camera.up"});
+}
+
+}  // namespace
 namespace {
 
 // Default view: from the south-west and above, the usual oblique look at a seismic volume.
@@ -68,6 +104,7 @@ void resolveDefaults(Scene& scene, const FilteredField& frame, const FieldStats&
     if (!cam.viewHeight) cam.viewHeight = 2.0 * kFramingMargin * radius / std::min(1.0, aspect);
     if (!cam.position) cam.position = *cam.lookAt + glm::normalize(kDefaultViewFrom) * 4.0 * radius;
   }
+  checkResolvedCamera(scene, centre);
   resolveDepthCue(scene.lighting.fog, *cam.position, lower, upper);
   resolveDepthCue(scene.lighting.attenuation, *cam.position, lower, upper);
 }

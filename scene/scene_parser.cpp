@@ -806,9 +806,6 @@ toml::table rowsOf(const Section<S>& section, const S& s) {
 // Each reader reads its section's rows through the schema (scene_schema.h) and then checks what
 // involves more than one key; hand-read rows are read at their place in the table.
 
-// Below this sine of the angle, up and the view direction give no usable camera frame.
-constexpr double kMinUpViewSine = 1e-9;
-
 std::string lowercase(std::string s) {
   std::ranges::transform(s, s.begin(), [](unsigned char c) { return std::tolower(c); });
   return s;

@@ -330,5 +330,35 @@ TEST(Movie, FrameKEqualsTheStillAtItsCameraAndDataTime) {
   EXPECT_GT(changed, 100u);
 }
 
+// A camera whose look_at defaults to the data's centre is checked once the centre is known: a
+// position at the centre, or an up along the view to it, is a SceneError naming the key, not NaN
+// rays (Embree aborts on them; found by fuzz_scene_render).
+TEST(DefaultCamera, PositionAtTheCentreOrUpAlongTheViewIsASceneError) {
+  const std::string data = "[data]\nsource = \"quake\"\ndims = [4, 4, 4]\n";
+  const glm::dvec3 centre =
+      *frame::prepareFrame(scene::parseScene(data, "c.toml")).resolved.camera.lookAt;
+  const auto errorWith = [&](const glm::dvec3& position, const std::string& projection) {
+    const std::string text = data + "[camera]\nprojection = \"" + projection + "\"\nposition = [" +
+                             std::to_string(position.x) + ", " + std::to_string(position.y) + ", " +
+                             std::to_string(position.z) + "]\n";
+    try {
+      (void)frame::prepareFrame(scene::parseScene(text, "c.toml"));
+    } catch (const scene::SceneError& e) {
+      return std::pair<std::string, std::string>(e.what(), e.where().key);
+    }
+    return std::pair<std::string, std::string>();
+  };
+  for (const char* projection : {"perspective", "orthographic"}) {
+    const auto [atCentre, key] = errorWith(centre, projection);
+    EXPECT_NE(atCentre.find("is the data's centre"), std::string::npos) << atCentre;
+    EXPECT_EQ(key, "camera.position");
+    // Straight above the centre with the default up (+z): up is along the view.
+    const auto [above, upKey] = errorWith(centre + glm::dvec3(0.0, 0.0, 5000.0), projection);
+    EXPECT_NE(above.find("camera.up [0, 0, 1] is parallel"), std::string::npos) << above;
+    EXPECT_EQ(upKey, "camera.up");
+    // Anywhere else is a camera.
+    EXPECT_EQ(errorWith(centre + glm::dvec3(3000.0, -2000.0, 5000.0), projection).first, "");
+  }
+}
 }  // namespace
 }  // namespace gt
