@@ -358,15 +358,7 @@ void drawLegend(cairo_t* cr, const Legend& legend, const ColorbarSpec& spec,
 }
 
 void check(cairo_status_t status, const char* what) {
-  if (status != CAIRO_STATUS_SUCCESS)
-    throw ColorbarError(std::string("colorbar: ") + what + ": " + cairo_status_to_string(status));
-}
-
-std::string escaped(const std::string& text) {
-  gchar* e = g_markup_escape_text(text.c_str(), static_cast<gssize>(text.size()));
-  std::string out(e);
-  g_free(e);
-  return out;
+  detail::checkCairo(status, "colorbar", what);
 }
 
 // The shortest text that reads back as v.
@@ -580,9 +572,9 @@ std::string colorbarSvg(const ColorbarSpec& spec, const materials::Colormap& col
   std::string labels;
   for (const std::string& l : layout.labels) labels += (labels.empty() ? "" : ", ") + l;
   const std::string meta =
-      "<title>" + escaped(layout.title) + "</title>\n<desc>" +
-      escaped("glyphtrace colour legend: " + std::string(colormap.name()) + " over [" +
-              shortest(lo) + ", " + shortest(hi) + "]; labels " + labels) +
+      "<title>" + detail::xmlEscaped(layout.title) + "</title>\n<desc>" +
+      detail::xmlEscaped("glyphtrace colour legend: " + std::string(colormap.name()) + " over [" +
+                         shortest(lo) + ", " + shortest(hi) + "]; labels " + labels) +
       "</desc>\n";
   // Cairo numbers its surfaces process-wide (<g id="surface438">); a fixed name keeps the
   // file the same for the same scene, whatever was drawn before it.

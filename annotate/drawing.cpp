@@ -1,5 +1,7 @@
 #include "annotate/drawing.h"
 
+#include <glib.h>
+
 #include "materials/colormap.h"
 
 namespace gt::annotate::detail {
@@ -28,6 +30,18 @@ const std::vector<float>& linearPremultiplied() {
     return t;
   }();
   return table;
+}
+
+void checkCairo(cairo_status_t status, const char* prefix, const char* what) {
+  if (status != CAIRO_STATUS_SUCCESS)
+    throw ColorbarError(std::string(prefix) + ": " + what + ": " + cairo_status_to_string(status));
+}
+
+std::string xmlEscaped(const std::string& text) {
+  gchar* e = g_markup_escape_text(text.c_str(), static_cast<gssize>(text.size()));
+  std::string out(e);
+  g_free(e);
+  return out;
 }
 
 cairo_status_t appendToString(void* closure, const unsigned char* data, unsigned int length) {

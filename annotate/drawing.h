@@ -1,4 +1,5 @@
-// Cairo helpers shared by the colour legend (colorbar.cpp) and the report page (report_page.cpp).
+// Cairo helpers shared by the colour legend (colorbar.cpp), the overlays (overlay.cpp) and the
+// report page (report_page.cpp).
 // Internal to annotate/.
 #pragma once
 
@@ -18,6 +19,12 @@ std::string drawnLabel(const std::string& label);
 // linearPremultiplied()[a * 256 + c]: the linear, premultiplied value of an 8-bit premultiplied
 // sRGB channel c under alpha a (c <= a), for converting Cairo's ARGB32 pixels.
 const std::vector<float>& linearPremultiplied();
+
+// Throws ColorbarError "PREFIX: WHAT: <cairo's reason>" unless status is success.
+void checkCairo(cairo_status_t status, const char* prefix, const char* what);
+
+// Text escaped for XML (an SVG's <title>, <desc> and <text>).
+std::string xmlEscaped(const std::string& text);
 
 // A cairo_write_func_t that appends to the std::string `closure` (vector surfaces to memory).
 cairo_status_t appendToString(void* closure, const unsigned char* data, unsigned int length);

@@ -291,15 +291,7 @@ PixelRect intersect(const PixelRect& a, const PixelRect& b) {
 }
 
 void check(cairo_status_t status, const char* what) {
-  if (status != CAIRO_STATUS_SUCCESS)
-    throw ColorbarError(std::string("annotate: ") + what + ": " + cairo_status_to_string(status));
-}
-
-std::string escaped(const std::string& text) {
-  gchar* e = g_markup_escape_text(text.c_str(), static_cast<gssize>(text.size()));
-  std::string out(e);
-  g_free(e);
-  return out;
+  detail::checkCairo(status, "annotate", what);
 }
 
 std::string number(double v) {
@@ -437,7 +429,7 @@ std::string vectorFigure(VectorFormat format, int width, int height,
       if (s.text.empty()) continue;
       texts += "<text x=\"" + number(s.x * scale) + "\" y=\"" + number(s.baseline * scale) +
                "\" font-family=\"DejaVu Sans\" font-size=\"" + number(s.pixels * scale) + "\">" +
-               escaped(s.text) + "</text>\n";
+               detail::xmlEscaped(s.text) + "</text>\n";
       all += (all.empty() ? "" : "; ") + s.text;
     }
   }
@@ -448,7 +440,8 @@ std::string vectorFigure(VectorFormat format, int width, int height,
   const std::size_t root = out.find("<svg");
   const std::size_t rootEnd = root == std::string::npos ? root : out.find('>', root);
   if (rootEnd == std::string::npos) throw ColorbarError("annotate: Cairo wrote no SVG element");
-  out.insert(rootEnd + 1, "\n<desc>" + escaped("glyphtrace figure; text: " + all) + "</desc>\n");
+  out.insert(rootEnd + 1,
+             "\n<desc>" + detail::xmlEscaped("glyphtrace figure; text: " + all) + "</desc>\n");
   const std::size_t close = out.rfind("</svg>");
   if (close == std::string::npos) throw ColorbarError("annotate: Cairo wrote no </svg>");
   out.insert(close, "<g id=\"text\" fill-opacity=\"0\">\n" + texts + "</g>\n");

@@ -72,8 +72,7 @@ void setSource(cairo_t* cr, const glm::vec3& srgb) {
 }
 
 void check(cairo_status_t status, const char* what) {
-  if (status != CAIRO_STATUS_SUCCESS)
-    throw ColorbarError(std::string("report: ") + what + ": " + cairo_status_to_string(status));
+  detail::checkCairo(status, "report", what);
 }
 
 // A range that can be mapped: a point range is widened by 5 % of its value (or 0.05).
@@ -369,13 +368,6 @@ std::vector<std::string> drawPage(cairo_t* cr, const ReportPage& page, const Rep
   return warnings;
 }
 
-std::string escaped(const std::string& text) {
-  gchar* e = g_markup_escape_text(text.c_str(), static_cast<gssize>(text.size()));
-  std::string out(e);
-  g_free(e);
-  return out;
-}
-
 // Cairo numbers surfaces and images process-wide (<g id="surface438">, <image id="image12">):
 // renumbered in order of first use, the file is the same for the same page whatever was drawn
 // before it.
@@ -556,8 +548,8 @@ std::string reportSvg(const ReportPage& page) {
   std::string desc;
   for (const std::string& line : page.headline) desc += detail::printableText(line) + "\n";
   for (const ReportPanel& p : page.panels) desc += detail::printableText(p.caption) + "\n";
-  const std::string meta = "<title>" + escaped(detail::printableText(page.title)) +
-                           "</title>\n<desc>" + escaped(desc) + "</desc>\n";
+  const std::string meta = "<title>" + detail::xmlEscaped(detail::printableText(page.title)) +
+                           "</title>\n<desc>" + detail::xmlEscaped(desc) + "</desc>\n";
   const std::size_t root = svg.find("<svg");
   const std::size_t rootEnd = root == std::string::npos ? root : svg.find('>', root);
   if (rootEnd == std::string::npos) throw ColorbarError("report: Cairo wrote no SVG element");

@@ -1631,13 +1631,20 @@ void checkLabel(TableReader& t, std::string_view key, const std::string& text,
   }
 }
 
-// A physical unit needs the print's resolution (the halo's rule).
-void checkAnnotationUnits(TableReader& t, LengthUnits units, const OutputSettings& out) {
+// A physical unit (mm, pt, in) needs the print's resolution: the halo's rule, for every key that
+// takes one. `otherUnits` names what works without it.
+template <class Units>
+void checkPrintUnits(TableReader& t, std::string_view key, Units units, const OutputSettings& out,
+                     std::string_view otherUnits) {
   if (!unitsPerInch(units) || out.dpi) return;
-  t.fail(t.node("units"), t.fullKey("units"),
-         quote(nameOf(kLengthUnitNames, units)) +
+  t.fail(t.node(key), t.fullKey(key),
+         quote(nameOf(enumNames(units), units)) +
              " is a length on the print, and the print has no resolution",
-         allowed("units \"pixels\"; or give output.dpi or output.print"));
+         allowed(std::string(key) + " " + std::string(otherUnits) +
+                 "; or give output.dpi or output.print"));
+}
+void checkAnnotationUnits(TableReader& t, LengthUnits units, const OutputSettings& out) {
+  checkPrintUnits(t, "units", units, out, "\"pixels\"");
 }
 
 void readAnnotate(TableReader r, AnnotateSettings& a, const Scene& s, const fs::path& baseDir) {
@@ -1681,21 +1688,11 @@ Scene readScene(TableReader r, const fs::path& baseDir) {
   readData(r.table("data"), s.data, baseDir);
   readTable(r.table("filters"), filterSchema(), s.filters);
   readGlyphs(r.table("glyphs"), s.glyphs);
-  if (unitsPerInch(s.glyphs.halo.units) && !s.output.dpi) {
-    TableReader halo = r.table("glyphs").table("halo");
-    halo.fail(halo.node("units"), halo.fullKey("units"),
-              quote(nameOf(kHaloUnitNames, s.glyphs.halo.units)) +
-                  " is a length on the print, and the print has no resolution",
-              allowed("units \"size\" or \"pixels\"; or give output.dpi or output.print"));
-  }
+  TableReader halo = r.table("glyphs").table("halo");
+  checkPrintUnits(halo, "units", s.glyphs.halo.units, s.output, "\"size\" or \"pixels\"");
   readContext(r.table("context"), s.context, baseDir);
-  if (unitsPerInch(s.context.axes.fontUnits) && !s.output.dpi) {
-    TableReader axes = r.table("context").table("axes");
-    axes.fail(axes.node("font_units"), axes.fullKey("font_units"),
-              quote(nameOf(kLengthUnitNames, s.context.axes.fontUnits)) +
-                  " is a length on the print, and the print has no resolution",
-              allowed("font_units \"pixels\"; or give output.dpi or output.print"));
-  }
+  TableReader axes = r.table("context").table("axes");
+  checkPrintUnits(axes, "font_units", s.context.axes.fontUnits, s.output, "\"pixels\"");
   readColorbar(r.table("colorbar"), s.colorbar, baseDir);
   readAnnotate(r.table("annotate"), s.annotate, s, baseDir);
   if (s.glyphs.autoRange == AutoRange::Series && s.data.source == DataSourceKind::Quake) {
