@@ -42,6 +42,8 @@ void copyRedrawFields(scene::Scene& dst, const scene::Scene& src) {
   l.ao.samples = src.lighting.ao.samples;
   l.ao.strength = src.lighting.ao.strength;
   l.ao.mode = src.lighting.ao.mode;
+  l.ao.error = src.lighting.ao.error;  // adaptive AO: how many rays, never what the frame holds
+  l.ao.minSamples = src.lighting.ao.minSamples;
   if (l.ao.distance.has_value() == src.lighting.ao.distance.has_value())
     l.ao.distance = src.lighting.ao.distance;
   scene::OutputSettings& o = dst.output;

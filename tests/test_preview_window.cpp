@@ -155,6 +155,10 @@ TEST(WindowEdits, CameraAndLightingRedrawOthersPrepare) {
   b.preview.ssao.samples = 8;
   EXPECT_EQ(classifyEdit(a, b), EditKind::Redraw);
   b = a;
+  b.lighting.ao.error = 0.01;  // adaptive AO (tracer/integrator.h) is the tracer's business only
+  b.lighting.ao.minSamples = 8;
+  EXPECT_EQ(classifyEdit(a, b), EditKind::Redraw);
+  b = a;
   b.data.timestep = 3;
   EXPECT_EQ(classifyEdit(a, b), EditKind::Time);
   b = a;
