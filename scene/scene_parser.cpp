@@ -646,6 +646,14 @@ void requireName(TableReader& r, const Key& k, const std::string& name) {
 }
 
 // Reads one plain row (scene_schema.h) into its member, with the row's range and rules.
+// Key::increasing: a range [lo, hi] must have lo < hi.
+void checkIncreasing(TableReader& r, const Key& k, const glm::dvec2& v) {
+  if (!k.increasing || v.x < v.y) return;
+  r.fail(r.node(k.name), r.fullKey(k.name),
+         "the low end " + formatNumber(v.x) + " is not below the high end " + formatNumber(v.y),
+         allowed("[lo, hi] with lo < hi"));
+}
+
 template <class S>
 void readRow(TableReader& r, const Field<S>& f, S& s, const fs::path& baseDir) {
   const Key& k = f.key;
@@ -692,13 +700,10 @@ void readRow(TableReader& r, const Field<S>& f, S& s, const fs::path& baseDir) {
           *p = v.empty() ? std::nullopt : std::optional(resolvedPath(v, baseDir));
         } else if constexpr (std::is_same_v<P, glm::dvec2>) {
           *p = r.optionalVec2(k.name, k.range).value_or(*p);
+          checkIncreasing(r, k, *p);
         } else if constexpr (std::is_same_v<P, std::optional<glm::dvec2>>) {
           *p = r.optionalVec2(k.name, k.range);
-          if (*p && k.name == "color_range" && !((*p)->x < (*p)->y))
-            r.fail(r.node(k.name), r.fullKey(k.name),
-                   "the low end " + formatNumber((*p)->x) + " is not below the high end " +
-                       formatNumber((*p)->y),
-                   allowed("[lo, hi] with lo < hi"));
+          if (*p) checkIncreasing(r, k, **p);
         } else if constexpr (std::is_same_v<P, glm::dvec3>) {
           *p = r.vec3(k.name, k.range, *p);
         } else if constexpr (std::is_same_v<P, std::optional<glm::dvec3>>) {

@@ -105,6 +105,7 @@ Key colorRangeKey(std::string_view unsetMeans) {
           .range = kAnyFinite,
           .allowed = "`lo < hi`",
           .unsetMeans = unsetMeans,
+          .increasing = true,
           .doc = kColorRangeDoc};
 }
 Key opacityKey(std::string_view doc) {

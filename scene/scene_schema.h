@@ -135,6 +135,7 @@ struct Key {
   KeyLook look = KeyLook::Plain;
   bool enabledWhenPresent = false;  // `enabled` defaults to whether the table is given
   bool required = false;            // no default: the table must give it
+  bool increasing = false;          // a vec2 [lo, hi] with lo < hi (`allowed` says so)
   bool readByHand = false;          // more than one value's check: the section's code reads it
   bool writeByHand = false;         // ... and writes it
   std::string_view typeName{};      // rows with no member (a table read by hand): "table"
