@@ -321,6 +321,44 @@ std::unique_ptr<const Overlay> orientationOverlay(const OrientationSpec& spec, i
   return std::make_unique<OrientationOverlay>(spec, width, height);
 }
 
+namespace {
+class PlacedOverlay final : public Overlay {
+ public:
+  PlacedOverlay(std::unique_ptr<const Overlay> inner, PixelRect box)
+      : inner_(std::move(inner)), box_(box) {}
+  PixelRect bounds() const override {
+    const PixelRect b = inner_->bounds();
+    return {std::max(box_.x0, b.x0 + box_.x0), std::max(box_.y0, b.y0 + box_.y0),
+            std::min(box_.x1, b.x1 + box_.x0), std::min(box_.y1, b.y1 + box_.y0)};
+  }
+  void draw(cairo_t* cr) const override {
+    cairo_save(cr);
+    cairo_rectangle(cr, box_.x0, box_.y0, box_.width(), box_.height());
+    cairo_clip(cr);
+    cairo_translate(cr, box_.x0, box_.y0);
+    inner_->draw(cr);
+    cairo_restore(cr);
+  }
+  std::vector<PlacedString> strings() const override {
+    std::vector<PlacedString> out = inner_->strings();
+    for (PlacedString& p : out) {
+      p.x += box_.x0;
+      p.baseline += box_.y0;
+    }
+    return out;
+  }
+  std::vector<std::string> warnings() const override { return inner_->warnings(); }
+
+ private:
+  std::unique_ptr<const Overlay> inner_;
+  PixelRect box_;
+};
+}  // namespace
+
+std::unique_ptr<const Overlay> placedOverlay(std::unique_ptr<const Overlay> inner, PixelRect box) {
+  return std::make_unique<PlacedOverlay>(std::move(inner), box);
+}
+
 OverlayRaster rasterizeOverlay(const Overlay& overlay, int width, int height) {
   OverlayRaster raster;
   const PixelRect rect = intersect(overlay.bounds(), PixelRect{0, 0, width, height});

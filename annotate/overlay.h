@@ -108,6 +108,11 @@ std::unique_ptr<const Overlay> scalebarOverlay(const ScalebarSpec& spec, int wid
 std::unique_ptr<const Overlay> orientationOverlay(const OrientationSpec& spec, int width,
                                                   int height);
 
+// `inner`, laid out for an image of box's size, moved to `box` on a larger page and clipped to
+// it (as the smaller image would clip it): a panel's annotations, or a figure's letters and
+// legend, on the page of a panel figure (tracer/figure.h).
+std::unique_ptr<const Overlay> placedOverlay(std::unique_ptr<const Overlay> inner, PixelRect box);
+
 // An overlay's raster: linear, premultiplied RGBA over rect = bounds ∩ image, transparent black
 // where it has no ink, in the film's space (tracer/film.h).
 struct OverlayRaster {

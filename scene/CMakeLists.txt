@@ -7,6 +7,7 @@ add_library(gt_scene STATIC
   scene_schema.cpp
   label_text.cpp
   scene_file_edit.cpp
+  figure_file.cpp
   data_source.cpp
   file_series.cpp
   data_files.cpp
@@ -53,5 +54,5 @@ target_link_libraries(gt_scene PRIVATE PkgConfig::GT_HDF5)
 # TOML_FLOAT_CHARCONV, which GCC 12 supports.
 target_include_directories(gt_scene PRIVATE
   $<TARGET_PROPERTY:tomlplusplus::tomlplusplus,INTERFACE_INCLUDE_DIRECTORIES>)
-set_source_files_properties(scene_parser.cpp scene_file_edit.cpp label_text.cpp PROPERTIES
+set_source_files_properties(scene_parser.cpp scene_file_edit.cpp label_text.cpp figure_file.cpp PROPERTIES
   COMPILE_DEFINITIONS "TOML_HEADER_ONLY=1;TOML_FLOAT_CHARCONV=1;TOML_INT_CHARCONV=1")

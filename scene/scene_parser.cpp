@@ -1924,6 +1924,10 @@ Scene parseScene(const std::string& text, const std::string& name,
   return scene;
 }
 
+std::string didYouMean(const std::string& given, const std::vector<std::string>& candidates) {
+  return suggestion(given, candidates);
+}
+
 std::string toToml(const Scene& scene) {
   if (scene.seed > static_cast<std::uint64_t>(kInt64Max))
     throw SceneError("toToml: seed " + std::to_string(scene.seed) +

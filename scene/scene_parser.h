@@ -55,6 +55,11 @@ Scene parseScene(const std::string& text, const std::string& name,
                  const std::vector<Override>& overrides = {},
                  const std::filesystem::path& baseDir = {});
 
+// " (did you mean 'x'?)" for the candidate within two edits of `given` (the closest, the
+// earliest on a tie), or "" when none is: the scene parser's suggestion for unknown keys, for
+// other TOML readers (the figure files of tracer/figure.h).
+std::string didYouMean(const std::string& given, const std::vector<std::string>& candidates);
+
 // The fully resolved scene as TOML: every key, every default filled in; optional keys that
 // are unset are left out. Parsing the result gives back an equal Scene (floats bit for bit).
 // Throws SceneError for a seed above TOML's largest integer, 2^63 - 1.

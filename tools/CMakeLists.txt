@@ -16,7 +16,8 @@ target_link_libraries(gt_compare PUBLIC gt_preview gt_tracer
 
 # The commands module: every subcommand and the whole rendering stack (tools/command_line.h).
 add_library(glyphtrace_commands MODULE commands_module.cpp render_command.cpp
-  gallery_command.cpp preview_command.cpp progress.cpp compare_command.cpp verify_command.cpp)
+  gallery_command.cpp preview_command.cpp progress.cpp compare_command.cpp verify_command.cpp
+  figure_command.cpp)
 target_include_directories(glyphtrace_commands PRIVATE ${PROJECT_SOURCE_DIR}
   ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(glyphtrace_commands PRIVATE gt_compare gt_preview_window gt_preview gt_tracer gt_scene

@@ -71,6 +71,22 @@ void addGalleryCommand(CLI::App& app, GalleryOptions& o) {
   g->add_flag("-q,--quiet", o.quiet, "No progress output");
 }
 
+void addFigureCommand(CLI::App& app, FigureOptions& o) {
+  CLI::App* f = app.add_subcommand(
+      "figure",
+      "Render a grid of panels (scene files or one scene with per-panel overrides) "
+      "onto one page in mm at a dpi, lettered, with a shared legend");
+  f->add_option("FIGURE", o.figure, "Figure file (TOML, docs/figures.md)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  f->add_option("-o,--output", o.output,
+                "Output (.png, .tif, .tiff, .pdf, .svg); default: figure.output of the file");
+  f->add_option("--threads", o.threads,
+                "Worker threads for each panel; 0 = all cores (never changes the image)")
+      ->check(CLI::Range(0, kMaxThreads));
+  f->add_flag("-q,--quiet", o.quiet, "No progress output");
+}
+
 void addPreviewCommand(CLI::App& app, PreviewOptions& o) {
   CLI::App* preview = app.add_subcommand(
       "preview", "Show a scene in the OpenGL preview (ray-cast glyph impostors, SSAO)");
@@ -158,6 +174,8 @@ ParsedCommandLine parseCommandLine(int argc, char** argv) {
   addRenderCommand(app, render);
   GalleryOptions gallery;
   addGalleryCommand(app, gallery);
+  FigureOptions figure;
+  addFigureCommand(app, figure);
   PreviewOptions preview;
   addPreviewCommand(app, preview);
   CompareOptions compare;
@@ -173,6 +191,7 @@ ParsedCommandLine parseCommandLine(int argc, char** argv) {
   }
   if (app.got_subcommand("render")) return {Command{render}, 0};
   if (app.got_subcommand("gallery")) return {Command{gallery}, 0};
+  if (app.got_subcommand("figure")) return {Command{figure}, 0};
   if (app.got_subcommand("preview")) return {Command{preview}, 0};
   if (app.got_subcommand("compare")) return {Command{compare}, 0};
   if (app.got_subcommand("verify")) return {Command{verify}, 0};

@@ -11,6 +11,7 @@
 #include <variant>
 
 #include "tools/compare_command.h"
+#include "tools/figure_command.h"
 #include "tools/gallery_command.h"
 #include "tools/preview_command.h"
 #include "tools/render_command.h"
@@ -19,8 +20,8 @@
 namespace gt::tools {
 
 // One subcommand with its parsed options.
-using Command =
-    std::variant<RenderOptions, GalleryOptions, PreviewOptions, CompareOptions, VerifyOptions>;
+using Command = std::variant<RenderOptions, GalleryOptions, PreviewOptions, CompareOptions,
+                             VerifyOptions, FigureOptions>;
 
 struct ParsedCommandLine {
   std::optional<Command> command;  // empty: nothing to run, exit with `exitCode`

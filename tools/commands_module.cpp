@@ -19,6 +19,7 @@ extern "C" __attribute__((visibility("default"))) int glyphtrace_run_command(
           if constexpr (std::is_same_v<Options, PreviewOptions>) return runPreview(options);
           if constexpr (std::is_same_v<Options, CompareOptions>) return runCompare(options);
           if constexpr (std::is_same_v<Options, VerifyOptions>) return runVerify(options);
+          if constexpr (std::is_same_v<Options, FigureOptions>) return runFigure(options);
         },
         *command);
   } catch (const std::exception& e) {

@@ -1,6 +1,6 @@
 add_library(gt_tracer STATIC
   camera.cpp sampler.cpp pixel_filter.cpp embree_scene.cpp integrator.cpp film.cpp
-  renderer.cpp image_output.cpp sha256.cpp pipeline.cpp colorbar.cpp axis_labels.cpp annotations.cpp tile_queue.cpp checkpoint.cpp render_job.cpp memory_estimate.cpp parallel.cpp verify.cpp video_writer.cpp)
+  renderer.cpp image_output.cpp sha256.cpp pipeline.cpp colorbar.cpp axis_labels.cpp annotations.cpp figure.cpp tile_queue.cpp checkpoint.cpp render_job.cpp memory_estimate.cpp parallel.cpp verify.cpp video_writer.cpp)
 # Movies (tracer/video_writer.h): Debian's FFmpeg libraries, found through pkg-config.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(GT_LIBAV REQUIRED IMPORTED_TARGET libavformat libavcodec libswscale libavutil)

@@ -142,29 +142,31 @@ bool isVectorFigurePath(const std::filesystem::path& path) {
   return ext == ".pdf" || ext == ".svg";
 }
 
-FileRenderResult renderVectorFigure(const frame::PreparedFrame& frame, const RenderControl& control,
-                                    const std::filesystem::path& output) {
+VectorFigureParts renderVectorFigureParts(const frame::PreparedFrame& frame,
+                                          const RenderControl& control) {
   const scene::Scene& s = frame.resolved;
   const int w = s.output.width, h = s.output.height;
+  VectorFigureParts parts;
+  parts.width = w;
+  parts.height = h;
   // Overlays first: a bad font fails before the render.
-  annotate::OverlayList overlays;
   if (const std::optional<annotate::ColorbarSpec> legend = colorbarSpecFor(s)) {
     const glm::dvec2 range = s.glyphs.colorRange.value_or(glm::dvec2(0.0, 1.0));
-    overlays.push_back(annotate::colorbarOverlay(
+    parts.overlays.push_back(annotate::colorbarOverlay(
         *legend, materials::Colormap::byName(s.glyphs.colormap), range.x, range.y, w, h));
   }
   const Camera camera(s.camera, w, h);
-  for (auto& o : annotationOverlays(frame, camera)) overlays.push_back(std::move(o));
+  for (auto& o : annotationOverlays(frame, camera)) parts.overlays.push_back(std::move(o));
 
   RenderControl bare = control;
   bare.overlays = false;  // the raster is the render; the overlays are vector content
   bare.aovs = false;
-  FileRenderResult result;
+  FileRenderResult& result = parts.result;
   RenderResult r = renderFrame(frame, bare);
   result.stats = r.stats;
   result.bvhSeconds = r.bvhSeconds;
-  if (r.stats.cancelled) return result;
-  for (const auto& o : overlays)
+  if (r.stats.cancelled) return parts;
+  for (const auto& o : parts.overlays)
     for (const std::string& warning : o->warnings()) result.warnings.push_back(warning);
 
   // The raster as an 8-bit PNG of the same scene would hold it: one encoder for both.
@@ -177,16 +179,23 @@ FileRenderResult renderVectorFigure(const frame::PreparedFrame& frame, const Ren
     for (int x = 0; x < w; ++x) all.pixels.push_back(r.film->at(x, y));
   const std::vector<unsigned char> encoded = encodeForFile("figure.png", options, all);
   const int channels = s.output.transparent ? 4 : 3;
-  std::vector<std::uint8_t> rgba(static_cast<std::size_t>(w) * h * 4, 255);
+  parts.rgba.assign(static_cast<std::size_t>(w) * h * 4, 255);
   for (std::size_t i = 0; i < static_cast<std::size_t>(w) * h; ++i)
-    for (int c = 0; c < channels; ++c) rgba[i * 4 + c] = encoded[i * channels + c];
+    for (int c = 0; c < channels; ++c) parts.rgba[i * 4 + c] = encoded[i * channels + c];
+  result.tiles = 1;
+  return parts;
+}
 
+FileRenderResult renderVectorFigure(const frame::PreparedFrame& frame, const RenderControl& control,
+                                    const std::filesystem::path& output) {
+  const scene::Scene& s = frame.resolved;
+  VectorFigureParts parts = renderVectorFigureParts(frame, control);
+  if (parts.result.stats.cancelled) return parts.result;
   const annotate::VectorFormat format =
       lowerExtension(output) == ".svg" ? annotate::VectorFormat::Svg : annotate::VectorFormat::Pdf;
-  scene::writeTextFile(
-      output, annotate::vectorFigure(format, w, h, rgba, overlays, s.output.dpi, pdfDateFor(s)));
-  result.tiles = 1;
-  return result;
+  scene::writeTextFile(output, annotate::vectorFigure(format, parts.width, parts.height, parts.rgba,
+                                                      parts.overlays, s.output.dpi, pdfDateFor(s)));
+  return parts.result;
 }
 
 }  // namespace gt::tracer

@@ -23,6 +23,18 @@ annotate::OverlayList annotationOverlays(const frame::PreparedFrame& frame, cons
 // Whether `path` names a figure file (.pdf, .svg) rather than an image.
 bool isVectorFigurePath(const std::filesystem::path& path);
 
+// What a figure file holds: the render without overlays as 8-bit sRGB RGBA (as vectorFigure
+// takes it) and the legend and annotations as overlays, in the frame's image pixels. `result`
+// has the render's statistics and the overlays' warnings; rgba is empty when it was cancelled.
+struct VectorFigureParts {
+  int width = 0, height = 0;
+  std::vector<std::uint8_t> rgba;
+  annotate::OverlayList overlays;
+  FileRenderResult result;
+};
+VectorFigureParts renderVectorFigureParts(const frame::PreparedFrame& frame,
+                                          const RenderControl& control);
+
 // Renders the frame and writes it as a figure file (atomically): the render without overlays
 // as a lossless raster, then the legend and the annotations as vector content. No checkpoint.
 FileRenderResult renderVectorFigure(const frame::PreparedFrame& frame, const RenderControl& control,
