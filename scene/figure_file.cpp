@@ -29,15 +29,17 @@ class Reader {
   Reader(std::string name, const toml::table& table, std::string prefix)
       : name_(std::move(name)), table_(table), prefix_(std::move(prefix)) {}
 
-  std::string where(const toml::node& node) const {
-    const toml::source_region& r = node.source();
+  std::string where(const toml::source_region& r) const {
     return name_ + ":" + std::to_string(r.begin.line) + ":" + std::to_string(r.begin.column);
   }
   [[noreturn]] void fail(const toml::node& node, const std::string& key,
                          const std::string& what) const {
-    const toml::source_region& r = node.source();
+    fail(node.source(), key, what);
+  }
+  [[noreturn]] void fail(const toml::source_region& r, const std::string& key,
+                         const std::string& what) const {
     throw SceneError(
-        where(node) + ": " + prefix_ + key + ": " + what,
+        where(r) + ": " + prefix_ + key + ": " + what,
         {name_, static_cast<int>(r.begin.line), static_cast<int>(r.begin.column), prefix_ + key});
   }
 
@@ -47,7 +49,7 @@ class Reader {
       if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
       std::string list;
       for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
-      fail(node, key,
+      fail(k.source(), key,
            "unknown key" + didYouMean(key, allowed) + "; [" +
                prefix_.substr(0, prefix_.size() - 1) + "] takes " + list);
     }

@@ -46,6 +46,8 @@ gt_add_test(test_isosurface SOURCES test_isosurface.cpp LIBS gt_geometry)
 gt_add_test(test_lattice SOURCES test_lattice.cpp LIBS gt_geometry)
 gt_add_test(test_colorbar SOURCES test_colorbar.cpp LIBS gt_tracer OpenImageIO::OpenImageIO)
 gt_add_test(test_annotate SOURCES test_annotate.cpp LIBS gt_tracer OpenImageIO::OpenImageIO)
+gt_add_test(test_figure SOURCES test_figure.cpp LIBS gt_tracer OpenImageIO::OpenImageIO)
+add_dependencies(test_figure glyphtrace)
 gt_add_test(test_context SOURCES test_context.cpp LIBS gt_tracer)
 # Links Cairo itself: the label test reads the alpha of a label drawn alone.
 find_package(PkgConfig REQUIRED)

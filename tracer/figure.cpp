@@ -147,7 +147,10 @@ FigureResult renderFigure(const FigureSpec& spec, const fs::path& output, int th
   if (spec.aspect) {
     aspect = *spec.aspect;
   } else {
-    const scene::Scene first = scene::loadScene(spec.panels[0].scene, spec.panels[0].sets);
+    // At the figure's dpi: a scene with pt or mm sizes needs one to load.
+    std::vector<scene::Override> sets = spec.panels[0].sets;
+    sets.push_back({"output.dpi", tomlFloat(spec.dpi)});
+    const scene::Scene first = scene::loadScene(spec.panels[0].scene, sets);
     aspect = static_cast<double>(first.output.height) / first.output.width;
   }
   const FigureLayout layout = layoutFigure(spec, static_cast<int>(spec.panels.size()), aspect);
