@@ -316,6 +316,28 @@ TEST_F(FigureCommand, PanelTablesWithTheirOwnSets) {
   EXPECT_EQ(r.layout.panels[1].y0, r.layout.panels[0].y1 + mmToPixels(spec.gap, 100));
 }
 
+// The docs' example: three time panels of the basin at 183 mm whose scenes load as rendered.
+TEST(FigureExample, BasinFigureLoads) {
+  const scene::FigureSpec spec = scene::loadFigure(fs::path(GT_EXAMPLES_DIR) / "figure_basin.toml");
+  ASSERT_EQ(spec.panels.size(), 3u);
+  EXPECT_EQ(spec.width, 183.0);
+  EXPECT_TRUE(spec.shareColorRange);
+  EXPECT_TRUE(spec.colorbar);
+  const FigureLayout l = layoutFigure(spec, 3, 1080.0 / 1920.0);
+  std::vector<double> times;
+  for (std::size_t i = 0; i < 3; ++i) {
+    const scene::Scene s =
+        scene::loadScene(spec.panels[i].scene, panelOverrides(spec, i, l, std::nullopt));
+    EXPECT_EQ(s.output.width, l.panelWidth);
+    EXPECT_EQ(s.context.axes.scale, 0.001);
+    ASSERT_EQ(s.annotate.texts.size(), 1u);
+    EXPECT_FALSE(s.colorbar.enabled);  // the figure's legend replaces the panels'
+    times.push_back(s.data.time);
+  }
+  EXPECT_LT(times[0], times[1]);
+  EXPECT_LT(times[1], times[2]);
+}
+
 // ---- Errors
 
 TEST_F(FigureCommand, UnknownKeyNamesThePlaceAndSuggests) {

@@ -27,7 +27,7 @@ using annotate::PixelRect;
 constexpr int kMinPanelPixels = 16;
 constexpr double kHeaderEm = 1.6;      // the header band: 1.6 em of the letters' size
 constexpr double kLegendBarMm = 3.0;   // the shared legend's bar thickness
-constexpr double kLegendLength = 0.8;  // of the gutter's height
+constexpr double kLegendLength = 0.6;  // of the gutter's height, leaving room for the title
 const glm::dvec3 kTextColor{0.1};
 
 // A TOML float that reads back bit for bit (shortest round trip), never an integer.
@@ -170,14 +170,16 @@ FigureResult renderFigure(const FigureSpec& spec, const fs::path& output, int th
   const int fontPx = fontPixelsOf(spec);
   for (std::size_t i = 0; i < spec.panels.size() && layout.header > 0; ++i) {
     const PixelRect band = layout.headers[i];
+    int letterRight = 0;  // the letter's ink, which a long title moves right to clear
     if (spec.letters) {
       annotate::TextSpec t;
       t.text = letterOf(i);
       t.pixels = fontPx;
       t.color = kTextColor;
       t.corner = scene::Corner::TopLeft;
-      page.push_back(
-          annotate::placedOverlay(annotate::textOverlay(t, band.width(), band.height()), band));
+      auto letter = annotate::textOverlay(t, band.width(), band.height());
+      letterRight = letter->bounds().x1;
+      page.push_back(annotate::placedOverlay(std::move(letter), band));
     }
     if (!spec.panels[i].title.empty()) {
       annotate::TextSpec t;
@@ -185,8 +187,12 @@ FigureResult renderFigure(const FigureSpec& spec, const fs::path& output, int th
       t.pixels = fontPx;
       t.color = kTextColor;
       t.center = glm::dvec2(band.width() / 2.0, band.height() / 2.0);
-      page.push_back(
-          annotate::placedOverlay(annotate::textOverlay(t, band.width(), band.height()), band));
+      auto title = annotate::textOverlay(t, band.width(), band.height());
+      if (spec.letters && title->bounds().x0 < letterRight + fontPx / 2) {
+        t.center.x += letterRight + fontPx / 2 - title->bounds().x0;
+        title = annotate::textOverlay(t, band.width(), band.height());
+      }
+      page.push_back(annotate::placedOverlay(std::move(title), band));
     }
   }
   if (layout.legend) {
