@@ -210,7 +210,8 @@ TEST(Annotate, LeaderRunsToThePoint) {
   const annotate::PixelRect& rect = r[0].rect;
   EXPECT_GE(rect.x1, 132);
   EXPECT_GE(rect.y1, 112);
-  const auto alpha = [&](int x, int y) {
+  const auto alpha = [&](int x, int y) {  // no ink outside the raster
+    if (x < rect.x0 || x >= rect.x1 || y < rect.y0 || y >= rect.y1) return 0.0f;
     return r[0].rgba[static_cast<std::size_t>(y - rect.y0) * rect.width() + (x - rect.x0)].a;
   };
   EXPECT_GT(alpha(131, 111), 0.2f);  // the line ends at the point
