@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "scene/toml_format.h"
+#include "scene/toml_text.h"
 
 namespace gt::scene {
 namespace {
@@ -118,6 +119,13 @@ fs::path relativeTo(const fs::path& base, const std::string& p) {
 FigureSpec parseFigure(const std::string& text, const fs::path& file) {
   const std::string name = file.empty() ? std::string("<figure>") : file.string();
   const fs::path base = file.empty() ? fs::path() : file.parent_path();
+  // What toml++ 3.3.0 must not see (scene/toml_text.h), refused as the scene parser refuses it.
+  if (const std::optional<TomlTextProblem> p = nonAsciiOutsideStrings(text))
+    throw SceneError(name + ":" + std::to_string(p->line) + ":" + std::to_string(p->column) +
+                         ": TOML syntax error: the character " + p->character +
+                         " is outside a quoted string; allowed: characters beyond ASCII only in "
+                         "quoted strings and comments",
+                     {name, p->line, p->column, ""});
   toml::table root;
   try {
     root = toml::parse(text, name);

@@ -354,6 +354,16 @@ TEST_F(FigureCommand, UnknownKeyNamesThePlaceAndSuggests) {
   writeAll(dir_ / "bad2.toml",
            "[figure]\nscene = \"panel.toml\"\n[[figure.panel]]\nscen = \"x\"\n");
   EXPECT_THROW(scene::loadFigure(dir_ / "bad2.toml"), scene::SceneError);
+  // Beyond ASCII outside a string: refused with its place before toml++ reads it.
+  writeAll(dir_ / "bad4.toml", "[figure]\n# ü\ntitles = [\"ü\"]\nbreite = 89\ndpi = 3é\n");
+  try {
+    scene::loadFigure(dir_ / "bad4.toml");
+    FAIL() << "no error";
+  } catch (const scene::SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("bad4.toml:5:8: TOML syntax error: the character U+00E9"),
+              std::string::npos)
+        << e.what();
+  }
   writeAll(dir_ / "bad3.toml", "[figure]\ndpi = -3\nscene = \"panel.toml\"\n");
   try {
     scene::loadFigure(dir_ / "bad3.toml");
