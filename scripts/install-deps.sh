@@ -41,7 +41,7 @@ packages=(
   python3-xarray                                        # examples/xarray_field.py and its test
 )
 if [ "${1:-}" = "--fuzz" ]; then
-  packages+=(clang-14 libfuzzer-14-dev)  # fuzz/: clang's -fsanitize=fuzzer and its runtime
+  packages+=(clang-14 libclang-rt-14-dev libfuzzer-14-dev)  # fuzz/: -fsanitize=fuzzer,address,undefined and their runtimes
 elif [ $# -gt 0 ]; then
   echo "install-deps: unknown argument '$1' (the one option is --fuzz)" >&2
   exit 2
