@@ -199,11 +199,14 @@ std::vector<T> readItem(const XmfFile& f, const pugi::xml_node& item,
   const std::uint64_t n = product(dims);
   if (n == UINT64_MAX || n > (std::uint64_t{1} << 40))
     fail(f, item, "Dimensions=\"" + attr(item, {"Dimensions"}) + "\" is too large");
-  std::vector<T> out(static_cast<std::size_t>(n));
+  // `out` is allocated only once the data is known to hold n values: the numbers of an inline
+  // item counted, an HDF5 dataset's shape checked (fuzz_xdmf: Dimensions="1263574748" over
+  // three numbers ran out of memory).
   if (itemType.empty() || itemType == "uniform") {
     const std::string format = lower(attr(item, {"Format"}));
     if (format.empty() || format == "xml") {
       const std::vector<double> v = inlineNumbers(f, item, n);
+      std::vector<T> out(v.size());
       for (std::size_t i = 0; i < v.size(); ++i) out[i] = static_cast<T>(v[i]);
       return out;
     }
@@ -217,6 +220,7 @@ std::vector<T> readItem(const XmfFile& f, const pugi::xml_node& item,
       fail(f, item,
            "Dimensions=\"" + attr(item, {"Dimensions"}) + "\", but " + h5.name() + ":" + dataset +
                " has shape " + h5::shapeText(shape));
+    std::vector<T> out(static_cast<std::size_t>(n));
     const std::vector<std::uint64_t> start(shape.size(), 0);
     if constexpr (std::is_same_v<T, float>)
       h5.readFloats(dataset, start, shape, {}, out.data());
@@ -263,6 +267,7 @@ std::vector<T> readItem(const XmfFile& f, const pugi::xml_node& item,
       fail(f, source,
            "Dimensions=\"" + attr(source, {"Dimensions"}) + "\", but " + h5.name() + ":" + dataset +
                " has shape " + h5::shapeText(shape));
+    std::vector<T> out(static_cast<std::size_t>(n));
     if constexpr (std::is_same_v<T, float>)
       h5.readFloats(dataset, start, count, stride, out.data());
     else
@@ -271,6 +276,7 @@ std::vector<T> readItem(const XmfFile& f, const pugi::xml_node& item,
   }
   std::vector<std::uint64_t> whole;
   const std::vector<T> all = readItem<T>(f, source, whole);
+  std::vector<T> out(static_cast<std::size_t>(n));  // the selection lies inside `all`
   // Walk the selection in C order.
   std::vector<std::uint64_t> index(rank, 0);
   for (std::size_t i = 0; i < out.size(); ++i) {
