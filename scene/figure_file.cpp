@@ -121,10 +121,8 @@ FigureSpec parseFigure(const std::string& text, const fs::path& file) {
   const fs::path base = file.empty() ? fs::path() : file.parent_path();
   // What toml++ 3.3.0 must not see (scene/toml_text.h), refused as the scene parser refuses it.
   if (const std::optional<TomlTextProblem> p = nonAsciiOutsideStrings(text))
-    throw SceneError(name + ":" + std::to_string(p->line) + ":" + std::to_string(p->column) +
-                         ": TOML syntax error: the character " + p->character +
-                         " is outside a quoted string; allowed: characters beyond ASCII only in "
-                         "quoted strings and comments",
+    throw SceneError(name + ":" + std::to_string(p->line) + ":" + std::to_string(p->column) + ": " +
+                         p->message(),
                      {name, p->line, p->column, ""});
   toml::table root;
   try {

@@ -1903,11 +1903,9 @@ Scene loadScene(const fs::path& file, const std::vector<Override>& overrides) {
 Scene parseScene(const std::string& text, const std::string& name,
                  const std::vector<Override>& overrides, const fs::path& baseDir) {
   if (const std::optional<TomlTextProblem> p = nonAsciiOutsideStrings(text))
-    fail(Where{name + ":" + std::to_string(p->line) + ":" + std::to_string(p->column), name,
-               p->line, p->column},
-         "", "TOML syntax error: the character " + p->character + " is outside a quoted string",
-         allowed("characters beyond ASCII only in quoted strings and comments (a key that needs "
-                 "one is quoted: \"vélocité\" = 1)"));
+    throw SceneError(name + ":" + std::to_string(p->line) + ":" + std::to_string(p->column) + ": " +
+                         p->message(),
+                     {name, p->line, p->column, ""});
   toml::table root;
   try {
     root = toml::parse(std::string_view(text), std::string_view(name));

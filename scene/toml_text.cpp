@@ -9,6 +9,20 @@ namespace gt::scene {
 namespace {
 
 // The code point of the UTF-8 sequence at `s`, described; a byte of no valid sequence alone.
+// The bytes of the valid UTF-8 sequence at `s`, or 0.
+std::size_t utf8Length(std::string_view s) {
+  const auto lead = static_cast<unsigned char>(s[0]);
+  const std::size_t length = lead >= 0xF5   ? 0
+                             : lead >= 0xF0 ? 4
+                             : lead >= 0xE0 ? 3
+                             : lead >= 0xC2 ? 2
+                                            : 0;
+  if (length == 0 || s.size() < length) return 0;
+  for (std::size_t k = 1; k < length; ++k)
+    if ((static_cast<unsigned char>(s[k]) & 0xC0u) != 0x80u) return 0;
+  return length;
+}
+
 std::string describeCharacter(std::string_view s) {
   const auto lead = static_cast<unsigned char>(s[0]);
   const int length = lead >= 0xF0 ? 4 : lead >= 0xE0 ? 3 : lead >= 0xC2 ? 2 : 0;
@@ -30,6 +44,15 @@ std::string describeCharacter(std::string_view s) {
 
 }  // namespace
 
+std::string TomlTextProblem::message() const {
+  if (notUtf8)
+    return "TOML syntax error: the " + character +
+           " is not part of a UTF-8 character; allowed: a TOML file is UTF-8 throughout";
+  return "TOML syntax error: the character " + character +
+         " is outside a quoted string; allowed: characters beyond ASCII only in quoted strings "
+         "and comments (a key that needs one is quoted: \"vélocité\" = 1)";
+}
+
 std::optional<TomlTextProblem> nonAsciiOutsideStrings(std::string_view text) {
   enum class In { Code, Comment, Basic, Literal, MultiBasic, MultiLiteral };
   In in = In::Code;
@@ -42,8 +65,23 @@ std::optional<TomlTextProblem> nonAsciiOutsideStrings(std::string_view text) {
   const auto at = [&](std::size_t i, std::string_view s) { return text.substr(i, s.size()) == s; };
   // A byte-order mark may open the text (toml++ skips it, as the TOML spec's parsers do).
   const std::size_t first = text.starts_with("\xEF\xBB\xBF") ? 3 : 0;
+  const auto columnOf = [&](std::size_t i) {
+    int column = 1;
+    for (std::size_t k = std::max(lineStart, first); k < i; ++k)
+      column += (static_cast<unsigned char>(text[k]) & 0xC0u) != 0x80u ? 1 : 0;
+    return column;
+  };
   for (std::size_t i = first; i < text.size(); ++i) {
     const char c = text[i];
+    // A TOML document is UTF-8 throughout: toml++ leaves a string at a byte that is not, and
+    // then classifies what follows as code (fuzz_print_units), so such a byte is refused anywhere.
+    if (static_cast<unsigned char>(c) >= 0x80 && in != In::Code) {
+      const std::size_t length = utf8Length(text.substr(i));
+      if (length == 0)
+        return TomlTextProblem{line, columnOf(i), describeCharacter(text.substr(i)), true};
+      i += length - 1;  // the rest of the character: nothing for the string's state
+      continue;
+    }
     if (c == '\n') {
       ++line;
       lineStart = i + 1;
@@ -65,10 +103,8 @@ std::optional<TomlTextProblem> nonAsciiOutsideStrings(std::string_view text) {
           in = at(i, "'''") ? In::MultiLiteral : In::Literal;
           if (in == In::MultiLiteral) i += 2;
         } else if (static_cast<unsigned char>(c) >= 0x80) {
-          int column = 1;
-          for (std::size_t k = std::max(lineStart, first); k < i; ++k)
-            column += (static_cast<unsigned char>(text[k]) & 0xC0u) != 0x80u ? 1 : 0;
-          return TomlTextProblem{line, column, describeCharacter(text.substr(i))};
+          return TomlTextProblem{line, columnOf(i), describeCharacter(text.substr(i)),
+                                 utf8Length(text.substr(i)) == 0};
         }
         break;
       }

@@ -17,10 +17,14 @@ namespace gt::scene {
 struct TomlTextProblem {
   int line = 0, column = 0;  // 1-based; columns count characters, as toml++'s do
   std::string character;     // "U+00E9 'é'", or "byte 0xE9" when it is not UTF-8
+  bool notUtf8 = false;      // a byte of no UTF-8 character (refused anywhere, strings too)
+
+  // The message's text after the place: "TOML syntax error: ...; allowed: ...".
+  std::string message() const;
 };
 
 // The first character beyond ASCII outside a quoted string (basic, literal, multi-line) or a
-// comment, if any.
+// comment, or the first byte anywhere that is not UTF-8 (toml++ leaves a string there), if any.
 std::optional<TomlTextProblem> nonAsciiOutsideStrings(std::string_view text);
 
 }  // namespace gt::scene

@@ -4,7 +4,7 @@
 #   1. the README's second command (install, Release build and tests, ASan + UBSan build and
 #      tests), unchanged,
 #   2. with GLYPHTRACE_CI_FUZZ=1, the fuzz step: scripts/fuzz.sh --seconds 30 (every libFuzzer
-#      target of fuzz/, 30 s each; off while a finding is open, docs/reliability.md),
+#      target of fuzz/, 30 s each; off until it has run clean once, docs/reliability.md),
 #   3. the README's first command, unchanged, and a check that quake.png is a 1920 x 1080 image
 #      that is not one flat colour.
 # Each stage's time is printed. .ci/run is this script.
@@ -152,7 +152,7 @@ EOF
     "release tests" "asan configure" "asan build" "asan tests"
   # The fuzz step (issue 17, docs/reliability.md): every libFuzzer target 30 s on its corpus; a
   # finding fails the run, and scripts/fuzz.sh prints its reproducer. Opt-in
-  # (GLYPHTRACE_CI_FUZZ=1) while a finding of 2026-12-21 is open (docs/reliability.md).
+  # (GLYPHTRACE_CI_FUZZ=1) until it has run clean here once (docs/reliability.md).
   if [ "${GLYPHTRACE_CI_FUZZ:-0}" = 1 ]; then
     stage "fuzz (30 s a target)"
     in_root "./scripts/fuzz.sh --seconds 30"

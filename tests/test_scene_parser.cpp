@@ -570,7 +570,7 @@ TEST(SceneErrors, NonAsciiOutsideStringsIsRefusedWithItsPlace) {
   EXPECT_TRUE(contains(errorOf("# é\nseed = ü1\n"), "t.toml:2:8: "));
   EXPECT_TRUE(contains(errorOf("# é\né = 1 ü\n"), "t.toml:2:1: "));
   EXPECT_TRUE(contains(errorOf("seed = 1\n\xe9\n"),
-                       "t.toml:2:1: TOML syntax error: the character byte 0xE9 is outside"));
+                       "t.toml:2:1: TOML syntax error: the byte 0xE9 is not part of a UTF-8"));
   // Where TOML allows them, they are read: every kind of string, escapes, comments.
   const char* const titles[] = {
       R"("vélocité")",    R"('vélocité')", "\"\"\"vé\nlo\\\ncité\"\"\"",
@@ -583,6 +583,12 @@ TEST(SceneErrors, NonAsciiOutsideStringsIsRefusedWithItsPlace) {
   // After a string closes, the check resumes; columns count characters (the é is one), not bytes.
   EXPECT_TRUE(contains(errorOf("[colorbar]\ntitle = \"é\" ø\n"), "t.toml:2:13: "));
   EXPECT_TRUE(contains(errorOf("[colorbar]\ntitle = '''é''' ø\n"), "t.toml:2:17: "));
+  // Bytes that are not UTF-8 are refused inside strings and comments too: toml++ leaves a string
+  // there (fuzz_print_units).
+  EXPECT_TRUE(contains(errorOf("[colorbar]\ntitle = \"a\xdf\xc9\"\n"),
+                       "t.toml:2:11: TOML syntax error: the byte 0xDF is not part of a UTF-8 "
+                       "character; allowed: a TOML file is UTF-8 throughout"));
+  EXPECT_TRUE(contains(errorOf("# \xff\n"), "t.toml:1:3: "));
   // A quote inside a bare token opens no string, for toml++ as for the check.
   EXPECT_TRUE(contains(errorOf("seed = 12\"é\"\n"), "t.toml:1:11: "));
   // An override value with such a character is a bare word, as any value that is not TOML is.
