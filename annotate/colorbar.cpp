@@ -44,9 +44,6 @@ constexpr int kMinLengthPixels = 40;
 constexpr int kMinTickPixels = 2;
 
 constexpr int kGradientStops = 256;
-// Cairo's image surfaces are at most 32767 pixels a side; a legend may be longer (a 65536-pixel
-// print), so the raster is drawn in tiles, which also bounds the 8-bit buffer on a poster.
-constexpr int kDrawTile = 4096;
 
 bool isVertical(const ColorbarSpec& s) {
   return s.orientation == scene::BarOrientation::Vertical;
@@ -62,13 +59,7 @@ PixelRect unite(const PixelRect& a, const PixelRect& b) {
   return {std::min(a.x0, b.x0), std::min(a.y0, b.y0), std::max(a.x1, b.x1), std::max(a.y1, b.y1)};
 }
 
-PixelRect intersect(const PixelRect& a, const PixelRect& b) {
-  PixelRect r{std::max(a.x0, b.x0), std::max(a.y0, b.y0), std::min(a.x1, b.x1),
-              std::min(a.y1, b.y1)};
-  if (r.x1 < r.x0) r.x1 = r.x0;
-  if (r.y1 < r.y0) r.y1 = r.y0;
-  return r;
-}
+using detail::intersect;
 
 PixelRect offset(const PixelRect& r, int dx, int dy) {
   return {r.x0 + dx, r.y0 + dy, r.x1 + dx, r.y1 + dy};
@@ -423,52 +414,12 @@ ColorbarRaster rasterizeColorbar(const ColorbarSpec& spec, const materials::Colo
   const PixelRect rect = intersect(g.layout.box, PixelRect{0, 0, width, height});
   raster.rect = rect;
   if (rect.area() <= 0) return raster;
-  raster.rgba.assign(static_cast<std::size_t>(rect.area()), glm::vec4(0.0f));
-
-  const std::vector<float>& toLinear = detail::linearPremultiplied();
+  raster.rgba = detail::rasterizeDrawing(
+      rect, [&](cairo_t* cr) { drawLegend(cr, legend, spec, colormap, legend.text); }, "colorbar",
+      "cannot draw the legend");
   const PixelRect& bar = g.layout.bar;
   const bool vertical = isVertical(spec);
   const int len = vertical ? bar.height() : bar.width();
-  for (int ty = rect.y0; ty < rect.y1; ty += kDrawTile) {
-    for (int tx = rect.x0; tx < rect.x1; tx += kDrawTile) {
-      const PixelRect tile{tx, ty, std::min(tx + kDrawTile, rect.x1),
-                           std::min(ty + kDrawTile, rect.y1)};
-      cairo_surface_t* surface =
-          cairo_image_surface_create(CAIRO_FORMAT_ARGB32, tile.width(), tile.height());
-      cairo_t* cr = cairo_create(surface);
-      cairo_translate(cr, -tile.x0, -tile.y0);
-      drawLegend(cr, legend, spec, colormap, legend.text);
-      const cairo_status_t status = cairo_status(cr);
-      cairo_destroy(cr);
-      cairo_surface_flush(surface);
-      if (status != CAIRO_STATUS_SUCCESS) {
-        cairo_surface_destroy(surface);
-        check(status, "cannot draw the legend");
-      }
-      const unsigned char* data = cairo_image_surface_get_data(surface);
-      const int stride = cairo_image_surface_get_stride(surface);
-      for (int y = tile.y0; y < tile.y1; ++y) {
-        const auto* row = reinterpret_cast<const std::uint32_t*>(
-            data + static_cast<std::ptrdiff_t>(y - tile.y0) * stride);
-        glm::vec4* out = &raster.rgba[static_cast<std::size_t>(y - rect.y0) * rect.width()];
-        std::uint32_t last = 0;  // most of a poster's box is one colour: convert it once
-        glm::vec4 lastLinear(0.0f);
-        for (int x = tile.x0; x < tile.x1; ++x) {
-          // ARGB32: premultiplied, alpha in the top byte, native-endian words.
-          const std::uint32_t p = row[x - tile.x0];
-          if (p != last) {
-            const unsigned a = p >> 24;
-            const float* lut = &toLinear[a * 256];
-            last = p;
-            lastLinear = {lut[(p >> 16) & 0xFF], lut[(p >> 8) & 0xFF], lut[p & 0xFF],
-                          static_cast<float>(a) / 255.0f};
-          }
-          out[x - rect.x0] = lastLinear;  // a == 0 stays transparent black: compositing skips it
-        }
-      }
-      cairo_surface_destroy(surface);
-    }
-  }
   // The bar, opaque and on whole pixels, at the colormap's full precision: the 8-bit surface
   // would quantise the gradient of a 16-bit or EXR print.
   const PixelRect clipped = intersect(bar, rect);

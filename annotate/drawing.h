@@ -5,8 +5,11 @@
 
 #include <cairo.h>
 
+#include <functional>
 #include <string>
 #include <vector>
+
+#include <glm/vec4.hpp>
 
 #include "annotate/colorbar.h"
 
@@ -19,6 +22,19 @@ std::string drawnLabel(const std::string& label);
 // linearPremultiplied()[a * 256 + c]: the linear, premultiplied value of an 8-bit premultiplied
 // sRGB channel c under alpha a (c <= a), for converting Cairo's ARGB32 pixels.
 const std::vector<float>& linearPremultiplied();
+
+// rect ∩ another rect (empty, not negative, when they miss).
+PixelRect intersect(const PixelRect& a, const PixelRect& b);
+
+// `draw` (in image pixels) rasterised over `rect` into linear, premultiplied RGBA, row-major over
+// rect, transparent black where it has no ink: the film's space (tracer/film.h). Drawn in tiles
+// of at most kDrawTile pixels a side, since Cairo's image surfaces are at most 32767 pixels a
+// side (a legend on a 65536-pixel print), which also bounds the 8-bit buffer. Throws
+// ColorbarError "PREFIX: WHAT: ..." when Cairo fails.
+inline constexpr int kDrawTile = 4096;
+std::vector<glm::vec4> rasterizeDrawing(const PixelRect& rect,
+                                        const std::function<void(cairo_t*)>& draw,
+                                        const char* prefix, const char* what);
 
 // Throws ColorbarError "PREFIX: WHAT: <cairo's reason>" unless status is success.
 void checkCairo(cairo_status_t status, const char* prefix, const char* what);

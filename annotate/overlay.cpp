@@ -25,8 +25,6 @@ constexpr double kLabelGapEm = 0.35;   // scale bar to its label; arrow tip to i
 constexpr double kLineEm = 0.08;       // leader and arrow line width
 constexpr double kHeadPerSize = 0.16;  // arrowhead length, of the arrow's full length
 constexpr double kBackgroundOpacity = 0.8;
-// Cairo's image surfaces are at most 32767 pixels a side: rasters are drawn in tiles.
-constexpr int kDrawTile = 4096;
 
 void setSource(cairo_t* cr, const glm::dvec3& srgb, double alpha = 1.0) {
   cairo_set_source_rgba(cr, srgb.r, srgb.g, srgb.b, alpha);
@@ -282,13 +280,7 @@ class OrientationOverlay final : public Overlay {
   double reach_ = 0.0;
 };
 
-PixelRect intersect(const PixelRect& a, const PixelRect& b) {
-  PixelRect r{std::max(a.x0, b.x0), std::max(a.y0, b.y0), std::min(a.x1, b.x1),
-              std::min(a.y1, b.y1)};
-  if (r.x1 < r.x0) r.x1 = r.x0;
-  if (r.y1 < r.y0) r.y1 = r.y0;
-  return r;
-}
+using detail::intersect;
 
 void check(cairo_status_t status, const char* what) {
   detail::checkCairo(status, "annotate", what);
@@ -353,45 +345,10 @@ std::unique_ptr<const Overlay> placedOverlay(std::unique_ptr<const Overlay> inne
 
 OverlayRaster rasterizeOverlay(const Overlay& overlay, int width, int height) {
   OverlayRaster raster;
-  const PixelRect rect = intersect(overlay.bounds(), PixelRect{0, 0, width, height});
-  raster.rect = rect;
-  if (rect.area() <= 0) return raster;
-  raster.rgba.assign(static_cast<std::size_t>(rect.area()), glm::vec4(0.0f));
-  const std::vector<float>& toLinear = detail::linearPremultiplied();
-  for (int ty = rect.y0; ty < rect.y1; ty += kDrawTile) {
-    for (int tx = rect.x0; tx < rect.x1; tx += kDrawTile) {
-      const PixelRect tile{tx, ty, std::min(tx + kDrawTile, rect.x1),
-                           std::min(ty + kDrawTile, rect.y1)};
-      cairo_surface_t* surface =
-          cairo_image_surface_create(CAIRO_FORMAT_ARGB32, tile.width(), tile.height());
-      cairo_t* cr = cairo_create(surface);
-      cairo_translate(cr, -tile.x0, -tile.y0);
-      overlay.draw(cr);
-      const cairo_status_t status = cairo_status(cr);
-      cairo_destroy(cr);
-      cairo_surface_flush(surface);
-      if (status != CAIRO_STATUS_SUCCESS) {
-        cairo_surface_destroy(surface);
-        check(status, "cannot draw an overlay");
-      }
-      const unsigned char* data = cairo_image_surface_get_data(surface);
-      const int stride = cairo_image_surface_get_stride(surface);
-      for (int y = tile.y0; y < tile.y1; ++y) {
-        const auto* row = reinterpret_cast<const std::uint32_t*>(
-            data + static_cast<std::ptrdiff_t>(y - tile.y0) * stride);
-        glm::vec4* out = &raster.rgba[static_cast<std::size_t>(y - rect.y0) * rect.width()];
-        for (int x = tile.x0; x < tile.x1; ++x) {
-          const std::uint32_t p = row[x - tile.x0];  // premultiplied ARGB, native-endian
-          const unsigned a = p >> 24;
-          if (a == 0) continue;  // stays transparent black: compositing skips it
-          const float* lut = &toLinear[a * 256];
-          out[x - rect.x0] = {lut[(p >> 16) & 0xFF], lut[(p >> 8) & 0xFF], lut[p & 0xFF],
-                              static_cast<float>(a) / 255.0f};
-        }
-      }
-      cairo_surface_destroy(surface);
-    }
-  }
+  raster.rect = intersect(overlay.bounds(), PixelRect{0, 0, width, height});
+  if (raster.rect.area() <= 0) return raster;
+  raster.rgba = detail::rasterizeDrawing(
+      raster.rect, [&](cairo_t* cr) { overlay.draw(cr); }, "annotate", "cannot draw an overlay");
   return raster;
 }
 
